@@ -1,0 +1,301 @@
+"""The one source of truth for what LAMMPS is told: a scene, a model and stages become a Deck.
+
+A Deck is an ordered list of entries (LAMMPS command strings, and ``Run`` markers) plus the text of
+a data file and of any included files.  The Python API (``simulation``) executes exactly this list;
+the exporter (``export``) writes exactly this list as an input deck for the ``lmp`` binary.
+SI units (``units si``).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import ParameterError, check_choice, check_int, check_range
+from .loading import Operation, Stage
+from .scene import Scene, inertia_factor
+from .timestep import DEFAULT_SAFETY, StabilityLimit, choose_timestep, stability_limit
+
+BOND_LAWS = ("bpm-python", "plugin")
+CONTACT_LAWS = ("granular", "plugin")
+DATA_NAME = "scene.data"
+BUILTIN_COEFFS_NAME = "bond_coeffs_builtin.lmp"
+HUGE = 1e300          # disables a BPM breaking threshold
+MAX_ATOM_TYPES = 2000  # one type per (phase, radius) for the granular pair style
+
+
+@dataclass(frozen=True)
+class Model:
+    """How the paper's law is put on LAMMPS, and integration settings (SI units).
+
+    bond_law: "plugin" (lmpdem's exact bond style, checked every step inside LAMMPS) or
+      "bpm-python" (bpm/rotational with its own criterion disabled; the exact criterion is
+      checked from Python every ``check_every`` steps and a failing bond is broken through
+      BPM's own path at the next step).
+    contact_law: "granular" (pair_style granular, hooke + linear_history; exact only because
+      every distinct radius gets its own atom type) or "plugin" (lmpdem/contact).
+    damping: Cundall local damping coefficient alpha in [0, 1) for forces (and torques unless
+      damping_angular is given).
+    timestep: [s]; None picks timestep_safety * 2/omega_max of the initial bond/contact network.
+    """
+
+    bond_law: str = "bpm-python"
+    contact_law: str = "granular"
+    damping: float = 0.0
+    damping_angular: float | None = None
+    timestep: float | None = None
+    timestep_safety: float = DEFAULT_SAFETY
+    check_every: int = 1
+    skin: float | None = None
+
+    def __post_init__(self):
+        check_choice("bond_law", self.bond_law, BOND_LAWS)
+        check_choice("contact_law", self.contact_law, CONTACT_LAWS)
+        check_range("damping", self.damping, 0.0, 1.0, hi_open=True)
+        if self.damping_angular is not None:
+            check_range("damping_angular", self.damping_angular, 0.0, 1.0, hi_open=True)
+        check_range("timestep_safety", self.timestep_safety, 0.0, 1.0, lo_open=True, hi_open=True)
+        check_int("check_every", self.check_every, 1)
+        if self.timestep is not None:
+            check_range("timestep", self.timestep, 0.0, lo_open=True, unit="s")
+        if self.skin is not None:
+            check_range("skin", self.skin, 0.0, lo_open=True, unit="m")
+
+    @property
+    def alpha_angular(self) -> float:
+        return self.damping if self.damping_angular is None else self.damping_angular
+
+
+@dataclass(frozen=True)
+class Run:
+    """Marker in a deck: advance ``steps`` time steps (stage ``stage`` of the program)."""
+
+    steps: int
+    stage: int = 0
+    name: str = ""
+
+    def command(self) -> str:
+        return f"run {self.steps}"
+
+
+@dataclass
+class Deck:
+    entries: list            # str commands and Run markers, in execution order
+    data: str                # text of DATA_NAME
+    files: dict[str, str] = field(default_factory=dict)  # other files the commands include
+    meta: dict = field(default_factory=dict)             # facts the run loop needs (not told to LAMMPS)
+
+    @property
+    def commands(self) -> list[str]:
+        """The entries as LAMMPS input lines (a Run becomes ``run N``)."""
+        return [e.command() if isinstance(e, Run) else e for e in self.entries]
+
+    def text(self) -> str:
+        return "\n".join(self.commands) + "\n"
+
+
+def _g(x: float) -> str:
+    return repr(float(x))
+
+
+@dataclass(frozen=True)
+class AtomTypes:
+    """Atom type of every particle: one per phase (plugin contact) or per (phase, radius)."""
+
+    of_particle: np.ndarray     # (N,) 1-based
+    phase: np.ndarray           # (ntypes,) phase of each type
+    radius: np.ndarray          # (ntypes,) radius of each type (nan if radii vary in the type)
+
+    @classmethod
+    def build(cls, scene: Scene, per_radius: bool) -> "AtomTypes":
+        if per_radius:
+            keys = np.stack([scene.phase.astype(float), scene.radii], axis=1)
+            uniq, inv = np.unique(keys, axis=0, return_inverse=True)
+            if len(uniq) > MAX_ATOM_TYPES:
+                raise ParameterError(
+                    f"the granular contact law needs one atom type per distinct radius: {len(uniq)} "
+                    f"(phase, radius) pairs exceed {MAX_ATOM_TYPES}; snap radii to size classes "
+                    "(packing size_class_ratio) or use contact_law='plugin'")
+            return cls(inv.reshape(-1) + 1, uniq[:, 0].astype(int), uniq[:, 1])
+        nphase = len(scene.phases)
+        return cls(scene.phase + 1, np.arange(nphase), np.full(nphase, np.nan))
+
+    @property
+    def count(self) -> int:
+        return len(self.phase)
+
+
+def network_limit(scene: Scene) -> StabilityLimit:
+    """Stability limit of the initial network: bonds plus touching unbonded pairs."""
+    from .scene import touching_pairs
+
+    pairs = touching_pairs(scene.positions, scene.radii)
+    if scene.n_bonds:
+        pairs = np.unique(np.concatenate([pairs, np.sort(scene.bonds, axis=1)]), axis=0)
+    if len(pairs) == 0:
+        return StabilityLimit(0.0, True)
+    ra, rb = scene.radii[pairs[:, 0]], scene.radii[pairs[:, 1]]
+    inter = [scene.interactions(int(scene.phase[i]), int(scene.phase[j])) for i, j in pairs]
+    kn = np.array([it.E_c for it in inter]) * 2 * ra * rb / (ra + rb)
+    ks = np.array([it.nu_c for it in inter]) * kn
+    return stability_limit(scene.positions, scene.radii, scene.masses(), pairs, kn, ks,
+                           inertia_factor(scene.dimension, scene.mass_2d), scene.dimension)
+
+
+def _data_file(scene: Scene, types: AtomTypes, bond_types: np.ndarray, box_lo, box_hi,
+               n_bond_types: int) -> str:
+    n, m = scene.n_particles, scene.n_bonds
+    nb = np.bincount(scene.bonds.ravel(), minlength=n) if m else np.zeros(n, int)
+    lines = ["lmpdem scene (units si)", "", f"{n} atoms", f"{types.count} atom types"]
+    if m:
+        lines += [f"{m} bonds", f"{n_bond_types} bond types"]
+    lines += ["",
+             f"{_g(box_lo[0])} {_g(box_hi[0])} xlo xhi",
+             f"{_g(box_lo[1])} {_g(box_hi[1])} ylo yhi",
+             f"{_g(box_lo[2])} {_g(box_hi[2])} zlo zhi", ""]
+    # LAMMPS turns the density column into mass with the sphere volume, also in 2D
+    rho = scene.masses() / (4.0 / 3.0 * math.pi * scene.radii**3)
+    lines += ["Atoms # bpm/sphere", ""]
+    x = scene.positions
+    for k in range(n):
+        lines.append(f"{k + 1} {int(scene.role[k])} {int(types.of_particle[k])} "
+                     f"{_g(2 * scene.radii[k])} {_g(rho[k])} {_g(x[k, 0])} {_g(x[k, 1])} {_g(x[k, 2])}")
+    if scene.velocities is not None or scene.omegas is not None:
+        v = np.zeros((n, 3)) if scene.velocities is None else scene.velocities
+        w = np.zeros((n, 3)) if scene.omegas is None else scene.omegas
+        lines += ["", "Velocities", ""]
+        lines += [f"{k + 1} " + " ".join(_g(c) for c in (*v[k], *w[k])) for k in range(n)]
+    if m:
+        lines += ["", "Bonds", ""]
+        lines += [f"{b + 1} {int(bond_types[b])} {int(i) + 1} {int(j) + 1}"
+                  for b, (i, j) in enumerate(scene.bonds)]
+    return "\n".join(lines) + "\n"
+
+
+def bpm_bond_coeffs(scene: Scene, builtin: bool) -> list[str]:
+    """One bpm/rotational bond type per bond: K_r, K_s from the radii; no bending/twisting.
+
+    builtin=False disables BPM's criterion (the exact one runs in Python); builtin=True sets
+    BPM's own sum criterion F_r/F_rc + |F_s|/F_sc >= 1 with F_rc = T R^2, F_sc = C R^2."""
+    out = []
+    for b, ((i, j), it) in enumerate(zip(scene.bonds, scene.bond_interactions())):
+        ra, rb = scene.radii[i], scene.radii[j]
+        kn = float(it.kn(ra, rb))
+        ks = float(it.ks(ra, rb))
+        rmin2 = min(ra, rb) ** 2
+        frc = it.tensile * rmin2 if builtin else HUGE
+        fsc = it.cohesion * rmin2 if builtin else HUGE
+        if builtin:  # zero strength would divide by zero inside BPM
+            frc, fsc = max(frc, 1e-300), max(fsc, 1e-300)
+        out.append(f"{b + 1} {_g(kn)} {_g(ks)} 0 0 {_g(frc)} {_g(fsc)} {HUGE:g} {HUGE:g} 0 0 0 0")
+    return out
+
+
+def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | None = None,
+          box_margin: float | None = None) -> Deck:
+    """Turn scene + model + stages into the Deck (see module docstring).
+
+    outputs: extra LAMMPS commands (dumps, thermo) placed after the setup, before the stages."""
+    if model.bond_law == "plugin" or model.contact_law == "plugin":
+        raise ParameterError("the plugin laws are not available yet; use bond_law='bpm-python', "
+                             "contact_law='granular'")
+    dim = scene.dimension
+    limit = network_limit(scene)
+    dt = choose_timestep(limit, model.timestep, model.timestep_safety)
+    types = AtomTypes.build(scene, per_radius=model.contact_law == "granular")
+    rmax, rmin = float(scene.radii.max()), float(scene.radii.min())
+    skin = model.skin if model.skin is not None else 0.2 * rmin
+    margin = box_margin if box_margin is not None else 2.0 * rmax
+    lo = scene.positions.min(axis=0) - margin
+    hi = scene.positions.max(axis=0) + margin
+    if dim == 2:
+        lo[2], hi[2] = -rmax, rmax
+
+    bond_coeffs = bpm_bond_coeffs(scene, builtin=False) if scene.n_bonds else []
+    bond_types = np.arange(1, scene.n_bonds + 1)
+    data = _data_file(scene, types, bond_types, lo, hi, scene.n_bonds)
+    files = {}
+    if scene.n_bonds:
+        files[BUILTIN_COEFFS_NAME] = "\n".join(
+            f"bond_coeff {c}" for c in bpm_bond_coeffs(scene, builtin=True)) + "\n"
+
+    e: list = [
+        "units si",
+        f"dimension {dim}",
+        "boundary m m m" if dim == 3 else "boundary m m p",
+        "atom_style bpm/sphere",
+        "atom_modify map array",
+        "newton on off",
+        # ghost atoms must carry velocities (granular, damping) and reach across any bond
+        f"comm_modify vel yes cutoff {_g(2.2 * rmax + skin)}",
+        f"neighbor {_g(skin)} bin",
+        "neigh_modify every 1 delay 0 check yes",
+        # bonded pairs: no pair force while bonded (the bond carries compression and tension)
+        "special_bonds lj 0 1 1 coul 1 1 1",
+        "pair_style granular",
+        f"read_data {DATA_NAME}",
+    ]
+    if scene.n_bonds:
+        # BPM creates its history fix at bond_style time: the box must exist by then
+        e.append("bond_style bpm/rotational smooth no break yes")
+        e += [f"bond_coeff {c}" for c in bond_coeffs]
+    for k, name in enumerate(scene.roles):
+        e.append(f"group {name} molecule {k}")
+    e += _granular_coeffs(scene, types)
+    if scene.n_bonds:
+        # the pure-lmp deck can switch to BPM's own (approximate) criterion: -var lmpdem_bpm_builtin 1
+        e += ["variable lmpdem_bpm_builtin index 0",
+              f'if "${{lmpdem_bpm_builtin}} == 1" then "include {BUILTIN_COEFFS_NAME}"']
+    e += [
+        f"timestep {_g(dt)}",
+        "group lmpdem_mobile union all",
+        "fix lmpdem_nve lmpdem_mobile nve/bpm/sphere" + (" disc" if dim == 2 and scene.mass_2d == "cylinder" else ""),
+    ]
+    if dim == 2:
+        e.append("fix lmpdem_2d all enforce2d")
+    if model.damping > 0 or model.alpha_angular > 0:
+        e.append(f"fix lmpdem_damp lmpdem_mobile damping/cundall {_g(model.damping)} {_g(model.alpha_angular)}")
+    if model.bond_law == "bpm-python" and scene.n_bonds:
+        from .bondcheck import bond_commands
+
+        e += bond_commands()  # what the Python-side criterion reads
+    e += list(outputs or [])
+
+    active: dict[str, Operation] = {}
+    step = 0
+    for s_index, stage in enumerate(stages):
+        for name in stage.remove:
+            if name not in active:
+                raise ParameterError(f"stage {s_index}: cannot remove operation {name!r}: not active")
+            e += active.pop(name).release(name)
+        for name, op in stage.add.items():
+            if name in active:
+                raise ParameterError(f"stage {s_index}: operation {name!r} is already active")
+            check_choice(f"stage {s_index} operation {name!r} role", op.role, scene.roles)
+            e += op.commands(name, step)
+            if op.release(name):
+                active[name] = op
+        driven = sorted({op.role for op in active.values() if op.kinematic})
+        # driven particles leave time integration and damping (fixes keep their group bit)
+        e += ["group lmpdem_mobile clear", "group lmpdem_mobile union all"]
+        if driven:
+            e.append("group lmpdem_mobile subtract lmpdem_mobile " + " ".join(driven))
+        e.append(Run(stage.steps, s_index, stage.name))
+        step += stage.steps
+
+    meta = {"timestep": dt, "limit": limit, "types": types, "total_steps": step}
+    return Deck(e, data, files, meta)
+
+
+def _granular_coeffs(scene: Scene, types: AtomTypes) -> list[str]:
+    """pair_coeff of every type pair: hooke K_n of the two class radii, linear_history K_s, mu."""
+    out = []
+    for a in range(types.count):
+        for b in range(a, types.count):
+            it = scene.interactions(int(types.phase[a]), int(types.phase[b]))
+            ra, rb = types.radius[a], types.radius[b]
+            kn = float(it.kn(ra, rb))
+            out.append(f"pair_coeff {a + 1} {b + 1} hooke {_g(kn)} 0 tangential linear_history "
+                       f"{_g(it.nu_c * kn)} 0 {_g(it.tan_mu)} damping mass_velocity")
+    return out

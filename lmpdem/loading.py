@@ -1,0 +1,129 @@
+"""Loading operations: what drives particles during a stage (fixes), and stages themselves.
+
+Each operation turns into LAMMPS commands acting on one role group.  A driven role is taken out
+of time integration (and of damping) while the operation is active.  SI units throughout.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from .errors import ParameterError, check_int, check_positive
+
+
+def _num(v) -> str:
+    return "NULL" if v is None else repr(float(v))
+
+
+@dataclass(frozen=True)
+class Operation:
+    """Base class: an operation has a LAMMPS fix id and acts on the particles of one role."""
+
+    role: str
+
+    #: True if the operation prescribes the motion of its particles (they leave nve and damping).
+    kinematic = False
+
+    def commands(self, fix_id: str, step0: int) -> list[str]:
+        """Commands that start the operation at time step ``step0``."""
+        raise NotImplementedError
+
+    def release(self, fix_id: str) -> list[str]:
+        return [f"unfix {fix_id}"]
+
+
+@dataclass(frozen=True)
+class Move(Operation):
+    """Constant velocity [m/s] of every particle of ``role``; a None component is left free.
+
+    Orientation is held (the particles leave time integration)."""
+
+    velocity: tuple = (0.0, 0.0, 0.0)
+    kinematic = True
+
+    def __post_init__(self):
+        if len(self.velocity) != 3:
+            raise ParameterError(f"Move.velocity must have 3 components, got {self.velocity!r}")
+
+    def commands(self, fix_id, step0):
+        v = " ".join(_num(c) for c in self.velocity)
+        return [f"fix {fix_id} {self.role} move linear {v} units box"]
+
+
+def Hold(role: str) -> Move:
+    """Particles of ``role`` fixed in place and orientation."""
+    return Move(role, (0.0, 0.0, 0.0))
+
+
+@dataclass(frozen=True)
+class Orbit(Operation):
+    """Particles of ``role`` travel on a circle of their current radius about ``center`` [m], in
+    the x-y plane, at ``angular_velocity`` [rad/s], without spinning.
+
+    Keeps the distance to a particle at ``center`` exactly constant: shear at a held normal force."""
+
+    center: tuple = (0.0, 0.0, 0.0)
+    radius: float = 1.0
+    angular_velocity: float = 1.0
+    phase0: float = 0.0
+    kinematic = True
+
+    def __post_init__(self):
+        check_positive("Orbit.radius", self.radius, "m")
+
+    def commands(self, fix_id, step0):
+        r, w, p = repr(float(self.radius)), repr(float(self.angular_velocity)), repr(float(self.phase0))
+        # fix move variable takes displacements from the positions the fix starts with; the
+        # clock starts at the fix definition (elapsed steps), not at time zero.
+        t = f"((step-{int(step0)})*dt)"
+        return [
+            f"variable {fix_id}_dx equal {r}*(cos({p}+{w}*{t})-cos({p}))",
+            f"variable {fix_id}_dy equal {r}*(sin({p}+{w}*{t})-sin({p}))",
+            f"variable {fix_id}_vx equal -{r}*{w}*sin({p}+{w}*{t})",
+            f"variable {fix_id}_vy equal {r}*{w}*cos({p}+{w}*{t})",
+            f"fix {fix_id} {self.role} move variable v_{fix_id}_dx v_{fix_id}_dy NULL "
+            f"v_{fix_id}_vx v_{fix_id}_vy NULL",
+        ]
+
+
+@dataclass(frozen=True)
+class Force(Operation):
+    """Constant external force [N] added to each particle of ``role`` (particles stay dynamic)."""
+
+    force: tuple = (0.0, 0.0, 0.0)
+
+    def commands(self, fix_id, step0):
+        f = " ".join(_num(c if c is not None else 0.0) for c in self.force)
+        return [f"fix {fix_id} {self.role} addforce {f}"]
+
+
+@dataclass(frozen=True)
+class Displace(Operation):
+    """An instantaneous rigid displacement [m] of ``role`` at the start of a stage (no fix)."""
+
+    delta: tuple = (0.0, 0.0, 0.0)
+
+    def commands(self, fix_id, step0):
+        d = " ".join(_num(c) for c in self.delta)
+        return [f"displace_atoms {self.role} move {d} units box"]
+
+    def release(self, fix_id):
+        return []
+
+
+@dataclass
+class Stage:
+    """Run ``steps`` time steps with ``add`` operations started and ``remove`` (names of
+    operations started earlier) stopped at the beginning of the stage.
+
+    ``name`` labels the stage in results.  Operations are named by their key in ``add``."""
+
+    steps: int
+    add: dict[str, Operation] = field(default_factory=dict)
+    remove: tuple[str, ...] = ()
+    name: str = ""
+
+    def __post_init__(self):
+        self.steps = check_int("Stage.steps", self.steps, 0)
+        for key in self.add:
+            if not key.isidentifier():
+                raise ParameterError(f"operation name {key!r} must be an identifier")

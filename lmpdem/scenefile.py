@@ -1,0 +1,181 @@
+"""Scene files (TOML): every field typed, with an SI unit, a default and an allowed range.
+
+``load(path, overrides)`` reads a file, applies ``section.key=value`` overrides and validates all
+of it before anything runs; ``SceneSpec.build()`` turns it into (Scene, Model, stages, outputs).
+docs/schema.md is generated from these dataclasses (``lmpdem schema``).
+"""
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import schema
+from .deck import BOND_LAWS, CONTACT_LAWS, Model
+from .errors import ParameterError
+from .loading import Hold, Move, Stage
+from .material import Material
+from .scene import Scene, touching_pairs
+from .schema import field
+
+
+@dataclass
+class SpecimenSection:
+    shape: str = field("pair", "specimen kind", choices=("pair", "cluster"))
+    dimension: int = field(3, "2 (one layer of discs) or 3 (spheres)", lo=2, hi=3)
+
+
+@dataclass
+class PairSection:
+    radius_a: float = field(1e-3, "radius of sphere A (held)", unit="m", lo=0, lo_open=True)
+    radius_b: float = field(2e-3, "radius of sphere B (driven along +x / -x)", unit="m", lo=0, lo_open=True)
+    overlap: float = field(0.0, "initial overlap R_A+R_B-r (negative: a gap)", unit="m")
+    bonded: bool = field(True, "bond the pair at its initial distance")
+
+
+@dataclass
+class ClusterSection:
+    nx: int = field(3, "spheres along x", lo=1, hi=1000)
+    ny: int = field(3, "spheres along y", lo=1, hi=1000)
+    nz: int = field(4, "spheres along z (the loading axis; first and last layers are driven)", lo=3, hi=1000)
+    radius: float = field(1e-3, "sphere radius (simple cubic lattice, touching)", unit="m", lo=0, lo_open=True)
+    radius_spread: float = field(0.0, "radii uniform in radius*(1 +- spread/2), seeded", lo=0, hi=0.5)
+    seed: int = field(1, "random seed of the radius spread", lo=0)
+
+
+@dataclass
+class MaterialSection:
+    E_c: float = field(15e9, "contact modulus, K_n = E_c 2 R_A R_B/(R_A+R_B)", unit="Pa", lo=0, lo_open=True)
+    nu_c: float = field(0.2, "stiffness ratio K_s/K_n", lo=0, hi=1)
+    friction_deg: float = field(30.0, "friction angle mu", unit="deg", lo=0, hi=90, hi_open=True)
+    cohesion: float = field(140e6, "C: cohesive shear force C R_min^2", unit="Pa", lo=0)
+    tensile: float = field(25e6, "T: tensile strength T R_min^2", unit="Pa", lo=0)
+    density: float = field(2500.0, "grain density", unit="kg/m^3", lo=0, lo_open=True)
+
+    def material(self) -> Material:
+        return Material(**dataclasses.asdict(self))
+
+
+@dataclass
+class ModelSection:
+    bond_law: str = field("bpm-python", "exact bond law inside LAMMPS (plugin) or bpm/rotational "
+                          "checked from Python", choices=BOND_LAWS)
+    contact_law: str = field("granular", "unbonded contacts", choices=CONTACT_LAWS)
+    damping: float = field(0.0, "Cundall local damping alpha", lo=0, hi=1, hi_open=True)
+    timestep: float | None = field(None, "time step; default timestep_safety * 2/omega_max", unit="s",
+                                   lo=0, lo_open=True)
+    timestep_safety: float = field(0.2, "fraction of the stability limit 2/omega_max", lo=0, hi=1,
+                                   lo_open=True, hi_open=True)
+    check_every: int = field(1, "bpm-python: steps between checks of the exact criterion", lo=1)
+
+
+@dataclass
+class LoadingSection:
+    mode: str = field("tension", "direction of the driven particles", choices=("tension", "compression"))
+    velocity: float = field(0.01, "speed of the driven particles", unit="m/s", lo=0, lo_open=True)
+    steps: int = field(2000, "number of time steps", lo=1)
+
+
+@dataclass
+class OutputSection:
+    dump_every: int = field(0, "write a LAMMPS dump of forces every N steps (0: none)", lo=0)
+
+
+SECTIONS = {
+    "specimen": SpecimenSection, "pair": PairSection, "cluster": ClusterSection,
+    "material": MaterialSection, "model": ModelSection, "loading": LoadingSection,
+    "output": OutputSection,
+}
+
+
+@dataclass
+class SceneSpec:
+    specimen: SpecimenSection
+    pair: PairSection
+    cluster: ClusterSection
+    material: MaterialSection
+    model: ModelSection
+    loading: LoadingSection
+    output: OutputSection
+    source: str = ""
+
+    def build(self):
+        """(Scene, Model, stages, outputs) of this scene file."""
+        mat = self.material.material()
+        dim = self.specimen.dimension
+        if self.specimen.shape == "pair":
+            p = self.pair
+            d = p.radius_a + p.radius_b - p.overlap
+            if d <= 0:
+                raise ParameterError("pair.overlap must be smaller than radius_a + radius_b")
+            scene = Scene([[0, 0, 0], [d, 0, 0]], [p.radius_a, p.radius_b], (mat,),
+                          bonds=[[0, 1]] if p.bonded else None, roles=("a", "b"), role=[0, 1],
+                          dimension=dim)
+            fixed, driven, axis = "a", "b", 0
+        else:
+            scene = cubic_cluster(self.cluster, mat, dim)
+            fixed, driven, axis = "bottom", "top", dim - 1
+        model = Model(bond_law=self.model.bond_law, contact_law=self.model.contact_law,
+                      damping=self.model.damping, timestep=self.model.timestep,
+                      timestep_safety=self.model.timestep_safety, check_every=self.model.check_every)
+        v = np.zeros(3)
+        v[axis] = self.loading.velocity * (1 if self.loading.mode == "tension" else -1)
+        stages = [Stage(self.loading.steps, {"hold": Hold(fixed), "drive": Move(driven, tuple(v))},
+                        name=self.loading.mode)]
+        outputs = []
+        if self.output.dump_every:
+            outputs = [f"dump lmpdem_forces all custom {self.output.dump_every} forces.dump id x y z fx fy fz",
+                       "dump_modify lmpdem_forces format float %.17g sort id"]
+        return scene, model, stages, outputs
+
+
+def cubic_cluster(c: ClusterSection, mat: Material, dimension: int) -> Scene:
+    """Simple cubic lattice of touching spheres, all touching pairs bonded; first and last layers
+    along the loading axis are the roles 'bottom' and 'top'."""
+    nz = c.nz
+    ny = c.ny if dimension == 3 else nz
+    grid = [(i, j, k) for i in range(c.nx) for j in range(ny) for k in range(nz if dimension == 3 else 1)]
+    x = np.array(grid, dtype=float) * 2 * c.radius
+    rng = np.random.default_rng(c.seed)
+    radii = c.radius * (1 + c.radius_spread * (rng.random(len(x)) - 0.5))
+    axis = dimension - 1
+    h = x[:, axis]
+    role = np.where(h == h.min(), 1, np.where(h == h.max(), 2, 0))
+    return Scene(x, radii, (mat,), bonds=touching_pairs(x, radii, 1e-9 if c.radius_spread == 0 else 0.05),
+                 roles=("specimen", "bottom", "top"), role=role, dimension=dimension)
+
+
+def load(path, overrides=None) -> SceneSpec:
+    """Read and validate a scene file; ``overrides`` are ``section.key=value`` strings."""
+    path = Path(path)
+    if not path.is_file():
+        raise ParameterError(f"scene file {str(path)!r} does not exist")
+    try:
+        doc = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterError(f"{path}: not valid TOML: {exc}") from None
+    return from_dict(schema.apply_overrides(doc, overrides), source=str(path))
+
+
+def from_dict(doc: dict, source: str = "") -> SceneSpec:
+    for key in doc:
+        if key not in SECTIONS:
+            raise ParameterError(f"unknown section [{key}]; known sections: {', '.join(SECTIONS)}")
+    parts = {name: schema.parse(cls, name, doc.get(name, {})) for name, cls in SECTIONS.items()}
+    return SceneSpec(**parts, source=source)
+
+
+def schema_markdown() -> str:
+    """The scene-file reference (docs/schema.md is this text)."""
+    lines = ["# Scene file reference", "",
+             "Scene files are TOML; every key is optional (defaults below), SI units.  Unknown keys,",
+             "wrong types and values outside the allowed range are refused before anything runs.",
+             "`lmpdem run/export SCENE --set section.key=value` overrides any field.",
+             "Generated by `lmpdem schema`."]
+    for name, cls in SECTIONS.items():
+        lines += ["", f"## [{name}]", "", "| key | type | unit | default | allowed | meaning |",
+                  "|---|---|---|---|---|---|"] + schema.describe(cls, name)
+    return "\n".join(lines) + "\n"

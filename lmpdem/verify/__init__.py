@@ -1,0 +1,77 @@
+"""Verification suite: two-sphere cases with closed-form answers, shipped as a feature.
+
+``lmpdem verify`` runs them; the pytest suite runs the same cases.  Each case compares one
+simulated number with its closed form and states the tolerance and why.
+"""
+from __future__ import annotations
+
+import json
+import multiprocessing as mp
+from dataclasses import asdict, dataclass, field
+
+
+@dataclass
+class CaseResult:
+    name: str
+    quantity: str
+    simulated: float
+    analytic: float
+    rel_error: float
+    tolerance: float
+    passed: bool
+    bond_law: str
+    why: str = ""
+    details: dict = field(default_factory=dict)
+
+    def row(self) -> str:
+        mark = "PASS" if self.passed else "FAIL"
+        return (f"{self.name:<30} {self.simulated:>14.7g} {self.analytic:>14.7g} "
+                f"{self.rel_error:>10.2e} {self.tolerance:>9.1e}  {mark}")
+
+
+HEADER = f"{'case':<30} {'simulated':>14} {'analytic':>14} {'rel_error':>10} {'tolerance':>9}  result"
+
+
+def case_names() -> list[str]:
+    from .two_spheres import CASES
+
+    return list(CASES)
+
+
+def run_case(name: str, bond_law: str = "bpm-python") -> CaseResult:
+    from .two_spheres import CASES
+
+    if name not in CASES:
+        from ..errors import ParameterError
+
+        raise ParameterError(f"unknown verification case {name!r}; known: {', '.join(CASES)}")
+    return CASES[name](bond_law)
+
+
+def _worker(args):
+    return asdict(run_case(*args))
+
+
+def run_cases(names=None, bond_law: str = "bpm-python", isolate: bool = True) -> list[CaseResult]:
+    """Run cases; with ``isolate`` each in a fresh process (one LAMMPS instance per process)."""
+    names = list(names or case_names())
+    for n in names:  # fail fast on unknown names
+        if n not in case_names():
+            run_case(n, bond_law)
+    if not isolate:
+        return [run_case(n, bond_law) for n in names]
+    ctx = mp.get_context("spawn")
+    out = []
+    with ctx.Pool(1, maxtasksperchild=1) as pool:
+        for d in pool.imap(_worker, [(n, bond_law) for n in names]):
+            out.append(CaseResult(**d))
+    return out
+
+
+def report(results: list[CaseResult], as_json: bool = False) -> str:
+    if as_json:
+        return json.dumps([asdict(r) for r in results], indent=2)
+    lines = [HEADER] + [r.row() for r in results]
+    n_fail = sum(not r.passed for r in results)
+    lines.append(f"{len(results) - n_fail}/{len(results)} cases passed")
+    return "\n".join(lines)

@@ -1,0 +1,59 @@
+"""Exported decks run by the wheel's real `lmp` binary reproduce the Python API run.
+
+bpm-python keeps the exact criterion in Python: the pure-lmp deck equals the API run up to the
+first break (it breaks nothing unless -var lmpdem_bpm_builtin 1), and run_exact.py, which needs
+only the lammps module, reproduces the API run exactly (forces and break log, bit for bit)."""
+import subprocess
+import sys
+
+import pytest
+
+from lmpdem import runtime, scenefile
+from lmpdem.export import export_deck
+from lmpdem.simulation import BREAK_LOG, Simulation
+
+ROOT = __import__("pathlib").Path(__file__).resolve().parent.parent
+
+
+def frames(path):
+    out = {}
+    for fr in path.read_text().split("ITEM: TIMESTEP\n")[1:]:
+        out[int(fr.split("\n", 1)[0])] = fr
+    return out
+
+
+def api_and_exports(tmp_path, scene_file, overrides):
+    spec = scenefile.load(scene_file, overrides)
+    scene, model, stages, outputs = spec.build()
+    with Simulation(scene, model, stages, workdir=tmp_path / "api", outputs=outputs) as sim:
+        sim.run()
+        events = list(sim.checker.events)
+        deck = sim.deck
+    for name in ("lmp", "exact"):
+        export_deck(deck, tmp_path / name, scene, model)
+    lmp = runtime.lmp_executable()
+    subprocess.run([str(lmp), "-in", "in.lmpdem", "-log", "none", "-screen", "none"],
+                   cwd=tmp_path / "lmp", check=True)
+    subprocess.run([sys.executable, "run_exact.py"], cwd=tmp_path / "exact", check=True)
+    return events
+
+
+@pytest.mark.parametrize("scene_file, overrides", [
+    ("two_spheres_tension.toml", []),
+    ("cluster_tension.toml", ["loading.steps=2500", "output.dump_every=25"]),
+])
+def test_deck_reproduces_api(tmp_path, scene_file, overrides):
+    events = api_and_exports(tmp_path, ROOT / "inputs" / scene_file, overrides)
+    assert events, "the loading must break bonds"
+    first = min(e[0] for e in events)
+    api = frames(tmp_path / "api" / "forces.dump")
+    lmp = frames(tmp_path / "lmp" / "forces.dump")
+    exact = frames(tmp_path / "exact" / "forces.dump")
+    assert api == exact
+    assert (tmp_path / "api" / BREAK_LOG).read_text() == (tmp_path / "exact" / BREAK_LOG).read_text()
+    # the Python check breaks a failing bond through BPM one step later (first + 1)
+    before = [s for s in api if s <= first]
+    after = [s for s in api if s > first]
+    assert before and after
+    assert all(api[s] == lmp[s] for s in before)
+    assert any(api[s] != lmp[s] for s in after)
