@@ -54,7 +54,8 @@ def main(argv=None) -> int:
     v = sub.add_parser("verify", help="run the two-sphere verification cases")
     v.add_argument("--case", action="append", help="case name (repeatable); default: all")
     v.add_argument("--json", action="store_true", help="print JSON instead of a table")
-    v.add_argument("--bond-law", default="bpm-python", choices=["bpm-python", "plugin"])
+    v.add_argument("--bond-law", default="plugin", choices=["plugin", "bpm-python"],
+                   help="law under test (default: plugin)")
     v.add_argument("--in-process", action="store_true", help="do not isolate cases in subprocesses")
     v.set_defaults(fn=_verify)
 

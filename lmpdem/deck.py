@@ -17,8 +17,12 @@ from .loading import Operation, Stage
 from .scene import Scene, inertia_factor
 from .timestep import DEFAULT_SAFETY, StabilityLimit, choose_timestep, stability_limit
 
-BOND_LAWS = ("bpm-python", "plugin")
-CONTACT_LAWS = ("granular", "plugin")
+BOND_LAWS = ("plugin", "bpm-python")
+CONTACT_LAWS = ("plugin", "granular")
+PLUGIN_FILE = "lmpdemplugin.so"     # copied next to every deck
+BREAK_LOG = "breaks.log"
+BOND_TALLY = "lmpdem_bond_tally"    # compute lmpdem/bond
+CONTACT_TALLY = "lmpdem_contact_tally"
 DATA_NAME = "scene.data"
 BUILTIN_COEFFS_NAME = "bond_coeffs_builtin.lmp"
 HUGE = 1e300          # disables a BPM breaking threshold
@@ -29,28 +33,34 @@ MAX_ATOM_TYPES = 2000  # one type per (phase, radius) for the granular pair styl
 class Model:
     """How the paper's law is put on LAMMPS, and integration settings (SI units).
 
-    bond_law: "plugin" (lmpdem's exact bond style, checked every step inside LAMMPS) or
-      "bpm-python" (bpm/rotational with its own criterion disabled; the exact criterion is
-      checked from Python every ``check_every`` steps and a failing bond is broken through
-      BPM's own path at the next step).
-    contact_law: "granular" (pair_style granular, hooke + linear_history; exact only because
-      every distinct radius gets its own atom type) or "plugin" (lmpdem/contact).
+    bond_law: "plugin" (default: lmpdem's bond style lmpdem/cohfrict, the exact law checked
+      every step inside LAMMPS) or "bpm-python" (bpm/rotational with its own criterion
+      disabled; the exact criterion is checked from Python every ``check_every`` steps and a
+      failing bond is broken through BPM's own path at the next step).
+    contact_law: "plugin" (lmpdem/contact: K_n from the actual radii, same tangential law as the
+      bond) or "granular" (pair_style granular, hooke + linear_history; exact only because
+      every distinct radius gets its own atom type).  Default: plugin with plugin bonds,
+      granular with bpm-python.
     damping: Cundall local damping coefficient alpha in [0, 1) for forces (and torques unless
       damping_angular is given).
     timestep: [s]; None picks timestep_safety * 2/omega_max of the initial bond/contact network.
     """
 
-    bond_law: str = "bpm-python"
-    contact_law: str = "granular"
+    bond_law: str = "plugin"
+    contact_law: str | None = None   # default: "plugin" with plugin bonds, "granular" with BPM
     damping: float = 0.0
     damping_angular: float | None = None
     timestep: float | None = None
     timestep_safety: float = DEFAULT_SAFETY
     check_every: int = 1
     skin: float | None = None
+    contact_classes: int | None = None  # granular: bin radii into this many types (settling only)
+    dynamic_radius: bool = False        # radii change during the run (packing growth)
 
     def __post_init__(self):
         check_choice("bond_law", self.bond_law, BOND_LAWS)
+        if self.contact_law is None:
+            object.__setattr__(self, "contact_law", "plugin" if self.bond_law == "plugin" else "granular")
         check_choice("contact_law", self.contact_law, CONTACT_LAWS)
         check_range("damping", self.damping, 0.0, 1.0, hi_open=True)
         if self.damping_angular is not None:
@@ -61,6 +71,8 @@ class Model:
             check_range("timestep", self.timestep, 0.0, lo_open=True, unit="s")
         if self.skin is not None:
             check_range("skin", self.skin, 0.0, lo_open=True, unit="m")
+        if self.contact_classes is not None:
+            check_int("contact_classes", self.contact_classes, 1, MAX_ATOM_TYPES)
 
     @property
     def alpha_angular(self) -> float:
@@ -108,7 +120,16 @@ class AtomTypes:
     radius: np.ndarray          # (ntypes,) radius of each type (nan if radii vary in the type)
 
     @classmethod
-    def build(cls, scene: Scene, per_radius: bool) -> "AtomTypes":
+    def build(cls, scene: Scene, per_radius: bool, classes: int | None = None) -> "AtomTypes":
+        if per_radius and classes is not None:
+            # approximate stiffness: radii binned in log space, K_n from each bin's mean radius
+            r = scene.radii
+            edges = np.geomspace(r.min(), r.max() * (1 + 1e-12), classes + 1)
+            b = np.clip(np.searchsorted(edges, r, side="right") - 1, 0, classes - 1)
+            keys = scene.phase * classes + b
+            uniq, inv = np.unique(keys, return_inverse=True)
+            rep = np.array([np.exp(np.mean(np.log(r[keys == k]))) for k in uniq])
+            return cls(inv.reshape(-1) + 1, uniq // classes, rep)
         if per_radius:
             keys = np.stack([scene.phase.astype(float), scene.radii], axis=1)
             uniq, inv = np.unique(keys, axis=0, return_inverse=True)
@@ -192,18 +213,25 @@ def bpm_bond_coeffs(scene: Scene, builtin: bool) -> list[str]:
     return out
 
 
+def plugin_bond_types(scene: Scene) -> tuple[np.ndarray, list[tuple[int, int]]]:
+    """Bond type of every bond for lmpdem/cohfrict: one type per pair of phases."""
+    pa = np.minimum(scene.phase[scene.bonds[:, 0]], scene.phase[scene.bonds[:, 1]])
+    pb = np.maximum(scene.phase[scene.bonds[:, 0]], scene.phase[scene.bonds[:, 1]])
+    keys, inv = np.unique(np.stack([pa, pb], axis=1), axis=0, return_inverse=True)
+    return inv.reshape(-1) + 1, [tuple(int(v) for v in k) for k in keys]
+
+
 def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | None = None,
           box_margin: float | None = None) -> Deck:
     """Turn scene + model + stages into the Deck (see module docstring).
 
-    outputs: extra LAMMPS commands (dumps, thermo) placed after the setup, before the stages."""
-    if model.bond_law == "plugin" or model.contact_law == "plugin":
-        raise ParameterError("the plugin laws are not available yet; use bond_law='bpm-python', "
-                             "contact_law='granular'")
+    outputs: extra LAMMPS commands (dumps, thermo, walls) placed after the setup, before the
+    integrator and damping fixes."""
     dim = scene.dimension
     limit = network_limit(scene)
     dt = choose_timestep(limit, model.timestep, model.timestep_safety)
-    types = AtomTypes.build(scene, per_radius=model.contact_law == "granular")
+    types = AtomTypes.build(scene, per_radius=model.contact_law == "granular",
+                            classes=model.contact_classes)
     rmax, rmin = float(scene.radii.max()), float(scene.radii.min())
     skin = model.skin if model.skin is not None else 0.2 * rmin
     margin = box_margin if box_margin is not None else 2.0 * rmax
@@ -212,55 +240,79 @@ def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | 
     if dim == 2:
         lo[2], hi[2] = -rmax, rmax
 
-    bond_coeffs = bpm_bond_coeffs(scene, builtin=False) if scene.n_bonds else []
-    bond_types = np.arange(1, scene.n_bonds + 1)
-    data = _data_file(scene, types, bond_types, lo, hi, scene.n_bonds)
+    bpm = model.bond_law == "bpm-python" and scene.n_bonds > 0
     files = {}
-    if scene.n_bonds:
+    if bpm:
+        bond_coeffs = bpm_bond_coeffs(scene, builtin=False)
+        bond_types = np.arange(1, scene.n_bonds + 1)
         files[BUILTIN_COEFFS_NAME] = "\n".join(
             f"bond_coeff {c}" for c in bpm_bond_coeffs(scene, builtin=True)) + "\n"
+    elif scene.n_bonds:
+        bond_types, pairs = plugin_bond_types(scene)
+        bond_coeffs = []
+        for k, (a, b) in enumerate(pairs):
+            it = scene.interactions(a, b)
+            bond_coeffs.append(f"{k + 1} {_g(it.E_c)} {_g(it.nu_c)} {_g(it.tan_mu)} "
+                               f"{_g(it.tensile)} {_g(it.cohesion)}")
+    else:
+        bond_coeffs, bond_types = [], np.zeros(0, int)
+    n_bond_types = int(bond_types.max()) if scene.n_bonds else 0
+    data = _data_file(scene, types, bond_types, lo, hi, n_bond_types)
 
     e: list = [
         "units si",
         f"dimension {dim}",
         "boundary m m m" if dim == 3 else "boundary m m p",
-        "atom_style bpm/sphere",
+        "atom_style bpm/sphere 1" if model.dynamic_radius else "atom_style bpm/sphere",
         "atom_modify map array",
         "newton on off",
-        # ghost atoms must carry velocities (granular, damping) and reach across any bond
+        # ghost atoms must carry velocities (contacts, damping) and reach across any bond
         f"comm_modify vel yes cutoff {_g(2.2 * rmax + skin)}",
         f"neighbor {_g(skin)} bin",
         "neigh_modify every 1 delay 0 check yes",
         # bonded pairs: no pair force while bonded (the bond carries compression and tension)
         "special_bonds lj 0 1 1 coul 1 1 1",
-        "pair_style granular",
+        # lmpdem's styles and energy tallies (the file sits next to the deck)
+        f"plugin load ./{PLUGIN_FILE}",  # dlopen() searches no folder for a bare name
+        "pair_style granular" if model.contact_law == "granular" else "pair_style lmpdem/contact",
         f"read_data {DATA_NAME}",
     ]
     if scene.n_bonds:
-        # BPM creates its history fix at bond_style time: the box must exist by then
-        e.append("bond_style bpm/rotational smooth no break yes")
+        # bond styles with history create their fix at bond_style time: the box must exist
+        e.append("bond_style bpm/rotational smooth no break yes" if bpm else
+                 f"bond_style lmpdem/cohfrict log {BREAK_LOG}")
         e += [f"bond_coeff {c}" for c in bond_coeffs]
     for k, name in enumerate(scene.roles):
         e.append(f"group {name} molecule {k}")
-    e += _granular_coeffs(scene, types)
-    if scene.n_bonds:
+    e += _granular_coeffs(scene, types) if model.contact_law == "granular" else \
+        _plugin_contact_coeffs(scene, types)
+    if bpm:
         # the pure-lmp deck can switch to BPM's own (approximate) criterion: -var lmpdem_bpm_builtin 1
         e += ["variable lmpdem_bpm_builtin index 0",
               f'if "${{lmpdem_bpm_builtin}} == 1" then "include {BUILTIN_COEFFS_NAME}"']
+    e.append(f"timestep {_g(dt)}")
+    # extra commands come before the integrator and damping fixes: a force they add (a wall) is
+    # then damped like contact forces, since fixes act in the order they are defined
+    e += list(outputs or [])
+    disc = dim == 2 and scene.mass_2d == "cylinder"
     e += [
-        f"timestep {_g(dt)}",
         "group lmpdem_mobile union all",
-        "fix lmpdem_nve lmpdem_mobile nve/bpm/sphere" + (" disc" if dim == 2 and scene.mass_2d == "cylinder" else ""),
+        "fix lmpdem_nve lmpdem_mobile nve/bpm/sphere" + (" disc" if disc else ""),
     ]
     if dim == 2:
         e.append("fix lmpdem_2d all enforce2d")
     if model.damping > 0 or model.alpha_angular > 0:
-        e.append(f"fix lmpdem_damp lmpdem_mobile damping/cundall {_g(model.damping)} {_g(model.alpha_angular)}")
-    if model.bond_law == "bpm-python" and scene.n_bonds:
+        a, b = _g(model.damping), _g(model.alpha_angular)
+        e += [f"fix lmpdem_damp lmpdem_mobile damping/cundall {a} {b}",
+              f"fix lmpdem_damp_tally lmpdem_mobile lmpdem/damping/tally {a} {b}" + (" disc" if disc else "")]
+    if bpm:
         from .bondcheck import bond_commands
 
         e += bond_commands()  # what the Python-side criterion reads
-    e += list(outputs or [])
+    elif scene.n_bonds:
+        e.append(f"compute {BOND_TALLY} all lmpdem/bond")
+    if model.contact_law == "plugin":
+        e.append(f"compute {CONTACT_TALLY} all lmpdem/contact")
 
     active: dict[str, Operation] = {}
     step = 0
@@ -286,6 +338,16 @@ def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | 
 
     meta = {"timestep": dt, "limit": limit, "types": types, "total_steps": step}
     return Deck(e, data, files, meta)
+
+
+def _plugin_contact_coeffs(scene: Scene, types: AtomTypes) -> list[str]:
+    """pair_coeff of lmpdem/contact for every pair of phase types (K_n from actual radii)."""
+    out = []
+    for a in range(types.count):
+        for b in range(a, types.count):
+            it = scene.interactions(int(types.phase[a]), int(types.phase[b]))
+            out.append(f"pair_coeff {a + 1} {b + 1} {_g(it.E_c)} {_g(it.nu_c)} {_g(it.tan_mu)}")
+    return out
 
 
 def _granular_coeffs(scene: Scene, types: AtomTypes) -> list[str]:

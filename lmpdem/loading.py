@@ -127,3 +127,50 @@ class Stage:
         for key in self.add:
             if not key.isidentifier():
                 raise ParameterError(f"operation name {key!r} must be an identifier")
+
+
+@dataclass(frozen=True)
+class Grow(Operation):
+    """Diameters of ``role`` grow linearly by ``factor`` over ``steps`` steps (masses kept).
+
+    Used to densify a packing; neighbor cutoffs are refreshed at each stage start, so keep the
+    growth of one stage below the neighbor skin."""
+
+    factor: float = 1.0
+    steps: int = 1
+
+    def __post_init__(self):
+        check_positive("Grow.factor", self.factor)
+        check_int("Grow.steps", self.steps, 1)
+
+    def commands(self, fix_id, step0):
+        g = repr(float(self.factor) - 1.0)
+        n = int(self.steps)
+        # ramp (step - step0)/n clamped to [0, 1] without min(): LAMMPS has none in formulas
+        t = f"((step-{int(step0)})/{n})"
+        return [f"variable {fix_id}_s equal 1+{g}*({t}-({t}-1)*({t}>1))",
+                f"fix {fix_id} {self.role} adapt 1 atom diameter v_{fix_id}_s scale yes reset no mass no"]
+
+
+@dataclass(frozen=True)
+class RigidPlate(Operation):
+    """``role`` moves as one rigid body (a plate): constant ``velocity`` [m/s] along ``axis``,
+    free (driven by the forces on it) in the other in-plane directions, no rotation.
+
+    This is the paper's smooth, horizontally free boundary: `fix rigid single` with the force
+    along ``axis`` and every torque switched off keeps the preset axial velocity."""
+
+    axis: int = 2
+    velocity: float = 0.0
+    dimension: int = 3
+    kinematic = True
+
+    def commands(self, fix_id, step0):
+        v = ["0.0", "0.0", "0.0"]
+        v[self.axis] = repr(float(self.velocity))
+        flags = ["on", "on", "on"]
+        flags[self.axis] = "off"
+        if self.dimension == 2:
+            flags[2] = "off"
+        return [f"velocity {self.role} set {' '.join(v)} units box",
+                f"fix {fix_id} {self.role} rigid single force * {' '.join(flags)} torque * off off off"]

@@ -79,6 +79,7 @@ class Scene:
     interactions: InteractionTable | None = None
     velocities: np.ndarray | None = None
     omegas: np.ndarray | None = None
+    mass: np.ndarray | None = None  # (N,) kg; overrides density (density scaling, settling)
 
     def __post_init__(self):
         self.dimension = check_int("dimension", self.dimension, 2, 3)
@@ -118,6 +119,10 @@ class Scene:
                 raise ParameterError("bonds: duplicate bond")
         if self.interactions is None:
             self.interactions = InteractionTable(self.phases)
+        if self.mass is not None:
+            self.mass = np.array(self.mass, dtype=float).reshape(-1)
+            if self.mass.shape != (n,) or np.any(~(self.mass > 0)):
+                raise ParameterError(f"mass: expected {n} positive values")
         for name in ("velocities", "omegas"):
             v = getattr(self, name)
             if v is not None:
@@ -144,6 +149,8 @@ class Scene:
         return len(self.bonds)
 
     def masses(self) -> np.ndarray:
+        if self.mass is not None:
+            return self.mass
         rho = np.array([m.density for m in self.phases])[self.phase]
         return element_mass(self.radii, rho, self.dimension, self.mass_2d)
 

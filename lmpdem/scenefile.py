@@ -24,8 +24,65 @@ from .schema import field
 
 @dataclass
 class SpecimenSection:
-    shape: str = field("pair", "specimen kind", choices=("pair", "cluster"))
+    shape: str = field("pair", "specimen kind (prism/dogbone: packed concrete; pair/cluster: test "
+                       "scenes)", choices=("pair", "cluster", "prism", "dogbone"))
+    preset: str = field("", "the paper's named specimens: 'compression' (prism 0.1 x 0.1 (x 0.1) m) "
+                        "or 'tension' (dog-bone D = 0.1 m, h = 0.15 m); sets shape and sizes",
+                        choices=("", "compression", "tension"))
+    scale: float = field(1.0, "preset size factor (geometrically similar specimens: 0.5, 1, 2, 4 "
+                         "give h = 75, 150, 300, 600 mm in tension)", lo=0, lo_open=True)
     dimension: int = field(3, "2 (one layer of discs) or 3 (spheres)", lo=2, hi=3)
+    width: float = field(0.1, "width across x (dog-bone: D, the end width)", unit="m", lo=0, lo_open=True)
+    height: float = field(0.1, "height along the loading axis (dog-bone: 1.5 D)", unit="m", lo=0, lo_open=True)
+    depth: float = field(0.1, "3D depth t", unit="m", lo=0, lo_open=True)
+    plate_thickness: float | None = field(None, "grains with centres this close to the bottom/top "
+                                          "face form the rigid plates; default d_max/2", unit="m",
+                                          lo=0, lo_open=True)
+    size_class_ratio: float = field(1.02, "diameters rounded to classes d_k = 1 mm x ratio^k (needed "
+                                    "by contact_law granular; 1 = exact)", lo=1, hi=1.5)
+    bond_gap: float = field(0.0, "also bond pairs with a gap up to bond_gap x R_min", lo=0, hi=1)
+    measure_2d: str = field("area", "2D V_I: disc area / specimen area, or sphere volume / "
+                            "(area x layer_depth)", choices=("area", "layer"))
+    layer_depth: float | None = field(None, "2D 'layer' measure depth; default d50", unit="m",
+                                      lo=0, lo_open=True)
+
+
+@dataclass
+class GradingSection:
+    d_min: float = field(1e-3, "smallest diameter (0 % point of the curve)", unit="m", lo=0, lo_open=True)
+    d50: float = field(2e-3, "50 % point of the curve", unit="m", lo=0, lo_open=True)
+    d_max: float = field(12e-3, "largest diameter (100 % point)", unit="m", lo=0, lo_open=True)
+    basis: str = field("volume", "the curve is cumulative volume (the paper) or number (YADE "
+                       "makeCloud's default)", choices=("volume", "number"))
+    axis: str = field("linear", "diameter axis on which the curve is piecewise linear",
+                      choices=("linear", "log"))
+    volume_ratio: float = field(0.90, "V_I = V_s/V (2D: disc area ratio); > 1 means overlaps",
+                                lo=0, hi=1.5, lo_open=True)
+    aggregate_fraction: float = field(0.75, "specimen fraction filled first with d >= d_aggregate",
+                                      lo=0, hi=1.5)
+    d_aggregate: float | None = field(None, "aggregate/fines boundary; default d50", unit="m",
+                                      lo=0, lo_open=True)
+
+
+@dataclass
+class PackingSection:
+    seed: int = field(1, "random seed (same seed, same packing, bit for bit)", lo=0)
+    placement_ratio: float | None = field(None, "measure ratio of the shrunk random placement; "
+                                          "default 0.45 (2D) / 0.30 (3D)", lo=0.05, hi=0.8)
+    damping: float = field(0.5, "Cundall damping while settling", lo=0, hi=1, hi_open=True)
+    unbalanced_tol: float = field(1e-3, "settled when mean |resultant| / mean |contact force| is "
+                                  "below this", lo=0, hi=1, lo_open=True)
+    max_relax_steps: int = field(40000, "upper bound of the relaxation steps", lo=1)
+    cache: bool = field(True, "reuse a packing cached under the same inputs ($LMPDEM_CACHE or "
+                        "~/.cache/lmpdem)")
+
+
+@dataclass
+class PhasesSection:
+    kind: str = field("one", "one-phase ([material]) or three-phase ([aggregate], [cement], [itz])",
+                      choices=("one", "three"))
+    d_itz: float = field(2e-3, "aggregate at/above this diameter carries an ITZ", unit="m", lo=0, lo_open=True)
+    d_cement: float = field(1e-3, "cement matrix below this diameter", unit="m", lo=0, lo_open=True)
 
 
 @dataclass
@@ -55,15 +112,32 @@ class MaterialSection:
     tensile: float = field(25e6, "T: tensile strength T R_min^2", unit="Pa", lo=0)
     density: float = field(2500.0, "grain density", unit="kg/m^3", lo=0, lo_open=True)
 
-    def material(self) -> Material:
-        return Material(**dataclasses.asdict(self))
+    def material(self, name="concrete") -> Material:
+        return Material(**dataclasses.asdict(self), name=name)
+
+
+def _material_section(name, E_c, C, T, doc):
+    """A MaterialSection class with other defaults (three-phase materials of the paper)."""
+    fields = []
+    for f in dataclasses.fields(MaterialSection):
+        default = {"E_c": E_c, "cohesion": C, "tensile": T}.get(f.name, f.default)
+        fields.append((f.name, f.type, dataclasses.field(default=default, metadata=f.metadata)))
+    cls = dataclasses.make_dataclass(name, fields, bases=(MaterialSection,))
+    cls.__doc__ = doc
+    return cls
+
+
+AggregateSection = _material_section("AggregateSection", 50e9, 140e6, 25e6, "three-phase aggregate")
+CementSection = _material_section("CementSection", 10e9, 140e6, 25e6, "three-phase cement matrix")
+ItzSection = _material_section("ItzSection", 5e9, 100e6, 15e6, "three-phase ITZ contacts")
 
 
 @dataclass
 class ModelSection:
-    bond_law: str = field("bpm-python", "exact bond law inside LAMMPS (plugin) or bpm/rotational "
+    bond_law: str = field("plugin", "exact bond law inside LAMMPS (plugin) or bpm/rotational "
                           "checked from Python", choices=BOND_LAWS)
-    contact_law: str = field("granular", "unbonded contacts", choices=CONTACT_LAWS)
+    contact_law: str | None = field(None, "unbonded contacts; default plugin (with plugin bonds) "
+                                    "or granular (with bpm-python)", choices=(None,) + CONTACT_LAWS)
     damping: float = field(0.0, "Cundall local damping alpha", lo=0, hi=1, hi_open=True)
     timestep: float | None = field(None, "time step; default timestep_safety * 2/omega_max", unit="s",
                                    lo=0, lo_open=True)

@@ -22,7 +22,7 @@ from .errors import LmpdemError, check_int
 from .loading import Stage
 from .scene import Scene
 
-BREAK_LOG = "breaks.log"
+from .deck import BOND_TALLY, BREAK_LOG, PLUGIN_FILE
 
 
 @dataclass
@@ -84,6 +84,32 @@ class Simulation:
                 self._run_stage(entry)
             else:
                 self.engine.command(entry)
+
+    # -- bonds, whichever law -----------------------------------------------------------------
+    def break_events(self) -> list[tuple]:
+        """Breaks so far: (step, time, id_A, id_B, mode, x, y, z, F_n, F_s, energy_released)."""
+        if self.checker is not None:
+            return list(self.checker.events)
+        if self.model.bond_law != "plugin" or not self.scene.n_bonds:
+            return []
+        return read_break_log(self.workdir / BREAK_LOG)
+
+    def bond_tally(self) -> dict:
+        """Bond state now: intact, sliding, broken by mode, elastic energies and cumulative
+        energy released [J] (bpm-python: energies of the bonds of this rank)."""
+        keys = ("E_n", "E_s", "D_broken", "D_friction", "intact", "sliding", "n_tension", "n_shear")
+        if not self.scene.n_bonds:
+            return dict.fromkeys(keys, 0.0)
+        if self.checker is not None:
+            c = self.checker
+            en, es = c.elastic_energy()
+            modes = [e[4] for e in c.events]
+            return {"E_n": en, "E_s": es, "D_broken": float(sum(e[10] for e in c.events)),
+                    "D_friction": 0.0, "intact": len(c.state()["index"]), "sliding": 0,
+                    "n_tension": modes.count("tension"), "n_shear": modes.count("shear")}
+        v = self.engine.global_vector(BOND_TALLY)
+        return dict(zip(keys, [float(v[0]), float(v[1]), float(v[2]), float(v[3]),
+                               int(v[4]), int(v[5]), int(v[6]), int(v[7])]))
 
     def close(self) -> None:
         if self.checker is not None:
@@ -157,9 +183,37 @@ def checker_arrays(scene: Scene) -> dict:
         tan_mu=[float(it.tan_mu) for it in inter])
 
 
+def read_break_log(path: Path) -> list[tuple]:
+    """Break records of the plugin's log (and its per-rank files FILE.<rank>), in step order."""
+    path = Path(path)
+    rows = []
+    for f in [path] + sorted(path.parent.glob(path.name + ".*")):
+        if not f.is_file():
+            continue
+        for line in f.read_text().splitlines():
+            if not line or line.startswith("#"):
+                continue
+            p = line.split()
+            if len(p) < 11:  # a line cut by a killed run
+                continue
+            rows.append((int(p[0]), float(p[1]), int(p[2]), int(p[3]), p[4],
+                         *(float(v) for v in p[5:11])))
+    rows.sort(key=lambda r: (r[0], r[2], r[3]))
+    return rows
+
+
 def write_files(deck: Deck, directory: Path) -> None:
+    """Data file, included files and a copy of lmpdem's plugin, next to each other."""
+    import shutil
+
+    from .runtime import plugin_path
+
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     (directory / deckmod.DATA_NAME).write_text(deck.data)
+    target = directory / PLUGIN_FILE
+    src = plugin_path()
+    if not target.exists() or target.stat().st_mtime < src.stat().st_mtime:
+        shutil.copy2(src, target)
     for name, text in deck.files.items():
         (directory / name).write_text(text)

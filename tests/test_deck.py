@@ -21,9 +21,11 @@ def test_api_journal_is_the_deck():
 
 def test_granular_types_one_per_radius_and_mass_from_density_column():
     scene = pair_scene()
-    d = build(scene, Model(), [Stage(1)])
+    d = build(scene, Model(bond_law="bpm-python"), [Stage(1)])
     types = d.meta["types"]
     assert types.count == 2 and np.allclose(types.radius, [1e-3, 2e-3])
+    # the plugin contact law takes K_n from the actual radii: one type per phase
+    assert build(scene, Model(), [Stage(1)]).meta["types"].count == 1
     with Simulation(scene, Model(), [Stage(0)]) as sim:
         sim.run()
         m = sim.engine.atoms("rmass")

@@ -27,23 +27,35 @@ def api_and_exports(tmp_path, scene_file, overrides):
     scene, model, stages, outputs = spec.build()
     with Simulation(scene, model, stages, workdir=tmp_path / "api", outputs=outputs) as sim:
         sim.run()
-        events = list(sim.checker.events)
+        events = sim.break_events()
         deck = sim.deck
-    for name in ("lmp", "exact"):
+    names = ("lmp", "exact") if model.bond_law == "bpm-python" else ("lmp",)
+    for name in names:
         export_deck(deck, tmp_path / name, scene, model)
     lmp = runtime.lmp_executable()
     subprocess.run([str(lmp), "-in", "in.lmpdem", "-log", "none", "-screen", "none"],
                    cwd=tmp_path / "lmp", check=True)
-    subprocess.run([sys.executable, "run_exact.py"], cwd=tmp_path / "exact", check=True)
+    if "exact" in names:
+        subprocess.run([sys.executable, "run_exact.py"], cwd=tmp_path / "exact", check=True)
     return events
 
 
-@pytest.mark.parametrize("scene_file, overrides", [
-    ("two_spheres_tension.toml", []),
-    ("cluster_tension.toml", ["loading.steps=2500", "output.dump_every=25"]),
-])
-def test_deck_reproduces_api(tmp_path, scene_file, overrides):
-    events = api_and_exports(tmp_path, ROOT / "inputs" / scene_file, overrides)
+CASES = [("two_spheres_tension.toml", []),
+         ("cluster_tension.toml", ["loading.steps=2500", "output.dump_every=25"])]
+
+
+@pytest.mark.parametrize("scene_file, overrides", CASES)
+def test_plugin_deck_run_by_lmp_equals_api(tmp_path, scene_file, overrides):
+    """With the plugin the exact law runs inside LAMMPS: `lmp -in` gives the API run bit for bit."""
+    events = api_and_exports(tmp_path, ROOT / "inputs" / scene_file, overrides + ["model.bond_law=plugin"])
+    assert events, "the loading must break bonds"
+    assert frames(tmp_path / "api" / "forces.dump") == frames(tmp_path / "lmp" / "forces.dump")
+    assert (tmp_path / "api" / BREAK_LOG).read_text() == (tmp_path / "lmp" / BREAK_LOG).read_text()
+
+
+@pytest.mark.parametrize("scene_file, overrides", CASES)
+def test_bpm_python_deck_reproduces_api(tmp_path, scene_file, overrides):
+    events = api_and_exports(tmp_path, ROOT / "inputs" / scene_file, overrides + ["model.bond_law=bpm-python"])
     assert events, "the loading must break bonds"
     first = min(e[0] for e in events)
     api = frames(tmp_path / "api" / "forces.dump")

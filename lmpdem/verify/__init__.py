@@ -38,7 +38,7 @@ def case_names() -> list[str]:
     return list(CASES)
 
 
-def run_case(name: str, bond_law: str = "bpm-python") -> CaseResult:
+def run_case(name: str, bond_law: str = "plugin") -> CaseResult:
     from .two_spheres import CASES
 
     if name not in CASES:
@@ -52,7 +52,7 @@ def _worker(args):
     return asdict(run_case(*args))
 
 
-def run_cases(names=None, bond_law: str = "bpm-python", isolate: bool = True) -> list[CaseResult]:
+def run_cases(names=None, bond_law: str = "plugin", isolate: bool = True) -> list[CaseResult]:
     """Run cases; with ``isolate`` each in a fresh process (one LAMMPS instance per process)."""
     names = list(names or case_names())
     for n in names:  # fail fast on unknown names

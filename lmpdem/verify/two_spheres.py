@@ -13,13 +13,15 @@ from ..contact import Interaction, cohesion_limit, normal_stiffness, tensile_lim
 from ..deck import Model, build
 from ..errors import StabilityError
 from ..loading import Displace, Hold, Move, Orbit, Stage
-from ..material import CONCRETE
+from ..material import CONCRETE, Material
 from ..scene import Scene, element_mass, inertia_factor
 from ..simulation import Simulation
 from ..timestep import stability_limit
 from . import CaseResult
 
 RA, RB = 1e-3, 2e-3
+#: each bond law is verified with its own contact law: BPM with granular, the plugin with its pair
+CONTACT_LAW = {"bpm-python": "granular", "plugin": "plugin"}
 MAT = CONCRETE
 INTER = Interaction.of(MAT)
 CASES = {}
@@ -71,21 +73,20 @@ class Recorder:
 
 
 def n_bonds(sim) -> int:
-    return len(sim.checker.state()["index"]) if sim.checker is not None else 0
+    return int(sim.bond_tally()["intact"])
 
 
 def bond_energy(sim) -> float:
-    if sim.checker is None:
-        return 0.0
-    return float(sum(sim.checker.elastic_energy()))
+    t = sim.bond_tally()
+    return float(t["E_n"] + t["E_s"])
 
 
 def breaks(sim):
-    return list(sim.checker.events) if sim.checker is not None else []
+    return sim.break_events()
 
 
 def _model(bond_law, omega_dt, damping=0.0, ra=RA, rb=RB):
-    return Model(bond_law=bond_law, contact_law="granular", damping=damping,
+    return Model(bond_law=bond_law, contact_law=CONTACT_LAW[bond_law], damping=damping,
                  timestep=omega_dt / omega_normal(ra, rb), check_every=1)
 
 
@@ -319,19 +320,23 @@ def cundall_decay(bond_law):
 @case
 def critical_timestep(bond_law):
     """Stability limit of the bonded pair: the largest stable dt found by bisection equals
-    2/omega_max of the linearised pair; a time step above the limit is refused."""
-    scene = pair_scene()
+    2/omega_max of the linearised pair; a time step above the limit is refused.  The bond is
+    made unbreakable here: a diverging trial must not break it for the next trial."""
+    strong = Material(E_c=MAT.E_c, nu_c=MAT.nu_c, friction_deg=MAT.friction_deg, cohesion=1e15,
+                      tensile=1e15, density=MAT.density)
+    scene = Scene(positions=[[0, 0, 0], [RA + RB, 0, 0]], radii=[RA, RB], phases=(strong,),
+                  bonds=[[0, 1]], roles=("a", "b"), role=[0, 1])
     m = scene.masses()
     kn, ks = INTER.kn(RA, RB), INTER.ks(RA, RB)
     lim = stability_limit(scene.positions, scene.radii, m, [[0, 1]], kn, ks, inertia_factor(3), 3)
     analytic = lim.dt_limit
     refused = False
     try:
-        build(scene, Model(bond_law=bond_law, timestep=1.001 * analytic), [Stage(1)])
+        build(scene, Model(bond_law=bond_law, contact_law=CONTACT_LAW[bond_law], timestep=1.001 * analytic), [Stage(1)])
     except StabilityError:
         refused = True
-    default_dt = build(scene, Model(bond_law=bond_law), [Stage(1)]).meta["timestep"]
-    model = Model(bond_law=bond_law, timestep=0.5 * analytic)
+    default_dt = build(scene, Model(bond_law=bond_law, contact_law=CONTACT_LAW[bond_law]), [Stage(1)]).meta["timestep"]
+    model = Model(bond_law=bond_law, contact_law=CONTACT_LAW[bond_law], timestep=0.5 * analytic)
     stretch = 0.2e-6
     with Simulation(scene, model, [Stage(0)]) as sim:
         sim.run()

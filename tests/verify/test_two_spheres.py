@@ -4,7 +4,7 @@ import pytest
 
 from lmpdem.verify import case_names, run_case
 
-LAWS = ["bpm-python"]
+LAWS = ["plugin", "bpm-python"]
 
 
 @pytest.mark.parametrize("bond_law", LAWS)

@@ -1,0 +1,60 @@
+// bond_style lmpdem/cohfrict: the cohesive contact of Nitka & Tejchman (YADE CohFrictMat law
+// without moments).  See docs/plugin.md for syntax, conventions and tallies.
+#ifndef LMPDEM_BOND_COHFRICT_H
+#define LMPDEM_BOND_COHFRICT_H
+
+#include "bond.h"
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class BondLmpdemCohFrict : public Bond {
+ public:
+  // per-bond history slot layout in the per-atom array (bond_per_atom slots per atom)
+  enum { H_R0 = 0, H_FS = 1, H_NPREV = 4, H_STATE = 7, NH = 8 };
+  enum { UNSET = 0, INTACT = 1, SLIDING = 2 };
+  // per-atom cumulative tallies, kept on the lower-tag atom of the bond
+  enum { A_ETENSION = 0, A_ESHEAR, A_FRICTION, A_NTENSION, A_NSHEAR, NACC };
+  // current-state tallies of the last force evaluation (this rank's share)
+  enum { C_EN = 0, C_ES, C_NINTACT, C_NSLIDING, NCUR };
+
+  BondLmpdemCohFrict(class LAMMPS *);
+  ~BondLmpdemCohFrict() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double equilibrium_distance(int) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_data(FILE *) override;
+  double single(int, double, int, int, double &) override;
+  double memory_usage() override;
+
+  // global tallies (collective: call on all ranks); see docs/plugin.md for the order
+  static constexpr int NTALLY = 10;
+  void tallies(double *out);
+
+ protected:
+  double *Ec, *nuc, *tanmu, *Tstr, *Cstr;
+  int idx_hist, idx_acc;
+  double cur[NCUR];
+  double r0_max_estimate;
+  FILE *logfp;
+  std::vector<int> slot_cache;    // per bondlist entry: slot in A's and in B's bond arrays
+  bigint slot_cache_stamp;
+  bool slot_cache_valid;
+
+  void allocate();
+  int slot_of(int i, tagint partner) const;
+  void remove_bond(int i, tagint partner);
+  void log_break(bigint id_a, bigint id_b, const char *mode, const double *xc, double fn,
+                 double fs, double energy);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

@@ -1,0 +1,74 @@
+#include "compute_lmpdem_tally.h"
+
+#include "bond_lmpdem_cohfrict.h"
+#include "pair_lmpdem_contact.h"
+
+#include "error.h"
+#include "force.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+
+// The tallies are sums over all bonds/contacts (the group argument is accepted for the usual
+// compute syntax but not used): both styles count each interaction once, on the rank that
+// owns its lower-tag atom, and the values are summed over ranks here.
+
+ComputeLmpdemBond::ComputeLmpdemBond(LAMMPS *_lmp, int narg, char **arg) : Compute(_lmp, narg, arg)
+{
+  if (narg != 3) error->all(FLERR, "Illegal compute lmpdem/bond command: compute ID group lmpdem/bond");
+  vector_flag = 1;
+  size_vector = BondLmpdemCohFrict::NTALLY;
+  extvector = 1;
+  vector = new double[size_vector];
+  for (int k = 0; k < size_vector; k++) vector[k] = 0.0;
+}
+
+ComputeLmpdemBond::~ComputeLmpdemBond()
+{
+  delete[] vector;
+}
+
+void ComputeLmpdemBond::init()
+{
+  if (!force->bond_match("lmpdem/cohfrict"))
+    error->all(FLERR, "compute lmpdem/bond requires bond_style lmpdem/cohfrict");
+}
+
+void ComputeLmpdemBond::compute_vector()
+{
+  invoked_vector = update->ntimestep;
+  auto *bond = dynamic_cast<BondLmpdemCohFrict *>(force->bond_match("lmpdem/cohfrict"));
+  if (!bond) error->all(FLERR, "compute lmpdem/bond requires bond_style lmpdem/cohfrict");
+  bond->tallies(vector);
+}
+
+ComputeLmpdemContact::ComputeLmpdemContact(LAMMPS *_lmp, int narg, char **arg) :
+    Compute(_lmp, narg, arg)
+{
+  if (narg != 3)
+    error->all(FLERR, "Illegal compute lmpdem/contact command: compute ID group lmpdem/contact");
+  vector_flag = 1;
+  size_vector = PairLmpdemContact::NTALLY;
+  extvector = 1;
+  vector = new double[size_vector];
+  for (int k = 0; k < size_vector; k++) vector[k] = 0.0;
+}
+
+ComputeLmpdemContact::~ComputeLmpdemContact()
+{
+  delete[] vector;
+}
+
+void ComputeLmpdemContact::init()
+{
+  if (!force->pair_match("lmpdem/contact", 1))
+    error->all(FLERR, "compute lmpdem/contact requires pair_style lmpdem/contact");
+}
+
+void ComputeLmpdemContact::compute_vector()
+{
+  invoked_vector = update->ntimestep;
+  auto *pair = dynamic_cast<PairLmpdemContact *>(force->pair_match("lmpdem/contact", 1));
+  if (!pair) error->all(FLERR, "compute lmpdem/contact requires pair_style lmpdem/contact");
+  pair->tallies(vector);
+}

@@ -1,0 +1,36 @@
+// Helpers shared by lmpdem's styles: per-atom storage owned by a fix property/atom, and the
+// bookkeeping that turns a bonded pair into an ordinary (pair-style) neighbour.
+#ifndef LMPDEM_UTIL_H
+#define LMPDEM_UTIL_H
+
+#include "lmptype.h"
+
+#include <string>
+
+namespace LAMMPS_NS {
+class LAMMPS;
+class Fix;
+}    // namespace LAMMPS_NS
+
+namespace LMPDEM {
+
+// Find or create `fix <fix_id> all property/atom d2_<name> <ncol> ... writedata no` holding
+// per-atom double arrays (so they migrate with atoms, survive sorting and go into restart
+// files).  `arrays` is a list of (name, ncol).  Returns the fix; `fresh` is true when the data
+// were neither restored from a restart file nor kept from an earlier instance of the style
+// (then they are zeroed here).  The fix is deliberately NOT deleted with the style: a
+// re-issued bond_style/pair_style command keeps the history of the previous one.
+LAMMPS_NS::Fix *ensure_property_fix(LAMMPS_NS::LAMMPS *lmp, const std::string &fix_id,
+                                    const std::string *names, const int *ncols, int narrays,
+                                    int *indices, bool &fresh);
+
+// Remove tag `partner` from the 1-2 special list of local atom i (1-3/1-4 counts follow).
+void remove_special(LAMMPS_NS::LAMMPS *lmp, int i, LAMMPS_NS::tagint partner);
+
+// Clear the special-bond bits of the entries for `partner` in local atom i's lists of every
+// perpetual pairwise neighbour list, so the pair style sees the pair as unbonded at once.
+void clear_neighbor_special(LAMMPS_NS::LAMMPS *lmp, int i, LAMMPS_NS::tagint partner);
+
+}    // namespace LMPDEM
+
+#endif

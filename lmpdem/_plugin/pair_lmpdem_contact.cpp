@@ -1,0 +1,349 @@
+#include "pair_lmpdem_contact.h"
+
+#include "cohfrict_law.h"
+#include "lmpdem_util.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace LMPDEM;
+
+static const char *FIX_ID = "LMPDEM_CONTACT_HISTORY";
+static const char *HIST_NAME = "lmpdem_contact_hist";
+static const char *ACC_NAME = "lmpdem_contact_acc";
+
+PairLmpdemContact::PairLmpdemContact(LAMMPS *_lmp) :
+    Pair(_lmp), Ec(nullptr), nuc(nullptr), tanmu(nullptr), maxrad(nullptr), maxslots(24),
+    idx_hist(-1), idx_acc(-1)
+{
+  single_enable = 0;
+  restartinfo = 1;
+  writedata = 1;
+  finitecutflag = 1;
+  // forces go to owned atoms only (full list); f.r over ghosts would be wrong across
+  // periodic images, so the virial is tallied pair by pair
+  no_virial_fdotr_compute = 1;
+  for (double &c : cur) c = 0.0;
+}
+
+PairLmpdemContact::~PairLmpdemContact()
+{
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(Ec);
+    memory->destroy(nuc);
+    memory->destroy(tanmu);
+    delete[] maxrad;
+  }
+}
+
+void PairLmpdemContact::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes + 1;
+  memory->create(setflag, n, n, "pair:setflag");
+  memory->create(cutsq, n, n, "pair:cutsq");
+  memory->create(Ec, n, n, "pair:Ec");
+  memory->create(nuc, n, n, "pair:nuc");
+  memory->create(tanmu, n, n, "pair:tanmu");
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) setflag[i][j] = 0;
+  maxrad = new double[n];
+  for (int i = 0; i < n; i++) maxrad[i] = 0.0;
+}
+
+void PairLmpdemContact::settings(int narg, char **arg)
+{
+  int iarg = 0;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "slots") == 0) {
+      if (iarg + 2 > narg) error->all(FLERR, "pair_style lmpdem/contact: slots needs a value");
+      maxslots = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (maxslots < 1) error->all(FLERR, "pair_style lmpdem/contact: slots must be >= 1");
+      iarg += 2;
+    } else
+      error->all(FLERR, "Unknown pair_style lmpdem/contact keyword {}", arg[iarg]);
+  }
+}
+
+void PairLmpdemContact::coeff(int narg, char **arg)
+{
+  if (narg != 5) error->all(FLERR, "pair_coeff for lmpdem/contact needs: I J E_c nu_c tan_mu");
+  if (!allocated) allocate();
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  const double e = utils::numeric(FLERR, arg[2], false, lmp);
+  const double nu = utils::numeric(FLERR, arg[3], false, lmp);
+  const double tm = utils::numeric(FLERR, arg[4], false, lmp);
+  if (e <= 0.0 || nu < 0.0 || tm < 0.0)
+    error->all(FLERR, "pair_coeff lmpdem/contact: need E_c > 0, nu_c >= 0, tan_mu >= 0");
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = std::max(jlo, i); j <= jhi; j++) {
+      Ec[i][j] = e;
+      nuc[i][j] = nu;
+      tanmu[i][j] = tm;
+      setflag[i][j] = 1;
+      count++;
+    }
+  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients");
+}
+
+void PairLmpdemContact::init_style()
+{
+  if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "pair_style lmpdem/contact requires atom attributes radius, omega, torque");
+  if (!comm->ghost_velocity) error->all(FLERR, "pair_style lmpdem/contact requires comm_modify vel yes");
+
+  // Full size-based list: every owned atom sees all its neighbours and keeps its own copy of
+  // each contact's history, so nothing has to be communicated and both owners of a contact
+  // across ranks compute it identically (in the lower-tag-first orientation).
+  neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_SIZE);
+
+  // largest radius per type sets the type-pair cutoff (size lists then prune by R_i + R_j)
+  const int n = atom->ntypes + 1;
+  std::vector<double> local(n, 0.0);
+  for (int i = 0; i < atom->nlocal; i++)
+    local[atom->type[i]] = std::max(local[atom->type[i]], atom->radius[i]);
+  MPI_Allreduce(local.data(), maxrad, n, MPI_DOUBLE, MPI_MAX, world);
+
+  const std::string names[2] = {HIST_NAME, ACC_NAME};
+  const int ncols[2] = {1 + NS * maxslots, 1};
+  int idx[2];
+  bool fresh;
+  ensure_property_fix(lmp, FIX_ID, names, ncols, 2, idx, fresh);
+  idx_hist = idx[0];
+  idx_acc = idx[1];
+  used.assign(maxslots + 1, 0);
+}
+
+double PairLmpdemContact::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0) {
+    if (setflag[j][i] == 0)
+      error->all(FLERR, "pair_style lmpdem/contact: pair_coeff {} {} is not set (no mixing)", i, j);
+    Ec[i][j] = Ec[j][i];
+    nuc[i][j] = nuc[j][i];
+    tanmu[i][j] = tanmu[j][i];
+  }
+  Ec[j][i] = Ec[i][j];
+  nuc[j][i] = nuc[i][j];
+  tanmu[j][i] = tanmu[i][j];
+  return maxrad[i] + maxrad[j];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairLmpdemContact::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+
+  double **x = atom->x;
+  double **v = atom->v;
+  double **omega = atom->omega;
+  double **f = atom->f;
+  double **torque = atom->torque;
+  double *radius = atom->radius;
+  int *type = atom->type;
+  tagint *tag = atom->tag;
+  double *special_lj = force->special_lj;
+  double **hist = atom->darray[idx_hist];
+  double **acc = atom->darray[idx_acc];
+
+  const bool advance = !update->setupflag;
+  const double dt = update->dt;
+  for (double &c : cur) c = 0.0;
+
+  const int inum = list->inum;
+  int *ilist = list->ilist;
+  int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    double *h = hist[i];
+    int nc = static_cast<int>(h[0]);
+    for (int k = 0; k < nc; k++) used[k] = 0;
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+
+    for (int jj = 0; jj < jnum; jj++) {
+      int j = jlist[jj];
+      if (special_lj[sbmask(j)] == 0.0) continue;    // bonded: the bond style owns the pair
+      j &= NEIGHMASK;
+      const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
+      const double radsum = radius[i] + radius[j];
+      if (dx * dx + dy * dy + dz * dz >= radsum * radsum) continue;
+
+      const double tj = static_cast<double>(tag[j]);
+      int s = -1;
+      for (int k = 0; k < nc; k++)
+        if (h[1 + NS * k + S_TAG] == tj) {
+          s = k;
+          break;
+        }
+
+      const bool i_is_A = tag[i] < tag[j];
+      const int iA = i_is_A ? i : j, iB = i_is_A ? j : i;
+      Geometry g;
+      geometry(x[iA], x[iB], radius[iA], radius[iB], g);
+
+      double *hs;
+      if (s < 0) {
+        if (nc == maxslots)
+          error->one(FLERR,
+                     "pair lmpdem/contact: atom {} has more than {} contacts; raise "
+                     "'pair_style lmpdem/contact slots N'",
+                     tag[i], maxslots);
+        s = nc++;
+        hs = h + 1 + NS * s;
+        hs[S_TAG] = tj;
+        hs[S_FS] = hs[S_FS + 1] = hs[S_FS + 2] = 0.0;
+        hs[S_NPREV] = g.n[0];
+        hs[S_NPREV + 1] = g.n[1];
+        hs[S_NPREV + 2] = g.n[2];
+      } else
+        hs = h + 1 + NS * s;
+      used[s] = 1;
+
+      const int ti = type[iA], tjj = type[iB];
+      const double kn = normal_stiffness(Ec[ti][tjj], radius[iA], radius[iB]);
+      const double ks = nuc[ti][tjj] * kn;
+      double *fs = hs + S_FS;
+      double *np = hs + S_NPREV;
+      double drop = 0.0;
+      const double fn = kn * g.delta;
+      if (advance) {
+        advance_shear(g, v[iA], v[iB], omega[iA], omega[iB], ks, dt, fs, np);
+        drop = cap_shear(fs, fn * tanmu[ti][tjj], ks);
+      }
+
+      double fB[3], tA[3], tB[3];
+      contact_forces(g, fn, fs, fB, tA, tB);
+      double fi[3];
+      if (i_is_A) {
+        for (int d = 0; d < 3; d++) {
+          fi[d] = -fB[d];
+          torque[i][d] += tA[d];
+        }
+      } else {
+        for (int d = 0; d < 3; d++) {
+          fi[d] = fB[d];
+          torque[i][d] += tB[d];
+        }
+      }
+      f[i][0] += fi[0];
+      f[i][1] += fi[1];
+      f[i][2] += fi[2];
+
+      const double e = spring_energy(fn * fn, kn) + spring_energy(dot3(fs, fs), ks);
+      if (i_is_A) {    // each contact is tallied once, by the owner of its lower-tag atom
+        cur[0] += spring_energy(fn * fn, kn);
+        cur[1] += spring_energy(dot3(fs, fs), ks);
+        cur[2] += 1.0;
+        acc[i][0] += drop;
+      }
+      if (evflag) ev_tally_xyz_full(i, e, 0.0, fi[0], fi[1], fi[2], -dx, -dy, -dz);
+    }
+
+    // contacts not seen in this call have opened (or their partner is gone): erase them
+    int keep = 0;
+    for (int k = 0; k < nc; k++) {
+      if (!used[k]) continue;
+      if (k != keep) memcpy(h + 1 + NS * keep, h + 1 + NS * k, sizeof(double) * NS);
+      keep++;
+    }
+    for (int k = keep; k < nc; k++) memset(h + 1 + NS * k, 0, sizeof(double) * NS);
+    h[0] = keep;
+  }
+}
+
+void PairLmpdemContact::tallies(double *out)
+{
+  double local[NTALLY] = {cur[0], cur[1], 0.0, cur[2]};
+  if (idx_acc >= 0) {
+    double **acc = atom->darray[idx_acc];
+    for (int i = 0; i < atom->nlocal; i++) local[2] += acc[i][0];
+  }
+  MPI_Allreduce(local, out, NTALLY, MPI_DOUBLE, MPI_SUM, world);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairLmpdemContact::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (setflag[i][j]) {
+        fwrite(&Ec[i][j], sizeof(double), 1, fp);
+        fwrite(&nuc[i][j], sizeof(double), 1, fp);
+        fwrite(&tanmu[i][j], sizeof(double), 1, fp);
+      }
+    }
+}
+
+void PairLmpdemContact::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocate();
+  const int me = comm->me;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      if (setflag[i][j]) {
+        if (me == 0) {
+          utils::sfread(FLERR, &Ec[i][j], sizeof(double), 1, fp, nullptr, error);
+          utils::sfread(FLERR, &nuc[i][j], sizeof(double), 1, fp, nullptr, error);
+          utils::sfread(FLERR, &tanmu[i][j], sizeof(double), 1, fp, nullptr, error);
+        }
+        MPI_Bcast(&Ec[i][j], 1, MPI_DOUBLE, 0, world);
+        MPI_Bcast(&nuc[i][j], 1, MPI_DOUBLE, 0, world);
+        MPI_Bcast(&tanmu[i][j], 1, MPI_DOUBLE, 0, world);
+      }
+    }
+}
+
+void PairLmpdemContact::write_restart_settings(FILE *fp)
+{
+  fwrite(&maxslots, sizeof(int), 1, fp);
+}
+
+void PairLmpdemContact::read_restart_settings(FILE *fp)
+{
+  if (comm->me == 0) utils::sfread(FLERR, &maxslots, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&maxslots, 1, MPI_INT, 0, world);
+}
+
+void PairLmpdemContact::write_data(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    fprintf(fp, "%d %.17g %.17g %.17g\n", i, Ec[i][i], nuc[i][i], tanmu[i][i]);
+}
+
+void PairLmpdemContact::write_data_all(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++)
+      fprintf(fp, "%d %d %.17g %.17g %.17g\n", i, j, Ec[i][j], nuc[i][j], tanmu[i][j]);
+}
+
+double PairLmpdemContact::memory_usage()
+{
+  return Pair::memory_usage() + (double) maxslots * sizeof(char);
+}

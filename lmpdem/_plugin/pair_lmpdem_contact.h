@@ -1,0 +1,49 @@
+// pair_style lmpdem/contact: unbonded linear contact with the same incremental rotated
+// tangential spring and lever arms as bond_style lmpdem/cohfrict (one law, cohfrict_law.h).
+#ifndef LMPDEM_PAIR_CONTACT_H
+#define LMPDEM_PAIR_CONTACT_H
+
+#include "pair.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class PairLmpdemContact : public Pair {
+ public:
+  // per-atom contact slots: column 0 = number of slots in use, then NS values per slot
+  enum { S_TAG = 0, S_FS = 1, S_NPREV = 4, NS = 7 };
+  static constexpr int NTALLY = 4;
+
+  PairLmpdemContact(class LAMMPS *);
+  ~PairLmpdemContact() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  void write_data(FILE *) override;
+  void write_data_all(FILE *) override;
+  double memory_usage() override;
+
+  // global tallies (collective): E_normal, E_shear, cumulative friction, number of contacts
+  void tallies(double *out);
+
+ protected:
+  double **Ec, **nuc, **tanmu;
+  double *maxrad;
+  int maxslots;
+  int idx_hist, idx_acc;
+  double cur[3];
+  std::vector<char> used;
+
+  void allocate();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

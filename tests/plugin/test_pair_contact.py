@@ -1,0 +1,77 @@
+"""pair_style lmpdem/contact against closed forms: unbonded spheres R_A = 1 mm, R_B = 2 mm,
+K_n = 2e7 N/m, K_s = 4e6 N/m, tan 30 deg.  Kinematic drive (fix move, spins set and not
+integrated): forces follow from the prescribed motion, tolerance 1e-9 relative (round-off)."""
+import numpy as np
+import pytest
+
+from plugin_helpers import KN, KS, RA, RB, TANMU, new_lammps, per_atom, tallies, two_spheres
+
+RTOL = 1e-9
+
+
+@pytest.fixture
+def L():
+    lmp = new_lammps()
+    yield lmp
+    lmp.close()
+
+
+def test_contact_normal_stiffness_and_opening(L):
+    two_spheres(L, gap=1e-7, bonded=False)
+    L.commands_list(["fix ma a move linear 0 0 0 units box",
+                     "fix mb b move linear -0.01 0 0 units box", "run 5000"])   # 5e-7 m
+    x, f = per_atom(L, "x"), per_atom(L, "f")
+    delta = RA + RB - (x[1, 0] - x[0, 0])
+    assert delta == pytest.approx(4e-7, rel=1e-6)
+    assert f[1, 0] == pytest.approx(KN * delta, rel=RTOL) and f[0, 0] == pytest.approx(-KN * delta, rel=RTOL)
+    t = tallies(L, "cc")
+    assert t["E_n"] == pytest.approx(0.5 * KN * delta**2, rel=RTOL) and t["n_contacts"] == 1
+    L.commands_list(["fix mb b move linear 0.01 0 0 units box", "run 4500"])     # apart again
+    assert np.abs(per_atom(L, "f")).max() == 0.0
+    t = tallies(L, "cc")
+    assert t["n_contacts"] == 0 and t["E_n"] == 0.0 and t["E_s"] == 0.0
+
+
+def test_excluded_bonded_pair_gets_no_pair_force(L):
+    """Bonded with 2 um overlap at r0: the pair style must not add K_n delta on top."""
+    two_spheres(L, gap=-2e-6, bonded=True)
+    L.commands_list(["fix ma all move linear 0 0 0 units box", "run 10"])
+    assert np.abs(per_atom(L, "f")).max() < 1e-12
+    assert tallies(L, "cc")["n_contacts"] == 0
+
+
+def test_sliding_friction_with_rebuilds_and_sorting(L):
+    """Pressed to F_n = 50 N, contact points slid by spinning both spheres: F_s = K_s r w t
+    until F_n tan mu, then capped; dissipation per slipping step ((cap+dF)^2 - cap^2)/(2 K_s).
+    Neighbour lists are rebuilt and atoms sorted every step: the history must follow."""
+    two_spheres(L, gap=0.0, bonded=False)
+    L.commands_list(["neigh_modify every 1 delay 0 check no", "atom_modify sort 1 0.0005",
+                     "fix ma a move linear 0 0 0 units box",
+                     "fix mb b move linear -0.025 0 0 units box", "run 10000", "unfix mb"])  # 2.5 um
+    fn = per_atom(L, "f")[1, 0]
+    assert fn == pytest.approx(KN * 2.5e-6, rel=1e-6)
+    r = RA + RB - 2.5e-6
+    cap = fn * TANMU
+    dF = 0.01
+    dt = 1e-8
+    w = dF / (KS * r * dt)
+    L.commands_list([f"set atom 1 omega 0 0 {w}", f"set atom 2 omega 0 0 {w}", "run 2000"])
+    f = per_atom(L, "f")[1]
+    assert f[1] == pytest.approx(KS * r * w * dt * 2000, rel=RTOL)       # 20 N, still elastic
+    assert f[0] == pytest.approx(fn, rel=RTOL)
+    assert tallies(L, "cc")["D_friction"] == 0.0
+    nelastic = int(np.floor(cap / dF)) - 2000                          # steps until the cap
+    L.command(f"run {nelastic + 500}")
+    f = per_atom(L, "f")[1]
+    assert f[1] == pytest.approx(cap, rel=RTOL)
+    trial_first = (2000 + nelastic + 1) * dF                          # first capped step
+    drop_first = (trial_first**2 - cap**2) / (2 * KS)
+    drop = ((cap + dF) ** 2 - cap**2) / (2 * KS)
+    t = tallies(L, "cc")
+    assert t["D_friction"] == pytest.approx(drop_first + 499 * drop, rel=1e-6)
+    assert t["E_s"] == pytest.approx(cap**2 / (2 * KS), rel=RTOL)
+    # torques: tau = -a n x F_s with a = R - delta/2
+    tq = per_atom(L, "torque")
+    delta = 2.5e-6
+    assert tq[0, 2] == pytest.approx(-(RA - delta / 2) * cap, rel=1e-8)
+    assert tq[1, 2] == pytest.approx(-(RB - delta / 2) * cap, rel=1e-8)
