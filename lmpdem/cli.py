@@ -1,4 +1,5 @@
-"""Command line: ``lmpdem verify | export | demo | schema`` (a thin layer over the Python API)."""
+"""Command line: ``lmpdem run | summary | plot | plan | verify | export | demo | schema``
+(a thin layer over the Python API)."""
 from __future__ import annotations
 
 import argparse
@@ -34,6 +35,57 @@ def _export(args) -> int:
     return 0
 
 
+def _run(args) -> int:
+    import json
+
+    from . import scenefile
+    from .results import format_summary
+
+    spec = scenefile.load(args.scene, args.set)
+    test = spec.uniaxial_test()
+    out = args.output or str(Path(args.scene).with_suffix(".h5").name)
+    print(f"lmpdem run: {test.scene.n_particles} particles, {test.scene.n_bonds} bonds, "
+          f"dt = {test.model.timestep:.4g} s, {test.total_steps} steps -> {out}", file=sys.stderr)
+    summary = test.run(out)
+    print(json.dumps(summary, indent=2) if args.json else format_summary(summary))
+    return 0
+
+
+def _summary(args) -> int:
+    import json
+
+    from .results import format_summary, summary
+
+    d = summary(args.results)
+    print(json.dumps(d, indent=2) if args.json else format_summary(d))
+    return 0
+
+
+def _plot(args) -> int:
+    from .plots import plot_all
+
+    strains = [float(x) for x in args.strains.split(",")] if args.strains else None
+    for f in plot_all(args.results, args.output, strains):
+        print(f)
+    return 0
+
+
+def _plan(args) -> int:
+    import json
+
+    from . import scenefile
+    from .plan import plan
+
+    spec = scenefile.load(args.scene, args.set)
+    d = plan(spec)
+    if args.json:
+        print(json.dumps(d, indent=2))
+    else:
+        for k, v in d.items():
+            print(f"{k:>40}: {v:.4g}" if isinstance(v, float) else f"{k:>40}: {v}")
+    return 0
+
+
 def _demo(args) -> int:
     from .demo import run_demo
 
@@ -64,6 +116,31 @@ def main(argv=None) -> int:
     e.add_argument("-o", "--output", required=True, help="output folder")
     e.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override a field")
     e.set_defaults(fn=_export)
+
+    r = sub.add_parser("run", help="run a scene (uniaxial test of a specimen) into an HDF5 file")
+    r.add_argument("scene", help="scene file (TOML)")
+    r.add_argument("-o", "--output", help="results file (default: SCENE name with .h5)")
+    r.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override a field")
+    r.add_argument("--json", action="store_true", help="print the summary as JSON")
+    r.set_defaults(fn=_run)
+
+    sm = sub.add_parser("summary", help="summarise a results file")
+    sm.add_argument("results")
+    sm.add_argument("--json", action="store_true")
+    sm.set_defaults(fn=_summary)
+
+    pl = sub.add_parser("plot", help="PNG figures of a results file")
+    pl.add_argument("results")
+    pl.add_argument("-o", "--output", required=True, help="output folder")
+    pl.add_argument("--strains", help="comma-separated strain magnitudes of the crack maps "
+                    "(default: peak and end)")
+    pl.set_defaults(fn=_plot)
+
+    pn = sub.add_parser("plan", help="estimate particles, bonds, time step, steps, memory, time")
+    pn.add_argument("scene")
+    pn.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE")
+    pn.add_argument("--json", action="store_true")
+    pn.set_defaults(fn=_plan)
 
     d = sub.add_parser("demo", help="run a small real simulation, write a plot, print a summary")
     d.add_argument("-o", "--output", default="out/demo", help="output folder")

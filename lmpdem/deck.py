@@ -56,6 +56,7 @@ class Model:
     skin: float | None = None
     contact_classes: int | None = None  # granular: bin radii into this many types (settling only)
     dynamic_radius: bool = False        # radii change during the run (packing growth)
+    contact_slots: int = 24             # lmpdem/contact: most simultaneous contacts of one atom
 
     def __post_init__(self):
         check_choice("bond_law", self.bond_law, BOND_LAWS)
@@ -71,6 +72,7 @@ class Model:
             check_range("timestep", self.timestep, 0.0, lo_open=True, unit="s")
         if self.skin is not None:
             check_range("skin", self.skin, 0.0, lo_open=True, unit="m")
+        check_int("contact_slots", self.contact_slots, 1, 1000)
         if self.contact_classes is not None:
             check_int("contact_classes", self.contact_classes, 1, MAX_ATOM_TYPES)
 
@@ -222,13 +224,13 @@ def plugin_bond_types(scene: Scene) -> tuple[np.ndarray, list[tuple[int, int]]]:
 
 
 def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | None = None,
-          box_margin: float | None = None) -> Deck:
+          box_margin: float | None = None, limit: StabilityLimit | None = None) -> Deck:
     """Turn scene + model + stages into the Deck (see module docstring).
 
     outputs: extra LAMMPS commands (dumps, thermo, walls) placed after the setup, before the
-    integrator and damping fixes."""
+    integrator and damping fixes.  limit: the scene's stability limit if already known."""
     dim = scene.dimension
-    limit = network_limit(scene)
+    limit = network_limit(scene) if limit is None else limit
     dt = choose_timestep(limit, model.timestep, model.timestep_safety)
     types = AtomTypes.build(scene, per_radius=model.contact_law == "granular",
                             classes=model.contact_classes)
@@ -274,7 +276,8 @@ def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | 
         "special_bonds lj 0 1 1 coul 1 1 1",
         # lmpdem's styles and energy tallies (the file sits next to the deck)
         f"plugin load ./{PLUGIN_FILE}",  # dlopen() searches no folder for a bare name
-        "pair_style granular" if model.contact_law == "granular" else "pair_style lmpdem/contact",
+        "pair_style granular" if model.contact_law == "granular" else
+        f"pair_style lmpdem/contact slots {model.contact_slots}",
         f"read_data {DATA_NAME}",
     ]
     if scene.n_bonds:

@@ -118,6 +118,17 @@ class Engine:
 
         return np.array(self.lmp.numpy.extract_compute(compute_id, LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR))
 
+    @property
+    def rank(self) -> int:
+        return int(self.lmp.extract_setting("world_rank"))
+
+    def fix_vector(self, fix_id: str, n: int) -> np.ndarray:
+        """First n elements of a fix's global vector."""
+        from lammps.constants import LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR
+
+        return np.array([self.lmp.extract_fix(fix_id, LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR, i)
+                         for i in range(n)], dtype=float)
+
     def fix_scalar(self, fix_id: str) -> float:
         from lammps.constants import LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR
 

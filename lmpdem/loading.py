@@ -172,5 +172,7 @@ class RigidPlate(Operation):
         flags[self.axis] = "off"
         if self.dimension == 2:
             flags[2] = "off"
-        return [f"velocity {self.role} set {' '.join(v)} units box",
+        # grains of one rigid plate do not interact with each other (molecule id = role)
+        return [f"neigh_modify exclude molecule/intra {self.role}",
+                f"velocity {self.role} set {' '.join(v)} units box",
                 f"fix {fix_id} {self.role} rigid single force * {' '.join(flags)} torque * off off off"]

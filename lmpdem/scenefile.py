@@ -138,46 +138,148 @@ class ModelSection:
                           "checked from Python", choices=BOND_LAWS)
     contact_law: str | None = field(None, "unbonded contacts; default plugin (with plugin bonds) "
                                     "or granular (with bpm-python)", choices=(None,) + CONTACT_LAWS)
-    damping: float = field(0.0, "Cundall local damping alpha", lo=0, hi=1, hi_open=True)
+    damping: float = field(0.08, "Cundall local damping alpha (paper: 0.08; 0.1 in its tension "
+                           "energy study)", lo=0, hi=1, hi_open=True)
     timestep: float | None = field(None, "time step; default timestep_safety * 2/omega_max", unit="s",
                                    lo=0, lo_open=True)
     timestep_safety: float = field(0.2, "fraction of the stability limit 2/omega_max", lo=0, hi=1,
                                    lo_open=True, hi_open=True)
     check_every: int = field(1, "bpm-python: steps between checks of the exact criterion", lo=1)
+    density_scaling: float = field(1.0, "specimens: every mass multiplied by this factor (dt grows "
+                                   "by its square root; recorded in the results)", lo=1, hi=1e12)
 
 
 @dataclass
 class LoadingSection:
-    mode: str = field("tension", "direction of the driven particles", choices=("tension", "compression"))
-    velocity: float = field(0.01, "speed of the driven particles", unit="m/s", lo=0, lo_open=True)
-    steps: int = field(2000, "number of time steps", lo=1)
+    mode: str = field("compression", "uniaxial compression or tension", choices=("compression", "tension"))
+    strain_rate: float = field(1e-3, "specimens: strain rate of the gauge length (paper: 1e-3)",
+                               unit="1/s", lo=0, hi=10, lo_open=True)
+    final_strain: float | None = field(None, "specimens: stop at this strain magnitude; default "
+                                       "0.4 % (compression), 0.06 % (tension)", lo=0, hi=0.5, lo_open=True)
+    stop_fraction: float = field(0.0, "specimens: stop when |stress| falls below this fraction of "
+                                 "the peak after the peak (0: never)", lo=0, hi=1, hi_open=True)
+    velocity: float = field(0.01, "pair/cluster: speed of the driven particles", unit="m/s",
+                            lo=0, lo_open=True)
+    steps: int = field(2000, "pair/cluster: number of time steps", lo=1)
 
 
 @dataclass
 class OutputSection:
-    dump_every: int = field(0, "write a LAMMPS dump of forces every N steps (0: none)", lo=0)
+    every: int | None = field(None, "steps between outputs (default: about 400 over the run)", lo=1)
+    snapshots: list[float] = field([], "strains (magnitudes) at which full snapshots are stored")
+    dump_every: int = field(0, "also write a LAMMPS dump (pair/cluster: forces.dump; specimens: "
+                            "dump.lammpstrj for MDAnalysis/OVITO) every N steps (0: none)", lo=0)
+    progress: bool = field(True, "progress bar on stderr")
+    depth_2d: float | None = field(None, "2D stress depth: stress = force / (width x depth_2d); "
+                                   "default d50 (docs/conventions.md)", unit="m", lo=0, lo_open=True)
 
 
 SECTIONS = {
-    "specimen": SpecimenSection, "pair": PairSection, "cluster": ClusterSection,
-    "material": MaterialSection, "model": ModelSection, "loading": LoadingSection,
-    "output": OutputSection,
+    "specimen": SpecimenSection, "grading": GradingSection, "packing": PackingSection,
+    "phases": PhasesSection, "material": MaterialSection, "aggregate": AggregateSection,
+    "cement": CementSection, "itz": ItzSection, "model": ModelSection, "loading": LoadingSection,
+    "output": OutputSection, "pair": PairSection, "cluster": ClusterSection,
 }
+SPECIMEN_SHAPES = ("prism", "dogbone")
 
 
 @dataclass
 class SceneSpec:
     specimen: SpecimenSection
-    pair: PairSection
-    cluster: ClusterSection
+    grading: GradingSection
+    packing: PackingSection
+    phases: PhasesSection
     material: MaterialSection
+    aggregate: MaterialSection
+    cement: MaterialSection
+    itz: MaterialSection
     model: ModelSection
     loading: LoadingSection
     output: OutputSection
+    pair: PairSection
+    cluster: ClusterSection
     source: str = ""
+    given: dict = dataclasses.field(default_factory=dict)  # keys present in the file, by section
 
+    @property
+    def is_specimen(self) -> bool:
+        return self.specimen.shape in SPECIMEN_SHAPES or bool(self.specimen.preset)
+
+    def model_obj(self) -> Model:
+        m = self.model
+        return Model(bond_law=m.bond_law, contact_law=m.contact_law, damping=m.damping,
+                     timestep=m.timestep, timestep_safety=m.timestep_safety, check_every=m.check_every)
+
+    # -- concrete specimens -----------------------------------------------------------------------
+    def outline(self):
+        from .geometry import Outline, named_outline
+
+        sp = self.specimen
+        if sp.preset:
+            clash = {"shape", "width", "height", "depth"} & set(self.given.get("specimen", ()))
+            if clash:
+                raise ParameterError(f"specimen.{sorted(clash)[0]} cannot be given with "
+                                     f"specimen.preset = {sp.preset!r} (use specimen.scale)")
+            return named_outline(sp.preset, sp.dimension, sp.scale)
+        return Outline(sp.shape, sp.width, sp.height, sp.depth, sp.dimension)
+
+    def specimen_spec(self):
+        from .grading import GradingCurve, Recipe
+        from .packing import PackingSettings
+        from .phases import PhaseModel
+        from .specimen import SpecimenSpec
+
+        g, pk, ph, sp = self.grading, self.packing, self.phases, self.specimen
+        curve = GradingCurve(g.d_min, g.d50, g.d_max, g.basis, g.axis)
+        phases = PhaseModel(ph.kind, concrete=self.material.material("concrete"),
+                            aggregate=self.aggregate.material("aggregate"),
+                            cement=self.cement.material("cement"), itz=self.itz.material("itz"),
+                            d_itz=ph.d_itz, d_cement=ph.d_cement)
+        return SpecimenSpec(
+            outline=self.outline(), grading=curve,
+            recipe=Recipe(g.volume_ratio, g.aggregate_fraction, g.d_aggregate),
+            phases=phases,
+            packing=PackingSettings(seed=pk.seed, placement_ratio=pk.placement_ratio,
+                                    damping=pk.damping, unbalanced_tol=pk.unbalanced_tol,
+                                    max_relax_steps=pk.max_relax_steps),
+            plate_thickness=sp.plate_thickness if sp.plate_thickness is not None else 0.5 * g.d_max,
+            size_class_ratio=sp.size_class_ratio, bond_gap=sp.bond_gap, plate_bonds=True,
+            measure_2d=sp.measure_2d, layer_depth=sp.layer_depth)
+
+    def loading_obj(self):
+        from .plates import UniaxialLoading
+
+        lo = self.loading
+        return UniaxialLoading(lo.mode, lo.strain_rate, lo.final_strain, lo.stop_fraction)
+
+    def uniaxial_test(self, progress=None):
+        """The UniaxialTest of this scene file (packs the specimen, or takes it from the cache)."""
+        from .specimen import build_specimen
+        from .uniaxial import RunOutput, UniaxialTest
+
+        if not self.is_specimen:
+            raise ParameterError(f"specimen.shape = {self.specimen.shape!r}: `run` needs a concrete "
+                                 f"specimen ({' or '.join(SPECIMEN_SHAPES)}, or a preset)")
+        spec = self.specimen_spec()
+        specimen = build_specimen(spec, use_cache=self.packing.cache, progress=progress)
+        out = self.output
+        return UniaxialTest(specimen, self.loading_obj(), self.model_obj(),
+                            RunOutput(out.every, tuple(out.snapshots), out.dump_every, out.progress),
+                            depth_2d=out.depth_2d, density_scaling=self.model.density_scaling,
+                            attrs={"scene": self.to_json(), "scene_source": self.source})
+
+    def to_json(self) -> str:
+        import json
+
+        return json.dumps({name: dataclasses.asdict(getattr(self, name)) for name in SECTIONS},
+                          sort_keys=True)
+
+    # -- test scenes: a pair or a cluster ---------------------------------------------------------
     def build(self):
-        """(Scene, Model, stages, outputs) of this scene file."""
+        """(Scene, Model, stages, outputs) of a pair / cluster scene, or of a specimen's test."""
+        if self.is_specimen:
+            test = self.uniaxial_test()
+            return test.scene, test.model, test.stages, test._extra_commands()
         mat = self.material.material()
         dim = self.specimen.dimension
         if self.specimen.shape == "pair":
@@ -192,9 +294,6 @@ class SceneSpec:
         else:
             scene = cubic_cluster(self.cluster, mat, dim)
             fixed, driven, axis = "bottom", "top", dim - 1
-        model = Model(bond_law=self.model.bond_law, contact_law=self.model.contact_law,
-                      damping=self.model.damping, timestep=self.model.timestep,
-                      timestep_safety=self.model.timestep_safety, check_every=self.model.check_every)
         v = np.zeros(3)
         v[axis] = self.loading.velocity * (1 if self.loading.mode == "tension" else -1)
         stages = [Stage(self.loading.steps, {"hold": Hold(fixed), "drive": Move(driven, tuple(v))},
@@ -203,7 +302,7 @@ class SceneSpec:
         if self.output.dump_every:
             outputs = [f"dump lmpdem_forces all custom {self.output.dump_every} forces.dump id x y z fx fy fz",
                        "dump_modify lmpdem_forces format float %.17g sort id"]
-        return scene, model, stages, outputs
+        return scene, self.model_obj(), stages, outputs
 
 
 def cubic_cluster(c: ClusterSection, mat: Material, dimension: int) -> Scene:
@@ -239,7 +338,8 @@ def from_dict(doc: dict, source: str = "") -> SceneSpec:
         if key not in SECTIONS:
             raise ParameterError(f"unknown section [{key}]; known sections: {', '.join(SECTIONS)}")
     parts = {name: schema.parse(cls, name, doc.get(name, {})) for name, cls in SECTIONS.items()}
-    return SceneSpec(**parts, source=source)
+    given = {name: tuple(doc.get(name, {})) for name in SECTIONS}
+    return SceneSpec(**parts, source=source, given=given)
 
 
 def schema_markdown() -> str:

@@ -43,7 +43,8 @@ class Simulation:
     workdir: where the data file, included files and logs go (a temporary folder if None)."""
 
     def __init__(self, scene: Scene, model: Model, stages: list[Stage], workdir=None,
-                 outputs: list[str] | None = None, engine_args: list[str] | None = None, comm=None):
+                 outputs: list[str] | None = None, engine_args: list[str] | None = None, comm=None,
+                 limit=None):
         self.scene = scene
         self.model = model
         self.stages = list(stages)
@@ -53,7 +54,7 @@ class Simulation:
             workdir = self._tmp.name
         self.workdir = Path(workdir)
         self.workdir.mkdir(parents=True, exist_ok=True)
-        self.deck: Deck = deckmod.build(scene, model, self.stages, outputs)
+        self.deck: Deck = deckmod.build(scene, model, self.stages, outputs, limit=limit)
         write_files(self.deck, self.workdir)
         self.engine = Engine(self.workdir, engine_args, comm)
         self.observers: list[Observer] = []

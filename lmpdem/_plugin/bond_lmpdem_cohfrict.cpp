@@ -21,6 +21,18 @@
 using namespace LAMMPS_NS;
 using namespace LMPDEM;
 
+// lane type of the vector bond kernel (see cohfrict_law.h): v2d = 2 bonds per SSE2 register
+#ifndef LMPDEM_LANES
+#define LMPDEM_LANES 2
+#endif
+#if LMPDEM_LANES == 4
+typedef v4d LaneType;
+#elif LMPDEM_LANES == 2
+typedef v2d LaneType;
+#else
+typedef double LaneType;
+#endif
+
 static const char *FIX_ID = "LMPDEM_BOND_HISTORY";
 static const char *HIST_NAME = "lmpdem_bond_hist";
 static const char *ACC_NAME = "lmpdem_bond_acc";
@@ -41,7 +53,7 @@ int BondLmpdemCohFrict::slot_of(int i, tagint partner) const
 BondLmpdemCohFrict::BondLmpdemCohFrict(LAMMPS *_lmp) :
     Bond(_lmp), Ec(nullptr), nuc(nullptr), tanmu(nullptr), Tstr(nullptr), Cstr(nullptr),
     idx_hist(-1), idx_acc(-1), r0_max_estimate(0.0), logfp(nullptr), slot_cache_stamp(-1),
-    slot_cache_valid(false)
+    slot_cache_valid(false), use_lanes(true), tension_contact(true)
 {
   partial_flag = 1;
   writedata = 1;
@@ -97,6 +109,28 @@ void BondLmpdemCohFrict::settings(int narg, char **arg)
         fputs("# step time id_A id_B mode x y z F_n F_s energy_released\n", logfp);
         fflush(logfp);
       }
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "tension") == 0) {
+      // contact (default): after a tension break a still-overlapping pair stays a cohesionless
+      // contact measured from r0; end: the interaction ends at once (YADE's literal rule)
+      if (iarg + 2 > narg) error->all(FLERR, "bond_style lmpdem/cohfrict: tension needs contact or end");
+      if (strcmp(arg[iarg + 1], "contact") == 0)
+        tension_contact = true;
+      else if (strcmp(arg[iarg + 1], "end") == 0)
+        tension_contact = false;
+      else
+        error->all(FLERR, "bond_style lmpdem/cohfrict: tension must be contact or end");
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "kernel") == 0) {
+      // lanes (default): the vector kernel; scalar: the reference path only (for testing that
+      // both give identical results)
+      if (iarg + 2 > narg) error->all(FLERR, "bond_style lmpdem/cohfrict: kernel needs lanes or scalar");
+      if (strcmp(arg[iarg + 1], "lanes") == 0)
+        use_lanes = true;
+      else if (strcmp(arg[iarg + 1], "scalar") == 0)
+        use_lanes = false;
+      else
+        error->all(FLERR, "bond_style lmpdem/cohfrict: kernel must be lanes or scalar");
       iarg += 2;
     } else
       error->all(FLERR, "Unknown bond_style lmpdem/cohfrict keyword {}", arg[iarg]);
@@ -194,137 +228,146 @@ void BondLmpdemCohFrict::log_break(bigint id_a, bigint id_b, const char *mode, c
 
 /* ---------------------------------------------------------------------- */
 
-void BondLmpdemCohFrict::compute(int eflag, int vflag)
+// What one force evaluation shares between the per-bond routines.
+struct BondLmpdemCohFrict::Ctx {
+  double **x, **v, **omega, **f, **torque, **hist, **acc;
+  const double *radius;
+  const tagint *tag;
+  tagint **bond_atom;
+  int *num_bond;
+  int **bondlist;
+  int nlocal;
+  bool advance;
+  double dt;
+  // current-state tallies of this evaluation (stored in cur[] at the end)
+  double en, es, nintact, nsliding;
+  int nremoved;
+};
+
+// One bond, every case (first step, breaks, sliding, removal, setup calls, energy/virial
+// tallies): the reference implementation of the law.  bond_lanes() evaluates the common case
+// (intact bond, regular step, no break) of several bonds at once, bit-identically.
+void BondLmpdemCohFrict::bond_scalar(Ctx &c, int n)
 {
-  ev_init(eflag, vflag);
+  double **x = c.x;
+  const tagint *tag = c.tag;
+  const int nlocal = c.nlocal;
+  const int type = c.bondlist[n][2];
+  if (type <= 0) return;
+  const int iA = slot_cache[n].iA, iB = slot_cache[n].iB;
+  int sA = slot_cache[n].sA, sB = slot_cache[n].sB;
+  if (!slot_cache_valid) {    // a bond was removed earlier in this loop: slots may have moved
+    sA = (iA < nlocal) ? find_slot(c.bond_atom[iA], c.num_bond[iA], tag[iB]) : -1;
+    sB = (iB < nlocal) ? find_slot(c.bond_atom[iB], c.num_bond[iB], tag[iA]) : -1;
+  }
+  if (sA < 0 && sB < 0)
+    error->one(FLERR, "lmpdem/cohfrict: bond {}-{} has no history slot", tag[iA], tag[iB]);
+  double *hA = (sA >= 0) ? c.hist[iA] + NH * sA : nullptr;
+  double *hB = (sB >= 0) ? c.hist[iB] + NH * sB : nullptr;
+  const double *h = hA ? hA : hB;
 
-  double **x = atom->x;
-  double **v = atom->v;
-  double **omega = atom->omega;
-  double **f = atom->f;
-  double **torque = atom->torque;
-  double *radius = atom->radius;
-  tagint *tag = atom->tag;
-  tagint **bond_atom = atom->bond_atom;
-  int *num_bond = atom->num_bond;
-  const int nlocal = atom->nlocal;
-  int **bondlist = neighbor->bondlist;
-  const int nbondlist = neighbor->nbondlist;
-  double **hist = atom->darray[idx_hist];
-  double **acc = atom->darray[idx_acc];
+  double r0 = h[H_R0];
+  V3 fs = load3(h + H_FS);
+  V3 np = load3(h + H_NPREV);
+  int state = static_cast<int>(h[H_STATE]);
 
-  // the setup force call of every run must not advance the incremental history
-  const bool advance = !update->setupflag;
-  const double dt = update->dt;
+  const double RA = c.radius[iA], RB = c.radius[iB];
+  Geometry g;
+  geometry(x[iA], x[iB], RA, RB, g);
+  const double kn = normal_stiffness(Ec[type], RA, RB);
+  const double ks = nuc[type] * kn;
+  const double tm = tanmu[type];
 
-  for (double &c : cur) c = 0.0;
-  int nremoved = 0;
-
-  // slots of each bond in its atoms' arrays: found by tag search after each neighbour build
-  // (atom indices change) or bond removal (slots move), reused otherwise
-  if (!slot_cache_valid || slot_cache_stamp != neighbor->ncalls ||
-      (int) slot_cache.size() != 2 * nbondlist) {
-    slot_cache.resize(2 * nbondlist);
-    for (int n = 0; n < nbondlist; n++) {
-      int iA = bondlist[n][0], iB = bondlist[n][1];
-      if (tag[iB] < tag[iA]) std::swap(iA, iB);
-      slot_cache[2 * n] = (iA < nlocal) ? find_slot(bond_atom[iA], num_bond[iA], tag[iB]) : -1;
-      slot_cache[2 * n + 1] = (iB < nlocal) ? find_slot(bond_atom[iB], num_bond[iB], tag[iA]) : -1;
-    }
-    slot_cache_stamp = neighbor->ncalls;
-    slot_cache_valid = true;
+  V3 fprev = fs;    // shear force of the previous step, carried into the current frame
+  if (state == UNSET) {
+    // reference state: the distance when the bond is first computed
+    r0 = g.r;
+    fs = {0.0, 0.0, 0.0};
+    fprev = fs;
+    np = g.n;
+    state = INTACT;
+  } else if (c.advance) {
+    advance_shear(g, c.v[iA], c.v[iB], c.omega[iA], c.omega[iB], ks, c.dt, fs, np, &fprev);
   }
 
-  for (int n = 0; n < nbondlist; n++) {
-    const int type = bondlist[n][2];
-    if (type <= 0) continue;
-    int iA = bondlist[n][0], iB = bondlist[n][1];
-    if (tag[iB] < tag[iA]) std::swap(iA, iB);
+  double fn = kn * (r0 - g.r);
+  // normal force of the previous step: the centres moved by dt v in this step (v is the
+  // half-step velocity at force time); released energies use it to stay consistent with the
+  // integrator (released_energy in cohfrict_law.h)
+  double fn_prev = fn;
+  if (c.advance) {
+    const double *vA = c.v[iA], *vB = c.v[iB];
+    const V3 dp = {g.r * g.n.x - c.dt * (vB[0] - vA[0]), g.r * g.n.y - c.dt * (vB[1] - vA[1]),
+                   g.r * g.n.z - c.dt * (vB[2] - vA[2])};
+    fn_prev = kn * (r0 - std::sqrt(dot(dp, dp)));
+  }
+  double fs2 = dot(fs, fs);    // |F_s|^2, kept up to date below
+  const double fs_trial = std::sqrt(fs2);
+  enum { NOBREAK, TENSION, SHEAR } event = NOBREAK;
+  double released = 0.0, friction = 0.0;
+  const double fn_trial = fn;
+  bool remove = false;
 
-    int sA = slot_cache[2 * n], sB = slot_cache[2 * n + 1];
-    if (!slot_cache_valid) {    // a bond was removed earlier in this loop: slots may have moved
-      sA = (iA < nlocal) ? find_slot(bond_atom[iA], num_bond[iA], tag[iB]) : -1;
-      sB = (iB < nlocal) ? find_slot(bond_atom[iB], num_bond[iB], tag[iA]) : -1;
-    }
-    if (sA < 0 && sB < 0) error->one(FLERR, "lmpdem/cohfrict: bond {}-{} has no history slot", tag[iA], tag[iB]);
-    double *hA = (sA >= 0) ? hist[iA] + NH * sA : nullptr;
-    double *hB = (sB >= 0) ? hist[iB] + NH * sB : nullptr;
-    const double *h = hA ? hA : hB;
-
-    double r0 = h[H_R0];
-    double fs[3] = {h[H_FS], h[H_FS + 1], h[H_FS + 2]};
-    double np[3] = {h[H_NPREV], h[H_NPREV + 1], h[H_NPREV + 2]};
-    int state = static_cast<int>(h[H_STATE]);
-
-    const double RA = radius[iA], RB = radius[iB];
-    Geometry g;
-    geometry(x[iA], x[iB], RA, RB, g);
-    const double kn = normal_stiffness(Ec[type], RA, RB);
-    const double ks = nuc[type] * kn;
+  if (state == INTACT) {
     const double rmin = std::min(RA, RB);
     const double Ft = Tstr[type] * rmin * rmin;
     const double Fc = Cstr[type] * rmin * rmin;
-    const double tm = tanmu[type];
-
-    if (state == UNSET) {
-      // reference state: the distance when the bond is first computed
-      r0 = g.r;
-      fs[0] = fs[1] = fs[2] = 0.0;
-      np[0] = g.n[0];
-      np[1] = g.n[1];
-      np[2] = g.n[2];
-      state = INTACT;
-    } else if (advance) {
-      advance_shear(g, v[iA], v[iB], omega[iA], omega[iB], ks, dt, fs, np);
-    }
-
-    double fn = kn * (r0 - g.r);
-    const double fs_trial = std::sqrt(dot3(fs, fs));
-    enum { NOBREAK, TENSION, SHEAR } event = NOBREAK;
-    double released = 0.0, friction = 0.0;
-    const double fn_trial = fn;
-    bool remove = false;
-
-    if (state == INTACT) {
-      if (-fn >= Ft) {
-        // tension break: the interaction ends, all stored energy is released
-        event = TENSION;
-        released = spring_energy(fn * fn, kn) + spring_energy(fs_trial * fs_trial, ks);
-        remove = true;
-      } else if (fs_trial > std::max(0.0, Fc + fn * tm)) {
-        // shear break (YADE compares with max(0, F_c + F_n tan_mu)): becomes a sliding contact
-        event = SHEAR;
+    if (-fn >= Ft) {
+      // tension break: cohesion is lost and all stored energy is released
+      event = TENSION;
+      released = released_energy(fn * fn_prev, kn) + released_energy(dot(fs, fprev), ks);
+      if (tension_contact) {
+        // while the spheres still overlap the pair stays a contact measured from r0, with no
+        // force now (r > r0): the pair style measures from R_A + R_B and would push the pair
+        // apart with K_n (R_A + R_B - r) at once.  It ends as a sliding contact does.
         state = SLIDING;
-      }
-    }
-    if (state == SLIDING && !remove) {
-      // frictional contact with the same r0: no tension, Coulomb cap (also on the break step)
-      if (fn < 0.0) {
-        if (event == SHEAR) released += spring_energy(fn * fn, kn);
-        fn = 0.0;
-      }
-      if (advance || event == SHEAR) {
-        const double drop = cap_shear(fs, fn * tm, ks);
-        if (event == SHEAR)
-          released += drop;
-        else
-          friction += drop;
-      }
-      // the sliding contact ends once the particles no longer touch (nor are pressed)
-      if (g.r >= std::max(r0, RA + RB)) {
-        const double left = spring_energy(fn * fn, kn) + spring_energy(dot3(fs, fs), ks);
-        if (event == SHEAR)
-          released += left;
-        else
-          friction += left;
+        fs = {0.0, 0.0, 0.0};
+        fprev = fs;
+        fs2 = 0.0;
+      } else {
         remove = true;
       }
+    } else if (fs_trial > std::max(0.0, Fc + fn * tm)) {
+      // shear break (YADE compares with max(0, F_c + F_n tan_mu)): becomes a sliding contact
+      event = SHEAR;
+      state = SLIDING;
     }
+  }
+  if (state == SLIDING && !remove) {
+    // frictional contact with the same r0: no tension, Coulomb cap (also on the break step)
+    if (fn < 0.0) {
+      if (event == SHEAR) released += released_energy(fn * fn_prev, kn);
+      fn = 0.0;
+    }
+    if (c.advance || event == SHEAR) {
+      const double cap = fn * tm;
+      const bool capped = !(fs2 <= cap * cap);    // cap_shear's own test
+      const double drop = cap_shear(fs, fs2, cap, ks, fprev);
+      if (capped) fs2 = dot(fs, fs);
+      if (event == SHEAR)
+        released += drop;
+      else
+        friction += drop;
+    }
+    // the sliding contact ends once the particles no longer touch (nor are pressed); its forces
+    // of this step are never applied
+    if (g.r >= std::max(r0, RA + RB)) {
+      const double left = released_energy(fn * std::max(fn_prev, 0.0), kn) +
+          released_energy(dot(fs, fprev), ks);
+      if (event != NOBREAK)
+        released += left;
+      else
+        friction += left;
+      remove = true;
+    }
+  }
 
-    const bool mineA = iA < nlocal;    // tallies and log lines belong to the lower-tag atom
+  const bool mineA = iA < nlocal;    // tallies and log lines belong to the lower-tag atom
+  if (event != NOBREAK || friction != 0.0) {
+    double **acc = c.acc;
     if (event != NOBREAK && mineA) {
-      const double xc[3] = {x[iA][0] + g.aA * g.n[0], x[iA][1] + g.aA * g.n[1],
-                            x[iA][2] + g.aA * g.n[2]};
+      const double xc[3] = {x[iA][0] + g.aA * g.n.x, x[iA][1] + g.aA * g.n.y,
+                            x[iA][2] + g.aA * g.n.z};
       log_break(tag[iA], tag[iB], event == TENSION ? "tension" : "shear", xc, fn_trial, fs_trial,
                 released);
       if (event == TENSION) {
@@ -336,60 +379,236 @@ void BondLmpdemCohFrict::compute(int eflag, int vflag)
       }
     }
     if (mineA && friction != 0.0) acc[iA][A_FRICTION] += friction;
-
-    if (remove) {
-      // no force on the removal step; the pair style takes the pair over at the next step
-      bondlist[n][2] = 0;
-      slot_cache_valid = false;    // slots of other bonds of these atoms move
-      if (iA < nlocal) remove_bond(iA, tag[iB]);
-      if (iB < nlocal) remove_bond(iB, tag[iA]);
-      if (mineA) nremoved++;
-      continue;
-    }
-
-    double *hs[2] = {hA, hB};
-    for (double *hh : hs) {
-      if (!hh) continue;
-      hh[H_R0] = r0;
-      hh[H_FS] = fs[0];
-      hh[H_FS + 1] = fs[1];
-      hh[H_FS + 2] = fs[2];
-      hh[H_NPREV] = np[0];
-      hh[H_NPREV + 1] = np[1];
-      hh[H_NPREV + 2] = np[2];
-      hh[H_STATE] = state;
-    }
-
-    double fB[3], tA[3], tB[3];
-    contact_forces(g, fn, fs, fB, tA, tB);
-    if (iA < nlocal) {
-      for (int d = 0; d < 3; d++) {
-        f[iA][d] -= fB[d];
-        torque[iA][d] += tA[d];
-      }
-    }
-    if (iB < nlocal) {
-      for (int d = 0; d < 3; d++) {
-        f[iB][d] += fB[d];
-        torque[iB][d] += tB[d];
-      }
-    }
-
-    if (mineA || evflag) {
-      const double en = spring_energy(fn * fn, kn);
-      const double es = spring_energy(dot3(fs, fs), ks);
-      if (mineA) {
-        cur[C_EN] += en;
-        cur[C_ES] += es;
-        cur[state == INTACT ? C_NINTACT : C_NSLIDING] += 1.0;
-      }
-      if (evflag)
-        ev_tally_xyz(iA, iB, nlocal, 0, en + es, -fB[0], -fB[1], -fB[2], x[iA][0] - x[iB][0],
-                     x[iA][1] - x[iB][1], x[iA][2] - x[iB][2]);
-    }
   }
 
+  if (remove) {
+    // no force on the removal step; the pair style takes the pair over at the next step
+    c.bondlist[n][2] = 0;
+    slot_cache_valid = false;    // slots of other bonds of these atoms move
+    if (iA < nlocal) remove_bond(iA, tag[iB]);
+    if (iB < nlocal) remove_bond(iB, tag[iA]);
+    if (mineA) c.nremoved++;
+    return;
+  }
+
+  const double dstate = state;
+  for (double *hh : {hA, hB}) {
+    if (!hh) continue;
+    hh[H_R0] = r0;
+    store3(hh + H_FS, fs);
+    store3(hh + H_NPREV, np);
+    hh[H_STATE] = dstate;
+  }
+
+  V3 fB, tA, tB;
+  contact_forces(g, fn, fs, fB, tA, tB);
+  if (iA < nlocal) {
+    double *fa = c.f[iA], *ta = c.torque[iA];
+    fa[0] -= fB.x;
+    fa[1] -= fB.y;
+    fa[2] -= fB.z;
+    ta[0] += tA.x;
+    ta[1] += tA.y;
+    ta[2] += tA.z;
+  }
+  if (iB < nlocal) {
+    double *fb = c.f[iB], *tb = c.torque[iB];
+    fb[0] += fB.x;
+    fb[1] += fB.y;
+    fb[2] += fB.z;
+    tb[0] += tB.x;
+    tb[1] += tB.y;
+    tb[2] += tB.z;
+  }
+
+  if (mineA || evflag) {
+    const double en = spring_energy(fn * fn, kn);
+    const double es = spring_energy(fs2, ks);
+    if (mineA) {
+      c.en += en;
+      c.es += es;
+      if (state == INTACT)
+        c.nintact += 1.0;
+      else
+        c.nsliding += 1.0;
+    }
+    if (evflag)
+      ev_tally_xyz(iA, iB, nlocal, 0, en + es, -fB.x, -fB.y, -fB.z, x[iA][0] - x[iB][0],
+                   x[iA][1] - x[iB][1], x[iA][2] - x[iB][2]);
+  }
+}
+
+// Bonds n .. n+N-1 (N = lanes of T) in one vector evaluation of the law.  Used in regular
+// steps without energy/virial tallies; a bond that is not intact or lacks a history slot is
+// left to bond_scalar(), and so is a bond that breaks in this step (its vector results are
+// dropped; nothing was written).  Results are committed in bond order, so forces and tallies
+// are summed in the same order as by bond_scalar() alone.
+template <class T> void BondLmpdemCohFrict::bond_lanes(Ctx &c, int n)
+{
+  using L = Lanes<T>;
+  using G = Gather<T>;
+  constexpr int N = L::N;
+  const BondSlots *bs = slot_cache.data() + n;
+  int type[N], iA[N], iB[N];
+  double *hA[N], *hB[N];
+  const double *h[N];
+  bool ok = true;
+#pragma GCC unroll 4
+  for (int l = 0; l < N; l++) {
+    type[l] = c.bondlist[n + l][2];
+    iA[l] = bs[l].iA;
+    iB[l] = bs[l].iB;
+    hA[l] = (bs[l].sA >= 0) ? c.hist[iA[l]] + NH * bs[l].sA : nullptr;
+    hB[l] = (bs[l].sB >= 0) ? c.hist[iB[l]] + NH * bs[l].sB : nullptr;
+    h[l] = hA[l] ? hA[l] : hB[l];
+    ok = ok && type[l] > 0 && h[l] && h[l][H_STATE] == (double) INTACT;
+  }
+  if (!ok) {
+    for (int l = 0; l < N; l++) bond_scalar(c, n + l);
+    return;
+  }
+
+  const V3T<T> xA = gather3_row<T>(c.x, iA), xB = gather3_row<T>(c.x, iB);
+  const T RA = G::vec(c.radius, iA), RB = G::vec(c.radius, iB);
+  GeometryT<T> g;
+  geometry<T>({xB.x - xA.x, xB.y - xA.y, xB.z - xA.z}, RA, RB, g);
+  const T kn = normal_stiffness<T>(G::vec(Ec, type), RA, RB);
+  const T ks = G::vec(nuc, type) * kn;
+  const T tm = G::vec(tanmu, type);
+  const T r0 = G::ptr(h, H_R0);
+  V3T<T> fs = gather3_ptr<T>(h, H_FS);
+  V3T<T> np = gather3_ptr<T>(h, H_NPREV);
+  advance_shear<T>(g, gather3_row<T>(c.v, iA), gather3_row<T>(c.v, iB),
+                   gather3_row<T>(c.omega, iA), gather3_row<T>(c.omega, iB), ks, c.dt, fs, np);
+  const T fn = kn * (r0 - g.r);
+  const T fs2 = dot(fs, fs);
+  const T fs_trial = L::sqrt(fs2);
+  const T rmin = L::sel(RB < RA, RB, RA);    // std::min(RA, RB)
+  const T Ft = G::vec(Tstr, type) * rmin * rmin;
+  const T Fc = G::vec(Cstr, type) * rmin * rmin;
+  const T smax = Fc + fn * tm;
+  const auto brk = (-fn >= Ft) | (fs_trial > L::sel(0.0 < smax, smax, T{}));
+  V3T<T> fB, tA, tB;
+  contact_forces<T>(g, fn, fs, fB, tA, tB);
+  const T en = spring_energy<T>(fn * fn, kn);
+  const T es = spring_energy<T>(fs2, ks);
+
+  const int nlocal = c.nlocal;
+#pragma GCC unroll 4
+  for (int l = 0; l < N; l++) {
+    // a break, or slots moved by a removal earlier in this loop: the reference path
+    if (L::lane(brk, l) || !slot_cache_valid) {
+      bond_scalar(c, n + l);
+      continue;
+    }
+    const double f0 = L::get(fs.x, l), f1 = L::get(fs.y, l), f2 = L::get(fs.z, l);
+    const double n0 = L::get(np.x, l), n1 = L::get(np.y, l), n2 = L::get(np.z, l);
+    // r0 and the state (intact) are unchanged
+    if (double *hh = hA[l]) {
+      hh[H_FS] = f0;
+      hh[H_FS + 1] = f1;
+      hh[H_FS + 2] = f2;
+      hh[H_NPREV] = n0;
+      hh[H_NPREV + 1] = n1;
+      hh[H_NPREV + 2] = n2;
+    }
+    if (double *hh = hB[l]) {
+      hh[H_FS] = f0;
+      hh[H_FS + 1] = f1;
+      hh[H_FS + 2] = f2;
+      hh[H_NPREV] = n0;
+      hh[H_NPREV + 1] = n1;
+      hh[H_NPREV + 2] = n2;
+    }
+    const double bx = L::get(fB.x, l), by = L::get(fB.y, l), bz = L::get(fB.z, l);
+    if (iA[l] < nlocal) {
+      double *fa = c.f[iA[l]], *ta = c.torque[iA[l]];
+      fa[0] -= bx;
+      fa[1] -= by;
+      fa[2] -= bz;
+      ta[0] += L::get(tA.x, l);
+      ta[1] += L::get(tA.y, l);
+      ta[2] += L::get(tA.z, l);
+      c.en += L::get(en, l);
+      c.es += L::get(es, l);
+      c.nintact += 1.0;
+    }
+    if (iB[l] < nlocal) {
+      double *fb = c.f[iB[l]], *tb = c.torque[iB[l]];
+      fb[0] += bx;
+      fb[1] += by;
+      fb[2] += bz;
+      tb[0] += L::get(tB.x, l);
+      tb[1] += L::get(tB.y, l);
+      tb[2] += L::get(tB.z, l);
+    }
+  }
+}
+
+void BondLmpdemCohFrict::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+
+  Ctx c;
+  c.x = atom->x;
+  c.v = atom->v;
+  c.omega = atom->omega;
+  c.f = atom->f;
+  c.torque = atom->torque;
+  c.hist = atom->darray[idx_hist];
+  c.acc = atom->darray[idx_acc];
+  c.radius = atom->radius;
+  c.tag = atom->tag;
+  c.bond_atom = atom->bond_atom;
+  c.num_bond = atom->num_bond;
+  c.bondlist = neighbor->bondlist;
+  c.nlocal = atom->nlocal;
+  // the setup force call of every run must not advance the incremental history
+  c.advance = !update->setupflag;
+  c.dt = update->dt;
+  c.en = c.es = c.nintact = c.nsliding = 0.0;
+  c.nremoved = 0;
+  const int nbondlist = neighbor->nbondlist;
+  const tagint *tag = c.tag;
+
+  // slots of each bond in its atoms' arrays: found by tag search after each neighbour build
+  // (atom indices change) or bond removal (slots move), reused otherwise.  Entries are stored
+  // with A (the lower tag) first.
+  if (!slot_cache_valid || slot_cache_stamp != neighbor->ncalls ||
+      (int) slot_cache.size() != nbondlist) {
+    slot_cache.resize(nbondlist);
+    for (int n = 0; n < nbondlist; n++) {
+      int iA = c.bondlist[n][0], iB = c.bondlist[n][1];
+      if (tag[iB] < tag[iA]) std::swap(iA, iB);
+      BondSlots &bs = slot_cache[n];
+      bs.iA = iA;
+      bs.iB = iB;
+      bs.sA = (iA < c.nlocal) ? find_slot(c.bond_atom[iA], c.num_bond[iA], tag[iB]) : -1;
+      bs.sB = (iB < c.nlocal) ? find_slot(c.bond_atom[iB], c.num_bond[iB], tag[iA]) : -1;
+    }
+    slot_cache_stamp = neighbor->ncalls;
+    slot_cache_valid = true;
+  }
+
+  int n = 0;
+  if (use_lanes && c.advance && !evflag) {
+    // regular step: LMPDEM_LANES bonds at a time while the slot cache holds (a removal makes
+    // the remaining bonds of this evaluation look their slots up again)
+    constexpr int NL = Lanes<LaneType>::N;
+    while (n + NL <= nbondlist && slot_cache_valid) {
+      bond_lanes<LaneType>(c, n);
+      n += NL;
+    }
+  }
+  for (; n < nbondlist; n++) bond_scalar(c, n);
+
+  cur[C_EN] = c.en;
+  cur[C_ES] = c.es;
+  cur[C_NINTACT] = c.nintact;
+  cur[C_NSLIDING] = c.nsliding;
+
   // atom->nbonds is global: every rank subtracts the bonds removed anywhere
+  int nremoved = c.nremoved;
   if (comm->nprocs > 1) {
     int all = 0;
     MPI_Allreduce(&nremoved, &all, 1, MPI_INT, MPI_SUM, world);
@@ -444,6 +663,20 @@ double BondLmpdemCohFrict::equilibrium_distance(int /*i*/)
   }
   // Comm multiplies this by a 1.5 heuristic for newton_bond off: undo it (as BPM does)
   return r0_max_estimate / 1.5;
+}
+
+void BondLmpdemCohFrict::write_restart_settings(FILE *fp)
+{
+  const int flag = tension_contact ? 1 : 0;
+  fwrite(&flag, sizeof(int), 1, fp);
+}
+
+void BondLmpdemCohFrict::read_restart_settings(FILE *fp)
+{
+  int flag = 1;
+  if (comm->me == 0) utils::sfread(FLERR, &flag, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&flag, 1, MPI_INT, 0, world);
+  tension_contact = flag != 0;
 }
 
 void BondLmpdemCohFrict::write_restart(FILE *fp)

@@ -29,6 +29,8 @@ class BondLmpdemCohFrict : public Bond {
   void init_style() override;
   double equilibrium_distance(int) override;
   void write_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
   void read_restart(FILE *) override;
   void write_data(FILE *) override;
   double single(int, double, int, int, double &) override;
@@ -44,9 +46,22 @@ class BondLmpdemCohFrict : public Bond {
   double cur[NCUR];
   double r0_max_estimate;
   FILE *logfp;
-  std::vector<int> slot_cache;    // per bondlist entry: slot in A's and in B's bond arrays
+  // per bondlist entry: local indices of A (lower tag) and B, and the bond's slot in A's and
+  // in B's bond arrays (-1 for a ghost atom)
+  struct BondSlots {
+    int iA, iB, sA, sB;
+  };
+  std::vector<BondSlots> slot_cache;
   bigint slot_cache_stamp;
   bool slot_cache_valid;
+  bool use_lanes;    // vector kernel in regular steps (bond_style keyword kernel lanes|scalar)
+  bool tension_contact;    // keyword tension contact|end: what a tension break leaves behind
+
+  // per-bond kernels of compute() (bond_lmpdem_cohfrict.cpp); hidden: called directly, not
+  // through the PLT
+  struct Ctx;
+  __attribute__((visibility("hidden"))) void bond_scalar(Ctx &, int n);
+  template <class T> __attribute__((visibility("hidden"))) void bond_lanes(Ctx &, int n);
 
   void allocate();
   int slot_of(int i, tagint partner) const;

@@ -80,28 +80,29 @@ void FixLmpdemDampingTally::post_force(int)
   // in 2d only x, y forces and the z torque do work (enforce2d may come later in the list)
   const bool two_d = domain->dimension == 2;
   const int kf_end = two_d ? 2 : 3, kt_begin = two_d ? 2 : 0;
+  // force removed from a component: f - f' = f' (1/(1 - gamma sgn) - 1), indexed by sgn >= 0
+  const double cl[2] = {1.0 / (1.0 + gamma_lin) - 1.0, 1.0 / (1.0 - gamma_lin) - 1.0};
+  const double ca[2] = {1.0 / (1.0 + gamma_ang) - 1.0, 1.0 / (1.0 - gamma_ang) - 1.0};
 
+  double sl = 0.0, sa = 0.0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const double m = rmass[i];
-    const double I = inertia * m * radius[i] * radius[i];
+    const double hm = dth / m;
+    const double hI = dth / (inertia * m * radius[i] * radius[i]);
+    const double *fi = f[i], *vi = v[i], *ti = torque[i], *wi = omega[i];
     for (int k = 0; k < kf_end; k++) {
-      const double fp = f[i][k];
-      if (fp == 0.0) continue;
-      const double s = (fp * v[i][k] >= 0.0) ? 1.0 : -1.0;
-      const double fu = fp / (1.0 - gamma_lin * s);
-      const double vmid = v[i][k] + dth * fp / m;
-      dlin -= (fp - fu) * vmid * dt;
+      const double fp = fi[k];
+      // (f - f') (v + dt f'/(2m)), 0 for f' = 0; times dt below
+      sl += fp * cl[fp * vi[k] >= 0.0] * (vi[k] + hm * fp);
     }
     for (int k = kt_begin; k < 3; k++) {
-      const double tp = torque[i][k];
-      if (tp == 0.0) continue;
-      const double s = (tp * omega[i][k] >= 0.0) ? 1.0 : -1.0;
-      const double tu = tp / (1.0 - gamma_ang * s);
-      const double wmid = omega[i][k] + dth * tp / I;
-      dang -= (tp - tu) * wmid * dt;
+      const double tp = ti[k];
+      sa += tp * ca[tp * wi[k] >= 0.0] * (wi[k] + hI * tp);
     }
   }
+  dlin += sl * dt;
+  dang += sa * dt;
 }
 
 double FixLmpdemDampingTally::compute_scalar()

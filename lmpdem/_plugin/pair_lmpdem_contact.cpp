@@ -25,7 +25,7 @@ static const char *ACC_NAME = "lmpdem_contact_acc";
 
 PairLmpdemContact::PairLmpdemContact(LAMMPS *_lmp) :
     Pair(_lmp), Ec(nullptr), nuc(nullptr), tanmu(nullptr), maxrad(nullptr), maxslots(24),
-    idx_hist(-1), idx_acc(-1)
+    idx_hist(-1), idx_acc(-1), ncount_stamp(-1)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -128,6 +128,7 @@ void PairLmpdemContact::init_style()
   idx_hist = idx[0];
   idx_acc = idx[1];
   used.assign(maxslots + 1, 0);
+  ncount_stamp = -1;
 }
 
 double PairLmpdemContact::init_one(int i, int j)
@@ -156,36 +157,54 @@ void PairLmpdemContact::compute(int eflag, int vflag)
   double **omega = atom->omega;
   double **f = atom->f;
   double **torque = atom->torque;
-  double *radius = atom->radius;
-  int *type = atom->type;
-  tagint *tag = atom->tag;
-  double *special_lj = force->special_lj;
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  const double *special_lj = force->special_lj;
   double **hist = atom->darray[idx_hist];
   double **acc = atom->darray[idx_acc];
+  char *usedk = used.data();
 
   const bool advance = !update->setupflag;
   const double dt = update->dt;
-  for (double &c : cur) c = 0.0;
+  double cur_en = 0.0, cur_es = 0.0, cur_n = 0.0;
 
   const int inum = list->inum;
-  int *ilist = list->ilist;
-  int *numneigh = list->numneigh;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
+
+  // Number of history slots in use per local atom, mirrored from column 0 of the (large,
+  // 8 + 56 * slots bytes per atom) history array so that atoms without contacts never touch
+  // their history row.  Local atoms are renumbered only when neighbour lists are rebuilt
+  // (sorting, migration, setup, restart), so the mirror is refreshed after every build.
+  const int nlocal = atom->nlocal;
+  if (ncount_stamp != neighbor->ncalls || (int) ncount.size() < nlocal) {
+    ncount.resize(atom->nmax > nlocal ? atom->nmax : nlocal);
+    for (int i = 0; i < nlocal; i++) ncount[i] = static_cast<int>(hist[i][0]);
+    ncount_stamp = neighbor->ncalls;
+  }
+  int *ncnt = ncount.data();
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     double *h = hist[i];
-    int nc = static_cast<int>(h[0]);
-    for (int k = 0; k < nc; k++) used[k] = 0;
+    const int nc0 = ncnt[i];
+    int nc = nc0;
+    for (int k = 0; k < nc; k++) usedk[k] = 0;
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
+    const double *xi = x[i];
+    const double radi = radius[i];
+    const tagint tagi = tag[i];
+    int nseen = 0;
 
     for (int jj = 0; jj < jnum; jj++) {
       int j = jlist[jj];
       if (special_lj[sbmask(j)] == 0.0) continue;    // bonded: the bond style owns the pair
       j &= NEIGHMASK;
-      const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
-      const double radsum = radius[i] + radius[j];
+      const double dx = x[j][0] - xi[0], dy = x[j][1] - xi[1], dz = x[j][2] - xi[2];
+      const double radsum = radi + radius[j];
       if (dx * dx + dy * dy + dz * dz >= radsum * radsum) continue;
 
       const double tj = static_cast<double>(tag[j]);
@@ -196,12 +215,13 @@ void PairLmpdemContact::compute(int eflag, int vflag)
           break;
         }
 
-      const bool i_is_A = tag[i] < tag[j];
+      const bool i_is_A = tagi < tag[j];
       const int iA = i_is_A ? i : j, iB = i_is_A ? j : i;
       Geometry g;
       geometry(x[iA], x[iB], radius[iA], radius[iB], g);
 
       double *hs;
+      V3 fs, np;
       if (s < 0) {
         if (nc == maxslots)
           error->one(FLERR,
@@ -211,64 +231,79 @@ void PairLmpdemContact::compute(int eflag, int vflag)
         s = nc++;
         hs = h + 1 + NS * s;
         hs[S_TAG] = tj;
-        hs[S_FS] = hs[S_FS + 1] = hs[S_FS + 2] = 0.0;
-        hs[S_NPREV] = g.n[0];
-        hs[S_NPREV + 1] = g.n[1];
-        hs[S_NPREV + 2] = g.n[2];
-      } else
+        fs = {0.0, 0.0, 0.0};
+        np = g.n;
+      } else {
         hs = h + 1 + NS * s;
-      used[s] = 1;
+        fs = load3(hs + S_FS);
+        np = load3(hs + S_NPREV);
+      }
+      if (!usedk[s]) {    // (a periodic image of the same partner reuses its slot)
+        usedk[s] = 1;
+        nseen++;
+      }
 
       const int ti = type[iA], tjj = type[iB];
       const double kn = normal_stiffness(Ec[ti][tjj], radius[iA], radius[iB]);
       const double ks = nuc[ti][tjj] * kn;
-      double *fs = hs + S_FS;
-      double *np = hs + S_NPREV;
       double drop = 0.0;
       const double fn = kn * g.delta;
       if (advance) {
-        advance_shear(g, v[iA], v[iB], omega[iA], omega[iB], ks, dt, fs, np);
-        drop = cap_shear(fs, fn * tanmu[ti][tjj], ks);
+        V3 fprev;
+        advance_shear(g, v[iA], v[iB], omega[iA], omega[iB], ks, dt, fs, np, &fprev);
+        drop = cap_shear(fs, fn * tanmu[ti][tjj], ks, fprev);
       }
+      store3(hs + S_FS, fs);
+      store3(hs + S_NPREV, np);
 
-      double fB[3], tA[3], tB[3];
+      V3 fB, tA, tB;
       contact_forces(g, fn, fs, fB, tA, tB);
-      double fi[3];
+      V3 fi;
+      double *ti_ = torque[i];
       if (i_is_A) {
-        for (int d = 0; d < 3; d++) {
-          fi[d] = -fB[d];
-          torque[i][d] += tA[d];
-        }
+        fi = {-fB.x, -fB.y, -fB.z};
+        ti_[0] += tA.x;
+        ti_[1] += tA.y;
+        ti_[2] += tA.z;
       } else {
-        for (int d = 0; d < 3; d++) {
-          fi[d] = fB[d];
-          torque[i][d] += tB[d];
-        }
+        fi = fB;
+        ti_[0] += tB.x;
+        ti_[1] += tB.y;
+        ti_[2] += tB.z;
       }
-      f[i][0] += fi[0];
-      f[i][1] += fi[1];
-      f[i][2] += fi[2];
+      double *fi_ = f[i];
+      fi_[0] += fi.x;
+      fi_[1] += fi.y;
+      fi_[2] += fi.z;
 
-      const double e = spring_energy(fn * fn, kn) + spring_energy(dot3(fs, fs), ks);
+      const double en = spring_energy(fn * fn, kn);
+      const double es = spring_energy(dot(fs, fs), ks);
       if (i_is_A) {    // each contact is tallied once, by the owner of its lower-tag atom
-        cur[0] += spring_energy(fn * fn, kn);
-        cur[1] += spring_energy(dot3(fs, fs), ks);
-        cur[2] += 1.0;
-        acc[i][0] += drop;
+        cur_en += en;
+        cur_es += es;
+        cur_n += 1.0;
+        if (drop != 0.0) acc[i][0] += drop;
       }
-      if (evflag) ev_tally_xyz_full(i, e, 0.0, fi[0], fi[1], fi[2], -dx, -dy, -dz);
+      if (evflag) ev_tally_xyz_full(i, en + es, 0.0, fi.x, fi.y, fi.z, -dx, -dy, -dz);
     }
 
     // contacts not seen in this call have opened (or their partner is gone): erase them
+    if (nseen == nc) {    // all slots in use were seen (the common case): nothing to erase
+      if (nc != nc0) h[0] = ncnt[i] = nc;
+      continue;
+    }
     int keep = 0;
     for (int k = 0; k < nc; k++) {
-      if (!used[k]) continue;
+      if (!usedk[k]) continue;
       if (k != keep) memcpy(h + 1 + NS * keep, h + 1 + NS * k, sizeof(double) * NS);
       keep++;
     }
     for (int k = keep; k < nc; k++) memset(h + 1 + NS * k, 0, sizeof(double) * NS);
-    h[0] = keep;
+    h[0] = ncnt[i] = keep;
   }
+  cur[0] = cur_en;
+  cur[1] = cur_es;
+  cur[2] = cur_n;
 }
 
 void PairLmpdemContact::tallies(double *out)

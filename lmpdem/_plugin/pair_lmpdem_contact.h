@@ -4,6 +4,7 @@
 #define LMPDEM_PAIR_CONTACT_H
 
 #include "pair.h"
+#include "lmptype.h"
 
 #include <vector>
 
@@ -40,6 +41,8 @@ class PairLmpdemContact : public Pair {
   int idx_hist, idx_acc;
   double cur[3];
   std::vector<char> used;
+  std::vector<int> ncount;    // slots in use per local atom (mirror of history column 0)
+  bigint ncount_stamp;        // neighbor->ncalls when ncount was filled
 
   void allocate();
 };

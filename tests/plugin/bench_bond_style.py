@@ -1,6 +1,6 @@
 """Throughput of bond_style lmpdem/cohfrict vs bpm/rotational on a bonded lattice cluster.
 
-Not a test (pytest collects test_*.py only).  Run:  .venv/bin/python tests/plugin/bench_bond_style.py [--diagonals] [--repeat N]
+Not a test (pytest collects test_*.py only).  Run:  .venv/bin/python tests/plugin/bench_bond_style.py [--diagonals] [--repeat N] [--plugin SO]
 Each case: 16^3 = 4096 spheres (radius 0.991-0.999 mm on a 2 mm lattice), bonds to the 3 axial
 neighbours (+ 6 face diagonals with --diagonals), bottom layer fixed, top layer pressed slowly
 (no breaks), inner particles nve/bpm/sphere + damping/cundall, 1 MPI rank.  Reported: atom-steps
@@ -79,12 +79,14 @@ pair_coeff * * hooke {KN} 0.0 tangential linear_history {KS} 0.0 {TANMU} damping
 def main():
     diag = "--diagonals" in sys.argv
     repeat = int(sys.argv[sys.argv.index("--repeat") + 1]) if "--repeat" in sys.argv else 1
+    # --plugin SO: another build of the plugin (before/after comparisons)
+    plugin = sys.argv[sys.argv.index("--plugin") + 1] if "--plugin" in sys.argv else runtime.plugin_path()
     with tempfile.TemporaryDirectory() as tmp:
         w = Path(tmp)
         natoms, nbonds = cluster_data(w / "cluster.data", n=(16, 16, 16), diagonals=diag)
         print(f"{natoms} atoms, {nbonds} bonds, {NSTEPS} steps, 1 rank, best of {repeat}")
         for name, phys in STYLES.items():
-            deck = f"plugin load {runtime.plugin_path()}\n" + COMMON + phys + RUN.format(n=NSTEPS)
+            deck = f"plugin load {plugin}\n" + COMMON + phys + RUN.format(n=NSTEPS)
             best = None
             for _ in range(repeat):       # the machine may be shared: keep the fastest run
                 run_lmp(deck, w, timeout=600)

@@ -57,8 +57,9 @@ def header(dim=3, half_box=0.01, ntypes=2, nbondtypes=2, extra_bonds=8):
     ]
 
 
-def material_cmds(log=None, bond_type=1, pair=True):
-    style = "bond_style lmpdem/cohfrict" + (f" log {log}" if log else "")
+def material_cmds(log=None, bond_type=1, pair=True, style_args=""):
+    style = "bond_style lmpdem/cohfrict" + (f" log {log}" if log else "") + \
+        (f" {style_args}" if style_args else "")
     cmds = [style, f"bond_coeff * {EC} {NUC} {TANMU} {TSTR} {CSTR}"]
     if pair:
         cmds += ["pair_style lmpdem/contact", f"pair_coeff * * {EC} {NUC} {TANMU}"]
@@ -66,7 +67,7 @@ def material_cmds(log=None, bond_type=1, pair=True):
     return cmds
 
 
-def two_spheres(L, gap=0.0, bonded=True, log=None, dim=3, dt=1e-8, pair=True):
+def two_spheres(L, gap=0.0, bonded=True, log=None, dim=3, dt=1e-8, pair=True, style_args=""):
     """A (id 1, radius RA) at the origin, B (id 2, radius RB) at x = RA + RB + gap."""
     L.commands_list(header(dim=dim))
     L.commands_list([
@@ -82,7 +83,7 @@ def two_spheres(L, gap=0.0, bonded=True, log=None, dim=3, dt=1e-8, pair=True):
     ])
     if bonded:
         L.commands_list(["bond_style zero", "bond_coeff *", "create_bonds single/bond 1 1 2"])
-    L.commands_list(material_cmds(log=log, pair=pair))
+    L.commands_list(material_cmds(log=log, pair=pair, style_args=style_args))
 
 
 def per_atom(L, name):

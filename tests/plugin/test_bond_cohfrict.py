@@ -54,27 +54,59 @@ def test_normal_stiffness_tension_and_compression(L):
     assert u == pytest.approx(-5e-7, rel=1e-6)              # ended in compression
 
 
-def test_tension_break_at_T_Rmin2_then_pair_contact(L, tmp_path):
-    """Bond with an initial overlap of 2 um, pulled slowly (K_n v dt = 2e-4 N per step).  It
-    breaks at the first step with -F_n >= 25 N, the break step carries no force, and at the next
-    step the pair style pushes with K_n (R_A + R_B - r) since the spheres still overlap."""
+def _pull_to_tension_break(L, tmp_path, style_args):
+    """Bond with an initial overlap of 2 um, pulled slowly (K_n v dt = 2e-4 N per step) until it
+    breaks at the first step with -F_n >= 25 N; the break step carries no force."""
     log = tmp_path / "breaks.txt"
-    two_spheres(L, gap=-2e-6, log=log)
+    two_spheres(L, gap=-2e-6, log=log, style_args=style_args)
     L.commands_list(["fix ma a move linear 0 0 0 units box", "run 0",
                      "displace_atoms b move 1.24e-6 0 0 units box",        # F_n = -24.8 N
                      "fix mb b move linear 0.001 0 0 units box", "run 950"])   # 1e-11 m / step
     assert tallies(L)["n_intact"] == 1
     run_until(L, lambda: tallies(L)["n_tension"] == 1, 200)
-    assert np.allclose(per_atom(L, "f"), 0.0, atol=0.0)      # neither bond nor pair on the break step
+    assert np.allclose(per_atom(L, "f"), 0.0, atol=0.0)      # no force on the break step
     (row,) = read_breaks(log)
     assert row["mode"] == "tension" and (row["id_a"], row["id_b"]) == (1, 2)
     dF = KN * 1e-11
     assert FT <= -row["fn"] <= FT + dF * (1 + 1e-6)           # exact criterion, step resolution
-    assert row["energy"] == pytest.approx(row["fn"] ** 2 / (2 * KN), rel=RTOL)
+    # released energy consistent with the integrator: F_n(n) F_n(n-1) / 2K_n (the force of the
+    # previous step was dF smaller in magnitude), not F_n^2 / 2K_n
+    assert row["energy"] == pytest.approx(row["fn"] * (row["fn"] + dF) / (2 * KN), rel=RTOL)
     t = tallies(L)
-    assert t["n_intact"] == 0 and t["n_sliding"] == 0
     assert t["E_released"] == pytest.approx(row["energy"], rel=RTOL)
     assert t["E_released_tension"] == pytest.approx(row["energy"], rel=RTOL)
+    return t
+
+
+def test_tension_break_keeps_a_contact_from_r0_while_overlapping(L, tmp_path):
+    """Default (tension contact): the still-overlapping pair stays a cohesionless contact measured
+    from r0 — no push at the hand-over; pressed back below r0 it carries K_n (r0 - r); it ends when
+    the spheres separate, and only then is the pair style's ordinary contact possible."""
+    t = _pull_to_tension_break(L, tmp_path, "")
+    assert t["n_intact"] == 0 and t["n_sliding"] == 1
+    r0 = RA + RB - 2e-6
+    L.command("run 1 pre no post no")
+    assert np.allclose(force_on_b(L), 0.0, atol=0.0)          # r > r0: no tension, no push
+    assert tallies(L, "cc")["n_contacts"] == 0
+    # press back by 2 um: r < r0, compressive only, measured from r0
+    L.commands_list(["unfix mb", "displace_atoms b move -2e-6 0 0 units box", "run 1 post no"])
+    x = per_atom(L, "x")
+    r = x[1, 0] - x[0, 0]
+    assert r < r0
+    assert force_on_b(L)[0] == pytest.approx(KN * (r0 - r), rel=RTOL)
+    assert tallies(L)["n_sliding"] == 1
+    # separate beyond R_A + R_B: the contact ends, no force, the bond is gone
+    L.commands_list(["displace_atoms b move 4e-6 0 0 units box", "run 1 post no"])
+    t = tallies(L)
+    assert t["n_sliding"] == 0 and L.extract_global("nbonds") == 0
+    assert np.allclose(force_on_b(L), 0.0, atol=0.0)
+
+
+def test_tension_break_end_hands_over_to_the_pair_style(L, tmp_path):
+    """tension end (YADE's rule): the interaction ends at once; since the spheres still overlap,
+    the pair style pushes with K_n (R_A + R_B - r) at the next step."""
+    t = _pull_to_tension_break(L, tmp_path, "tension end")
+    assert t["n_intact"] == 0 and t["n_sliding"] == 0
     assert L.extract_global("nbonds") == 0
     L.command("run 1 pre no post no")
     x = per_atom(L, "x")
@@ -110,7 +142,8 @@ def test_pure_shear_break_at_C_Rmin2(L, tmp_path):
     assert FC < row["fs"] <= FC + 0.01 * (1 + 1e-6)
     assert abs(row["fn"]) < 1e-9
     # released: all stored shear energy (cap F_n tan mu = 0)
-    assert row["energy"] == pytest.approx(row["fs"] ** 2 / (2 * KS), rel=RTOL)
+    # (the force of the previous step was 0.01 N smaller: F_s(n) F_s(n-1) / 2K_s)
+    assert row["energy"] == pytest.approx(row["fs"] * (row["fs"] - 0.01) / (2 * KS), rel=1e-7)
     t = tallies(L)
     assert t["n_sliding"] == 1 and t["n_intact"] == 0 and L.extract_global("nbonds") == 1
     assert t["E_released_shear"] == pytest.approx(row["energy"], rel=RTOL)
@@ -145,13 +178,14 @@ def test_shear_break_under_held_compression_then_sliding(L, tmp_path, overlap):
     assert after[0] == pytest.approx(before[0], rel=RTOL)    # normal force continuous
     cap = fn_held * TANMU
     assert after[1] == pytest.approx(cap, rel=RTOL)          # capped on the break step
-    assert row["energy"] == pytest.approx((row["fs"] ** 2 - cap ** 2) / (2 * KS), rel=1e-8)
-    # keep sliding: each step the trial force is cap + dfs, the drop is ((cap+dfs)^2-cap^2)/2K_s
+    # dissipation consistent with the integrator: (F_trial - F_cap) (F_prev + F_cap) / 2K_s
+    assert row["energy"] == pytest.approx((row["fs"] - cap) * (row["fs"] - dfs + cap) / (2 * KS), rel=1e-7)
+    # keep sliding: trial cap + dfs from a previous force at the cap: F_cap * slip per step
     d0 = tallies(L)["D_friction"]
     L.command("run 100")
     assert force_on_b(L)[1] == pytest.approx(cap, rel=RTOL)
     assert force_on_b(L)[0] == pytest.approx(fn_held, rel=RTOL)
-    drop = ((cap + dfs) ** 2 - cap ** 2) / (2 * KS)
+    drop = dfs * cap / KS
     t = tallies(L)
     assert t["D_friction"] - d0 == pytest.approx(100 * drop, rel=1e-7)
     assert t["E_s"] == pytest.approx(cap ** 2 / (2 * KS), rel=RTOL)
@@ -180,8 +214,11 @@ def test_shear_break_under_held_tension(L, tmp_path, overlap):
     (row,) = read_breaks(log)
     assert row["mode"] == "shear" and limit < row["fs"] <= limit + dfs * (1 + 1e-6)
     assert row["fn"] == pytest.approx(fn_held, rel=1e-6)
-    # everything stored is released: shear energy and the (tensile) normal energy
-    assert row["energy"] == pytest.approx(row["fs"] ** 2 / (2 * KS) + fn_held ** 2 / (2 * KN), rel=1e-8)
+    # everything stored is released: shear energy and the (tensile, held) normal energy, in the
+    # integrator-consistent form F(n) F(n-1) / 2K
+    # (the previous step's force is fs - dfs to 1e-7: the increment is set through a spin rate)
+    assert row["energy"] == pytest.approx(row["fs"] * (row["fs"] - dfs) / (2 * KS) + fn_held ** 2 / (2 * KN),
+                                          rel=1e-6)
     assert np.allclose(force_on_b(L), 0.0, atol=1e-9)
     t = tallies(L)
     if overlap == 0.0:

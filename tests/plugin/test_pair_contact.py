@@ -42,7 +42,8 @@ def test_excluded_bonded_pair_gets_no_pair_force(L):
 
 def test_sliding_friction_with_rebuilds_and_sorting(L):
     """Pressed to F_n = 50 N, contact points slid by spinning both spheres: F_s = K_s r w t
-    until F_n tan mu, then capped; dissipation per slipping step ((cap+dF)^2 - cap^2)/(2 K_s).
+    until F_n tan mu, then capped; dissipation per slipping step F_cap dF / K_s (the slip times
+    the capped force, consistent with the integrator).
     Neighbour lists are rebuilt and atoms sorted every step: the history must follow."""
     two_spheres(L, gap=0.0, bonded=False)
     L.commands_list(["neigh_modify every 1 delay 0 check no", "atom_modify sort 1 0.0005",
@@ -65,8 +66,9 @@ def test_sliding_friction_with_rebuilds_and_sorting(L):
     f = per_atom(L, "f")[1]
     assert f[1] == pytest.approx(cap, rel=RTOL)
     trial_first = (2000 + nelastic + 1) * dF                          # first capped step
-    drop_first = (trial_first**2 - cap**2) / (2 * KS)
-    drop = ((cap + dF) ** 2 - cap**2) / (2 * KS)
+    # integrator-consistent dissipation (F_trial - F_cap) (F_prev + F_cap) / 2K_s
+    drop_first = (trial_first - cap) * (trial_first - dF + cap) / (2 * KS)
+    drop = dF * cap / KS                                               # F_cap x slip
     t = tallies(L, "cc")
     assert t["D_friction"] == pytest.approx(drop_first + 499 * drop, rel=1e-6)
     assert t["E_s"] == pytest.approx(cap**2 / (2 * KS), rel=RTOL)

@@ -1,0 +1,33 @@
+"""The paper's 2D one-phase compression prism, through the Python API.
+
+Packs the specimen (cached), compresses it at the strain rate given on the command line
+(default 1e-2 1/s; the paper's 1e-3 1/s takes about 17 h on one core, see `lmpdem plan`),
+writes out/compression_2d.h5 and the figures, prints the summary.
+
+    .venv/bin/python examples/compression_2d.py [strain_rate]
+"""
+import sys
+from pathlib import Path
+
+from lmpdem import Model
+from lmpdem.geometry import named_outline
+from lmpdem.grading import GradingCurve, Recipe
+from lmpdem.plates import UniaxialLoading
+from lmpdem.plots import plot_all
+from lmpdem.results import format_summary
+from lmpdem.specimen import SpecimenSpec, build_specimen
+from lmpdem.uniaxial import RunOutput, UniaxialTest
+
+rate = float(sys.argv[1]) if len(sys.argv) > 1 else 1e-2
+spec = SpecimenSpec(outline=named_outline("compression", 2),
+                    grading=GradingCurve(d_min=1e-3, d50=2e-3, d_max=12e-3),
+                    recipe=Recipe(volume_ratio=0.90), plate_thickness=6e-3)
+specimen = build_specimen(spec)
+print(specimen.stats)
+test = UniaxialTest(specimen, UniaxialLoading("compression", strain_rate=rate, final_strain=4e-3,
+                                              stop_fraction=0.3),
+                    Model(damping=0.08), RunOutput(snapshots=(5e-4, 1.5e-3, 2.5e-3)))
+out = Path("out")
+summary = test.run(out / "compression_2d.h5")
+plot_all(out / "compression_2d.h5", out / "compression_2d")
+print(format_summary(summary))

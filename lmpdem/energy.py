@@ -1,0 +1,117 @@
+"""Energy bookkeeping: every term of W = E_e + E_k + D_friction + D_damping + D_broken.
+
+W        external work of the plates on the specimen (fix lmpdem/work, trapezoid rule)
+E_e      elastic energy stored in bonds and contacts, normal and tangential parts
+E_k      kinetic energy, translational and rotational (I = 2/5 m r^2; 2D discs 1/2 m r^2),
+         counted from its value at the start (the top plate moves from step 0)
+D_*      cumulative dissipation: frictional sliding (sliding bonds and contacts), Cundall
+         damping (fix lmpdem/damping/tally), and energy released by broken bonds
+The relative balance error is |W - (E_e + dE_k + D)| / max(|W|, E_e + dE_k + D).
+With bond_law "bpm-python" (granular contacts) the frictional dissipation of contacts is not
+tallied (NaN) and the bond terms come from the Python-side criterion.  SI units (J).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .deck import CONTACT_TALLY
+from .scene import inertia_factor
+
+KE_COMPUTE = "lmpdem_ke"
+EROT_COMPUTE = "lmpdem_erot"
+WORK_FIXES = {"plate_bottom": "lmpdem_work_bottom", "plate_top": "lmpdem_work_top"}
+DAMP_TALLY = "lmpdem_damp_tally"
+TERMS = ("W", "E_n_bond", "E_s_bond", "E_n_contact", "E_s_contact", "E_kin_trans", "E_kin_rot",
+         "D_friction", "D_damping", "D_broken")
+
+
+def energy_commands(dimension: int, mass_2d: str, axis: int, plates=True) -> list[str]:
+    """Computes and fixes the bookkeeping reads; placed before the integrator (see deck)."""
+    f = inertia_factor(dimension, mass_2d)
+    dim = "xyz"[axis]
+    w = f"c_{EROT_COMPUTE}_w"
+    out = [f"compute {KE_COMPUTE} all ke",
+           f"compute {EROT_COMPUTE}_w all property/atom omegax omegay omegaz",
+           f"variable {EROT_COMPUTE}_a atom {f!r}*mass*radius^2*({w}[1]^2+{w}[2]^2+{w}[3]^2)/2",
+           f"compute {EROT_COMPUTE} all reduce sum v_{EROT_COMPUTE}_a"]
+    if plates:
+        out += [f"fix {fid} {role} lmpdem/work {dim}" for role, fid in WORK_FIXES.items()]
+    return out
+
+
+class EnergyMeter:
+    """Reads every term from a running Simulation (collective under MPI)."""
+
+    def __init__(self, sim, plates=True):
+        self.sim = sim
+        self.plates = plates
+        self.ke0 = None
+
+    def read(self) -> dict:
+        sim, eng = self.sim, self.sim.engine
+        b = sim.bond_tally()
+        e = dict.fromkeys(TERMS, 0.0)
+        e["E_n_bond"], e["E_s_bond"] = b["E_n"], b["E_s"]
+        e["D_broken"] = b["D_broken"]
+        e["D_friction"] = b["D_friction"]
+        if sim.model.contact_law == "plugin":
+            c = eng.global_vector(CONTACT_TALLY)
+            e["E_n_contact"], e["E_s_contact"] = float(c[0]), float(c[1])
+            e["D_friction"] += float(c[2])
+        else:
+            e["E_n_contact"], e["E_s_contact"] = granular_contact_energy(sim)
+            e["D_friction"] = math.nan  # pair_style granular tallies no slip work
+        e["E_kin_trans"] = eng.global_scalar(KE_COMPUTE)
+        e["E_kin_rot"] = eng.global_scalar(EROT_COMPUTE)
+        if sim.model.damping > 0 or sim.model.alpha_angular > 0:
+            e["D_damping"] = eng.fix_scalar(DAMP_TALLY)
+        if self.plates:
+            e["W"] = sum(eng.fix_scalar(fid) for fid in WORK_FIXES.values())
+        ke = e["E_kin_trans"] + e["E_kin_rot"]
+        if self.ke0 is None:
+            self.ke0 = ke
+        e["dE_kin"] = ke - self.ke0
+        stored = e["E_n_bond"] + e["E_s_bond"] + e["E_n_contact"] + e["E_s_contact"]
+        internal = stored + e["dE_kin"] + e["D_damping"] + e["D_broken"] + \
+            (0.0 if math.isnan(e["D_friction"]) else e["D_friction"])
+        e["E_elastic"] = stored
+        e["E_internal"] = internal
+        scale = max(abs(e["W"]), abs(internal))
+        e["balance_error"] = abs(e["W"] - internal) / scale if scale > 0 else 0.0
+        return e
+
+
+def granular_commands() -> list[str]:
+    """Local computes over granular contacts (pair forces and the type ids of each pair)."""
+    return [f"compute {GRANULAR_PAIRS} all pair/local dist force p1 p2 p3",
+            f"compute {GRANULAR_TYPES} all property/local ptype1 ptype2 cutoff radius"]
+
+
+GRANULAR_PAIRS = "lmpdem_gpairs"
+GRANULAR_TYPES = "lmpdem_gtypes"
+
+
+def granular_contact_energy(sim) -> tuple[float, float]:
+    """Stored energy of granular (hooke + linear_history) contacts: F_n^2/2K_n + |F_t|^2/2K_t with
+    the coefficients of each pair's types.  NaN if the two local lists do not line up."""
+    eng = sim.engine
+    a = eng.local_array(GRANULAR_PAIRS)
+    t = eng.local_array(GRANULAR_TYPES)
+    touching = a[:, 1] != 0 if len(a) else np.zeros(0, bool)
+    if len(a) == 0 or not touching.any():
+        return 0.0, 0.0
+    if len(t) != len(a):
+        return math.nan, math.nan
+    types = sim.deck.meta["types"]
+    ia, ib = t[:, 0].astype(int) - 1, t[:, 1].astype(int) - 1
+    kn = np.array([sim.scene.interactions(int(types.phase[p]), int(types.phase[q])).kn(
+        types.radius[p], types.radius[q]) for p, q in zip(ia, ib)])
+    nu = np.array([sim.scene.interactions(int(types.phase[p]), int(types.phase[q])).nu_c
+                   for p, q in zip(ia, ib)])
+    fn = a[:, 1]
+    ft2 = np.sum(a[:, 2:5] ** 2, axis=1)
+    en = float(np.sum(fn**2 / (2 * kn)))
+    es = float(np.sum(np.where(nu > 0, ft2 / (2 * np.where(nu > 0, nu * kn, 1.0)), 0.0)))
+    return en, es

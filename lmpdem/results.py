@@ -1,0 +1,135 @@
+"""Reading a results file and summarising it (``lmpdem summary``).
+
+Young's modulus is the slope of a least-squares line through the stress-strain points whose
+stress magnitude lies between 10 % and 40 % of the peak, before the peak (the linear elastic
+start; the window is returned with the value).  Stresses are positive in tension; peak_stress
+is a magnitude.  SI units.
+"""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .recorders import MODE_CODE
+
+E_WINDOW = (0.10, 0.40)  # fractions of the peak stress used for Young's modulus
+
+
+@dataclass
+class Results:
+    attrs: dict
+    series: dict
+    breaks: np.ndarray
+    snapshots: list
+
+    def __getitem__(self, key):
+        return self.series[key]
+
+
+def read(path) -> Results:
+    """Everything in a results file (also one of a run that was killed: up to its last flush)."""
+    import h5py
+
+    # no file lock: the file may be open for writing by a run still going on
+    with h5py.File(path, "r", locking=False) as f:
+        attrs = {}
+        for k, v in f.attrs.items():
+            if isinstance(v, bytes):
+                v = v.decode()
+            if isinstance(v, str) and v[:1] in "{[":
+                try:
+                    v = json.loads(v)
+                except ValueError:
+                    pass
+            attrs[k] = v.item() if isinstance(v, np.generic) else v
+        series = {k: np.array(f["series"][k]) for k in f["series"]} if "series" in f else {}
+        n = min((len(v) for v in series.values()), default=0)
+        series = {k: v[:n] for k, v in series.items()}
+        breaks = np.array(f["breaks"]) if "breaks" in f else np.zeros(0)
+        snaps = []
+        if "snapshots" in f:
+            for name in sorted(f["snapshots"]):
+                g = f["snapshots"][name]
+                snaps.append({"attrs": dict(g.attrs), **{k: np.array(g[k]) for k in g}})
+    return Results(attrs, series, breaks, snaps)
+
+
+def young_modulus(strain, stress, window=E_WINDOW) -> tuple[float, tuple[float, float]]:
+    """Slope [Pa] through points with |stress| in window x peak before the peak; the strain range."""
+    s = np.abs(stress)
+    if len(s) < 3 or s.max() <= 0:
+        return math.nan, (math.nan, math.nan)
+    ip = int(np.argmax(s))
+    sel = np.zeros(len(s), bool)
+    sel[: ip + 1] = (s[: ip + 1] >= window[0] * s[ip]) & (s[: ip + 1] <= window[1] * s[ip])
+    if sel.sum() < 2:
+        sel[: ip + 1] = True
+    slope = np.polyfit(strain[sel], stress[sel], 1)[0] if sel.sum() >= 2 else math.nan
+    return float(slope), (float(strain[sel].min()), float(strain[sel].max()))
+
+
+def summary(path) -> dict:
+    r = read(path)
+    s = r.series
+    out = {"file": str(path)}
+    if not s or len(s.get("strain", [])) == 0:
+        out["error"] = "no outputs recorded"
+        return out
+    strain, stress = s["strain"], s["stress"]
+    E, win = young_modulus(strain, stress)
+    ip = int(np.argmax(np.abs(stress)))
+    modes = r.breaks["mode"] if len(r.breaks) else np.zeros(0)
+    err = s.get("balance_error", np.array([np.nan]))
+    out.update({
+        "young_modulus": E,
+        "young_modulus_strain_window": list(win),
+        "peak_stress": float(abs(stress[ip])),
+        "strain_at_peak": float(strain[ip]),
+        "n_particles": int(r.attrs.get("n_particles", 0)),
+        "n_bonds": int(r.attrs.get("n_bonds", 0)),
+        "n_bonds_broken": int(len(r.breaks)),
+        "n_broken_tension": int(np.sum(modes == MODE_CODE["tension"])),
+        "n_broken_shear": int(np.sum(modes == MODE_CODE["shear"])),
+        "steps": int(r.attrs.get("steps", s["step"][-1])),
+        "wall_time_s": float(r.attrs.get("wall_time_s", s.get("wall_time", [np.nan])[-1])),
+        "energy_balance_error": float(np.nanmax(err)) if np.any(np.isfinite(err)) else math.nan,
+        "mode": r.attrs.get("mode", ""),
+        "bond_law": r.attrs.get("bond_law", ""),
+        "timestep": float(r.attrs.get("timestep", math.nan)),
+        "density_scaling": float(r.attrs.get("density_scaling", 1.0)),
+        "strain_rate": float(r.attrs.get("strain_rate", math.nan)),
+        "final_strain": float(strain[-1]),
+        "stop_reason": r.attrs.get("stop_reason", "incomplete (no final record)"),
+        "complete": bool(r.attrs.get("complete", 0)),
+    })
+    steps = out["steps"]
+    if out["wall_time_s"] > 0:
+        out["particle_steps_per_s"] = out["n_particles"] * steps / out["wall_time_s"]
+    ie = s.get("inertial_number")
+    if ie is not None and np.any(np.isfinite(ie[: ip + 1])):
+        out["inertial_number_max_prepeak"] = float(np.nanmax(ie[: ip + 1]))
+    kr = s.get("kinetic_elastic_ratio")
+    if kr is not None and np.any(np.isfinite(kr[: ip + 1])):
+        out["kinetic_elastic_ratio_at_peak"] = float(kr[ip])
+    if "W" in s and s["W"][ip] != 0:
+        W = s["W"][ip]
+        out["energy_shares_at_peak"] = {
+            "elastic": float(s["E_elastic"][ip] / W), "kinetic": float(s["dE_kin"][ip] / W),
+            "friction": float(s["D_friction"][ip] / W), "damping": float(s["D_damping"][ip] / W),
+            "broken": float(s["D_broken"][ip] / W)}
+    return out
+
+
+def format_summary(d: dict) -> str:
+    lines = []
+    for k, v in d.items():
+        if isinstance(v, float):
+            v = f"{v:.6g}"
+        elif isinstance(v, dict):
+            v = ", ".join(f"{a} {b:.3g}" for a, b in v.items())
+        lines.append(f"{k:>30}: {v}")
+    return "\n".join(lines)

@@ -1,0 +1,96 @@
+"""The vector kernel of bond_style lmpdem/cohfrict (two bonds per SSE2 register, the default)
+gives results identical bit for bit to the scalar reference path (`kernel scalar`).
+
+The 216-atom cluster of test_parallel_restart covers intact bonds, tension and shear breaks,
+sliding bonds, removals in the middle of a vector pair, pair contacts and per-step twist angles
+above the 1e-3 rad of the series (cos/sin lanes); the nu_c = 0 variant has no tangential
+increment (ks = 0 lanes); the lattice has fixed plates (zero spin: phi = 0 lanes)."""
+import numpy as np
+import pytest
+
+from plugin_helpers import (CLUSTER_FIXES, CLUSTER_PHYSICS, CLUSTER_SETUP, CLUSTER_START,
+                            DUMP_FINAL, EC, NUC, TANMU, cluster_data, read_breaks, read_dump,
+                            run_lmp, write_cluster)
+from lmpdem import runtime
+
+
+def _deck(kernel, nuc):
+    phys = CLUSTER_PHYSICS.format(EC=EC, NUC=nuc, TANMU=TANMU, log=f"log breaks.txt kernel {kernel}")
+    return (f"plugin load {runtime.plugin_path()}\n" + CLUSTER_SETUP + phys + CLUSTER_START
+            + CLUSTER_FIXES + "run 2000\n" + DUMP_FINAL)
+
+
+def _run(tmp_path, name, deck, write=write_cluster):
+    w = tmp_path / name
+    w.mkdir()
+    write(w / "cluster.data")
+    run_lmp(deck, w)
+    return (read_dump(w / "final.dump"), (w / "tallies.txt").read_text(),
+            [(r["step"], r["id_a"], r["id_b"], r["mode"], r["fn"], r["fs"], r["energy"])
+             for r in read_breaks(w / "breaks.txt")])
+
+
+@pytest.mark.parametrize("nuc", [NUC, 0.0])
+def test_lanes_equal_scalar_cluster(tmp_path, nuc):
+    lanes = _run(tmp_path, "lanes", _deck("lanes", nuc))
+    scalar = _run(tmp_path, "scalar", _deck("scalar", nuc))
+    assert np.array_equal(lanes[0], scalar[0])
+    assert lanes[1] == scalar[1]
+    assert lanes[2] == scalar[2]
+    if nuc > 0:
+        assert sum(1 for b in lanes[2] if b[3] == "shear") > 100    # the scenario breaks bonds
+
+
+LATTICE = """
+plugin load {plugin}
+units si
+boundary f f f
+atom_style bpm/sphere
+atom_modify map array
+newton on off
+comm_modify vel yes cutoff 0.0035
+special_bonds lj 0 1 1 coul 1 1 1
+read_data cluster.data extra/bond/per/atom 2 extra/special/per/atom 24
+bond_style lmpdem/cohfrict kernel {kernel}
+bond_coeff 1 {EC} {NUC} {TANMU} 25e6 140e6
+pair_style lmpdem/contact
+pair_coeff * * {EC} {NUC} {TANMU}
+compute cb all lmpdem/bond
+compute cc all lmpdem/contact
+neighbor 0.0002 bin
+neigh_modify every 1 delay 0 check yes
+timestep 5e-8
+variable zmax equal bound(all,zmax)-1e-4
+region top block INF INF INF INF ${{zmax}} INF
+group top region top
+group bottom type 2
+group bottom subtract bottom top
+group inner type 1
+fix integ inner nve/bpm/sphere
+fix damp inner damping/cundall 0.1 0.1
+fix mbot bottom move linear 0 0 0 units box
+fix mtop top move linear 0 0 -0.05 units box
+thermo 100
+thermo_style custom step pe ebond c_cb[1] c_cb[2]
+run 300
+write_dump all custom final.dump id x y z vx vy vz omegax omegay omegaz fx fy fz modify sort id format float %.17g
+print "$(c_cb[1]:%.17g) $(c_cb[2]:%.17g) $(c_cb[5]) $(c_cc[1]:%.17g) $(bonds)" file tallies.txt screen no
+"""
+
+
+def test_lanes_equal_scalar_lattice(tmp_path):
+    """6x6x6 lattice with face diagonals: fixed bottom plate (zero spins), thermo every 100
+    steps (energy steps take the scalar path)."""
+    def write(p):
+        cluster_data(p, n=(6, 6, 6), diagonals=True)
+
+    out = {}
+    for k in ("lanes", "scalar"):
+        deck = LATTICE.format(plugin=runtime.plugin_path(), kernel=k, EC=EC, NUC=NUC, TANMU=TANMU)
+        w = tmp_path / k
+        w.mkdir()
+        write(w / "cluster.data")
+        run_lmp(deck, w)
+        out[k] = (read_dump(w / "final.dump"), (w / "tallies.txt").read_text())
+    assert np.array_equal(out["lanes"][0], out["scalar"][0])
+    assert out["lanes"][1] == out["scalar"][1]
