@@ -57,6 +57,7 @@ class Model:
     contact_classes: int | None = None  # granular: bin radii into this many types (settling only)
     dynamic_radius: bool = False        # radii change during the run (packing growth)
     contact_slots: int = 24             # lmpdem/contact: most simultaneous contacts of one atom
+    tension_break: str = "contact"      # plugin: "contact" (from r0 while overlapping) or "end"
 
     def __post_init__(self):
         check_choice("bond_law", self.bond_law, BOND_LAWS)
@@ -73,6 +74,7 @@ class Model:
         if self.skin is not None:
             check_range("skin", self.skin, 0.0, lo_open=True, unit="m")
         check_int("contact_slots", self.contact_slots, 1, 1000)
+        check_choice("tension_break", self.tension_break, ("contact", "end"))
         if self.contact_classes is not None:
             check_int("contact_classes", self.contact_classes, 1, MAX_ATOM_TYPES)
 
@@ -283,7 +285,7 @@ def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | 
     if scene.n_bonds:
         # bond styles with history create their fix at bond_style time: the box must exist
         e.append("bond_style bpm/rotational smooth no break yes" if bpm else
-                 f"bond_style lmpdem/cohfrict log {BREAK_LOG}")
+                 f"bond_style lmpdem/cohfrict log {BREAK_LOG} tension {model.tension_break}")
         e += [f"bond_coeff {c}" for c in bond_coeffs]
     for k, name in enumerate(scene.roles):
         e.append(f"group {name} molecule {k}")
@@ -293,6 +295,15 @@ def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | 
         # the pure-lmp deck can switch to BPM's own (approximate) criterion: -var lmpdem_bpm_builtin 1
         e += ["variable lmpdem_bpm_builtin index 0",
               f'if "${{lmpdem_bpm_builtin}} == 1" then "include {BUILTIN_COEFFS_NAME}"']
+    # what the run loop reads: defined before the extra commands, which may refer to them
+    if bpm:
+        from .bondcheck import bond_commands
+
+        e += bond_commands()  # what the Python-side criterion reads
+    elif scene.n_bonds:
+        e.append(f"compute {BOND_TALLY} all lmpdem/bond")
+    if model.contact_law == "plugin":
+        e.append(f"compute {CONTACT_TALLY} all lmpdem/contact")
     e.append(f"timestep {_g(dt)}")
     # extra commands come before the integrator and damping fixes: a force they add (a wall) is
     # then damped like contact forces, since fixes act in the order they are defined
@@ -308,14 +319,6 @@ def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | 
         a, b = _g(model.damping), _g(model.alpha_angular)
         e += [f"fix lmpdem_damp lmpdem_mobile damping/cundall {a} {b}",
               f"fix lmpdem_damp_tally lmpdem_mobile lmpdem/damping/tally {a} {b}" + (" disc" if disc else "")]
-    if bpm:
-        from .bondcheck import bond_commands
-
-        e += bond_commands()  # what the Python-side criterion reads
-    elif scene.n_bonds:
-        e.append(f"compute {BOND_TALLY} all lmpdem/bond")
-    if model.contact_law == "plugin":
-        e.append(f"compute {CONTACT_TALLY} all lmpdem/contact")
 
     active: dict[str, Operation] = {}
     step = 0
@@ -327,11 +330,12 @@ def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | 
         for name, op in stage.add.items():
             if name in active:
                 raise ParameterError(f"stage {s_index}: operation {name!r} is already active")
-            check_choice(f"stage {s_index} operation {name!r} role", op.role, scene.roles)
+            for role in op.roles:
+                check_choice(f"stage {s_index} operation {name!r} role", role, scene.roles)
             e += op.commands(name, step)
             if op.release(name):
                 active[name] = op
-        driven = sorted({op.role for op in active.values() if op.kinematic})
+        driven = sorted({r for op in active.values() if op.kinematic for r in op.roles})
         # driven particles leave time integration and damping (fixes keep their group bit)
         e += ["group lmpdem_mobile clear", "group lmpdem_mobile union all"]
         if driven:

@@ -23,6 +23,11 @@ class Operation:
     #: True if the operation prescribes the motion of its particles (they leave nve and damping).
     kinematic = False
 
+    @property
+    def roles(self) -> tuple:
+        """Roles the operation acts on."""
+        return (self.role,)
+
     def commands(self, fix_id: str, step0: int) -> list[str]:
         """Commands that start the operation at time step ``step0``."""
         raise NotImplementedError
@@ -153,26 +158,40 @@ class Grow(Operation):
 
 
 @dataclass(frozen=True)
-class RigidPlate(Operation):
-    """``role`` moves as one rigid body (a plate): constant ``velocity`` [m/s] along ``axis``,
-    free (driven by the forces on it) in the other in-plane directions, no rotation.
+class RigidPlates(Operation):
+    """The plates (roles ``role`` and ``others``) move as rigid bodies, one per role: each at its
+    constant velocity [m/s] along ``axis``, free (driven by the forces on it) in the other
+    in-plane directions, without rotation.
 
-    This is the paper's smooth, horizontally free boundary: `fix rigid single` with the force
-    along ``axis`` and every torque switched off keeps the preset axial velocity."""
+    This is the paper's smooth, horizontally free boundary: one `fix rigid molecule` (molecule
+    id = role) with the force along ``axis`` and every torque switched off keeps each plate's
+    preset axial velocity.  One fix for all plates: pair_style granular allows only one."""
 
+    others: tuple = ()
+    velocities: tuple = ()
     axis: int = 2
-    velocity: float = 0.0
     dimension: int = 3
     kinematic = True
 
+    @property
+    def roles(self) -> tuple:
+        return (self.role,) + tuple(self.others)
+
     def commands(self, fix_id, step0):
-        v = ["0.0", "0.0", "0.0"]
-        v[self.axis] = repr(float(self.velocity))
+        if len(self.velocities) != len(self.roles):
+            raise ParameterError("RigidPlates: one velocity per plate role")
         flags = ["on", "on", "on"]
         flags[self.axis] = "off"
         if self.dimension == 2:
             flags[2] = "off"
-        # grains of one rigid plate do not interact with each other (molecule id = role)
-        return [f"neigh_modify exclude molecule/intra {self.role}",
-                f"velocity {self.role} set {' '.join(v)} units box",
-                f"fix {fix_id} {self.role} rigid single force * {' '.join(flags)} torque * off off off"]
+        group = f"{fix_id}_plates"
+        cmds = [f"group {group} union {' '.join(self.roles)}"]
+        for role, vel in zip(self.roles, self.velocities):
+            v = ["0.0", "0.0", "0.0"]
+            v[self.axis] = repr(float(vel))
+            # grains of one rigid plate do not interact with each other (molecule id = role)
+            cmds += [f"neigh_modify exclude molecule/intra {role}",
+                     f"velocity {role} set {' '.join(v)} units box"]
+        cmds.append(f"fix {fix_id} {group} rigid molecule force * {' '.join(flags)} "
+                    "torque * off off off")
+        return cmds

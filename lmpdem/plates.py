@@ -1,7 +1,7 @@
 """Loading plates and the uniaxial test: strain, stress and the stages that drive the plates.
 
 The plates are the grain layers of roles "plate_bottom" and "plate_top" (see ``specimen``).  Each
-moves as one rigid body (``loading.RigidPlate``): the bottom plate is fixed along the loading
+moves as one rigid body (``loading.RigidPlates``): the bottom plate is fixed along the loading
 axis, the top plate moves at constant velocity along it, both are free to translate across it
 and cannot rotate — the paper's smooth, horizontally free boundaries (their interactions with
 the specimen also have no shear stiffness and no friction, ``phases``).
@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 from .errors import check_choice, check_range
 from .geometry import Outline
-from .loading import RigidPlate, Stage
+from .loading import RigidPlates, Stage
 
 MODES = ("compression", "tension")
 
@@ -77,6 +77,5 @@ def uniaxial_stages(loading: UniaxialLoading, gauge: Gauge, dimension: int, time
     """One stage: bottom plate held axially, top plate driven, until the final strain."""
     v = plate_velocity(loading, gauge)
     steps = int(round(loading.strain_limit / (loading.strain_rate * timestep)))
-    ops = {"plate_bottom": RigidPlate("plate_bottom", gauge.axis, 0.0, dimension),
-           "plate_top": RigidPlate("plate_top", gauge.axis, v, dimension)}
+    ops = {"plates": RigidPlates("plate_bottom", ("plate_top",), (0.0, v), gauge.axis, dimension)}
     return [Stage(max(steps, 1), ops, name=loading.mode)]

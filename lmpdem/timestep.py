@@ -8,6 +8,7 @@ bounded from above by Gershgorin's theorem beyond that (a safe, smaller time ste
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -97,12 +98,25 @@ def stability_limit(positions, radii, masses, pairs, kn, ks, inertia_factor=0.4,
         from scipy.sparse.linalg import eigsh
 
         try:
-            lam = float(eigsh(A.tocsc(), k=1, which="LA", tol=1e-6, return_eigenvectors=False)[0])
+            # a fixed start vector: ARPACK's random one makes omega_max (and dt) vary between runs
+            v0 = np.linspace(1.0, 2.0, n)
+            lam = float(eigsh(A.tocsc(), k=1, which="LA", tol=1e-6, v0=v0,
+                              return_eigenvectors=False)[0])
             return StabilityLimit(np.sqrt(max(lam, 0.0)) * (1 + 1e-5), True)
         except Exception:  # no convergence: fall back to the bound
             pass
     lam = float(abs(A).sum(axis=1).max())
     return StabilityLimit(np.sqrt(lam), False)
+
+
+def round_down(dt: float, digits: int = 4) -> float:
+    """dt rounded down to ``digits`` significant digits: a reproducible number in every deck, never
+    above the value it comes from."""
+    mant, exp = f"{dt:.{digits - 1}e}".split("e")
+    m = int(mant.replace(".", ""))
+    e = int(exp) - digits + 1
+    out = float(f"{m}e{e}")  # the double nearest to the decimal: prints as written
+    return out if out <= dt else float(f"{m - 1}e{e}")
 
 
 def choose_timestep(limit: StabilityLimit, timestep: float | None = None,
@@ -114,7 +128,7 @@ def choose_timestep(limit: StabilityLimit, timestep: float | None = None,
             raise StabilityError("no bonds or contacts to derive a time step from: give timestep")
         return check_range("timestep", timestep, 0.0, lo_open=True, unit="s")
     if timestep is None:
-        return safety * limit.dt_limit
+        return round_down(safety * limit.dt_limit)
     dt = check_range("timestep", timestep, 0.0, lo_open=True, unit="s")
     if dt >= limit.dt_limit:
         kind = "stability limit" if limit.exact else "stability bound (Gershgorin)"

@@ -97,6 +97,14 @@ class UniaxialTest:
         if self.scene.n_bonds:
             cmds += [f"compute {SNAP_BONDS[0]} all bond/local dist",
                      f"compute {SNAP_BONDS[1]} all property/local batom1 batom2"]
+        # the same quantities in LAMMPS' own log, for decks run by lmp (API runs log nothing)
+        thermo = ["step", "time"] + [f"f_{fid}[{k}]" for fid in WORK_FIXES.values() for k in (1, 2, 4)]
+        if self.scene.n_bonds and self.model.bond_law == "plugin":
+            from .deck import BOND_TALLY
+
+            thermo += [f"c_{BOND_TALLY}[{k}]" for k in (1, 2, 3, 5, 7, 8)]
+        cmds += [f"thermo_style custom {' '.join(thermo)}", "thermo_modify format float %.15g",
+                 f"thermo {self.every}"]
         if self.output.dump_every:
             cmds += [f"dump lmpdem_dump all custom {self.output.dump_every} dump.lammpstrj "
                      "id type mol x y z radius vx vy vz fx fy fz",

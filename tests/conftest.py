@@ -39,6 +39,7 @@ def small_spec(mode="compression", dimension=2, phases="one", **kw):
     shape = "prism" if mode == "compression" else "dogbone"
     o = Outline(shape, 0.03, 0.03 if shape == "prism" else 0.045, 0.02, dimension)
     g = GradingCurve(1e-3, 2e-3, 4e-3) if dimension == 2 else GradingCurve(1.5e-3, 2.5e-3, 4e-3)
-    kw = {"outline": o, "grading": g, "phases": PhaseModel(phases), "plate_thickness": 2e-3,
+    kw = {"outline": o, "grading": g, "plate_thickness": 2e-3,
+          "phases": phases if isinstance(phases, PhaseModel) else PhaseModel(phases),
           "plate_bonds": True, **kw}
     return SpecimenSpec(**kw)

@@ -50,6 +50,8 @@ def test_gershgorin_bound_is_above_exact_value():
 def test_timestep_above_limit_is_refused():
     x, r, m = pair()
     lim = stability_limit(x, r, m, [[0, 1]], 2e7, 4e6)
-    assert choose_timestep(lim) == pytest.approx(0.2 * lim.dt_limit)
+    dt = choose_timestep(lim)  # 0.2 x the limit, rounded down to 4 significant digits
+    assert 0.2 * lim.dt_limit * (1 - 1e-3) <= dt <= 0.2 * lim.dt_limit
+    assert repr(dt) == f"{dt:.4g}" or len(repr(dt)) <= 10
     with pytest.raises(StabilityError, match="timestep = .* is above the stability limit"):
         choose_timestep(lim, 1.01 * lim.dt_limit)
