@@ -26,11 +26,11 @@ PAPER = {  # section 3 of the paper: sphere count and coordination number
 }
 
 
-def case(preset, dim, d_min, pack=True, scale=1.0, **spec_kw):
+def case(preset, dim, d_min, pack=True, scale=1.0, d_max=12e-3, **spec_kw):
     o = named_outline(preset, dim, scale)
-    spec = SpecimenSpec(outline=o, grading=GradingCurve(d_min, 2e-3, 12e-3), recipe=Recipe(0.90),
-                        plate_thickness=6e-3, **spec_kw)
-    row = {"preset": preset, "dimension": dim, "d_min": d_min, "scale": scale,
+    spec = SpecimenSpec(outline=o, grading=GradingCurve(d_min, 2e-3, d_max), recipe=Recipe(0.90),
+                        plate_thickness=0.5 * d_max, **spec_kw)
+    row = {"preset": preset, "dimension": dim, "d_min": d_min, "d_max": d_max, "scale": scale,
            "expected": round(spec.expected_count()), **{k: v for k, v in spec_kw.items()}}
     paper = PAPER.get((preset, dim, d_min))
     if paper and scale == 1.0:
@@ -51,9 +51,11 @@ def main():
         for d_min in (1e-3, 0.5e-3, 0.25e-3):
             rows.append(case(preset, 2, d_min))
         rows.append(case(preset, 2, 1e-3, measure_2d="layer"))
+        rows.append(case(preset, 2, 1e-3, measure_2d="layer", layer_depth=3.2e-3))
+        rows.append(case(preset, 2, 1e-3, bond_gap=0.1))
         rows.append(case(preset, 3, 1e-3, pack=False))
     if "--3d" in sys.argv:
-        rows.append(case("compression", 3, 1e-3, scale=0.3))
+        rows.append(case("compression", 3, 1e-3, scale=0.3, d_max=8e-3))
     (HERE / "specimens.json").write_text(json.dumps(rows, indent=1))
 
 

@@ -25,13 +25,16 @@ def plot_all(path, outdir, crack_strains=None) -> list[Path]:
     s = r.series
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
-    eps = s["strain"] * 100
+    # compression is drawn with positive strain and stress, as in the paper's figures
+    sign = -1.0 if r.attrs.get("mode") == "compression" else 1.0
+    word = "compressive" if sign < 0 else "tensile"
+    eps = sign * s["strain"] * 100
     files = []
 
     fig, ax = plt.subplots(figsize=(5.5, 4))
-    ax.plot(eps, s["stress"] / 1e6, "k-")
-    ax.set_xlabel("strain [%]")
-    ax.set_ylabel("stress [MPa] (tension +)")
+    ax.plot(eps, sign * s["stress"] / 1e6, "k-")
+    ax.set_xlabel(f"{word} strain [%]")
+    ax.set_ylabel(f"{word} stress [MPa]")
     ax.set_title(f"{r.attrs.get('mode', '')}: stress-strain")
     ax.grid(alpha=0.3)
     files.append(_save(fig, out / "stress_strain.png"))
@@ -45,7 +48,7 @@ def plot_all(path, outdir, crack_strains=None) -> list[Path]:
     for key, label in terms:
         if key in s and np.any(np.isfinite(s[key])):
             ax.plot(eps, s[key], label=label, lw=1.2 if key != "W" else 2)
-    ax.set_xlabel("strain [%]")
+    ax.set_xlabel(f"{word} strain [%]")
     ax.set_ylabel("energy [J]")
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
@@ -54,7 +57,7 @@ def plot_all(path, outdir, crack_strains=None) -> list[Path]:
 
     fig, ax = plt.subplots(figsize=(5.5, 4))
     ax.plot(eps, s["coordination"], "k-", label="coordination number")
-    ax.set_xlabel("strain [%]")
+    ax.set_xlabel(f"{word} strain [%]")
     ax.set_ylabel("coordination number")
     ax2 = ax.twinx()
     ax2.plot(eps, s["n_bonds_intact"] + s["n_sliding"] + s["n_contacts"], "b--", label="interactions")

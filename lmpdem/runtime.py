@@ -92,23 +92,22 @@ def plugin_path() -> Path:
     return path
 
 
-def lmp_executable() -> Path:
-    """The ``lmp`` binary shipped by the lammps wheel (a console script in the venv's bin/)."""
-    exe = Path(sys.executable).with_name("lmp")
+def _venv_tool(name: str, what: str) -> Path:
+    """A console script of this interpreter's environment (the venv's bin/), else from PATH."""
+    exe = Path(sys.executable).with_name(name)
     if exe.is_file():
         return exe
-    found = shutil.which("lmp")
+    found = shutil.which(name)
     if found is None:
-        raise RuntimeSetupError("the `lmp` binary of the lammps wheel is not on PATH")
+        raise RuntimeSetupError(f"{what} is not on PATH")
     return Path(found)
+
+
+def lmp_executable() -> Path:
+    """The ``lmp`` binary shipped by the lammps wheel."""
+    return _venv_tool("lmp", "the `lmp` binary of the lammps wheel")
 
 
 def mpiexec_executable() -> Path:
-    """``mpiexec`` of the mpich wheel (hydra launcher in the venv's bin/)."""
-    exe = Path(sys.executable).with_name("mpiexec")
-    if exe.is_file():
-        return exe
-    found = shutil.which("mpiexec")
-    if found is None:
-        raise RuntimeSetupError("mpiexec (mpich wheel) is not on PATH")
-    return Path(found)
+    """``mpiexec`` of the mpich wheel (hydra launcher)."""
+    return _venv_tool("mpiexec", "mpiexec (mpich wheel)")

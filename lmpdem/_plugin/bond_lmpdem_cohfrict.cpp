@@ -92,6 +92,17 @@ void BondLmpdemCohFrict::allocate()
 
 /* ---------------------------------------------------------------------- */
 
+// keyword arg[iarg] takes `yes` (returns true) or `no` (returns false)
+bool BondLmpdemCohFrict::two_way(int narg, char **arg, int iarg, const char *yes, const char *no)
+{
+  if (iarg + 2 > narg)
+    error->all(FLERR, "bond_style lmpdem/cohfrict: {} needs {} or {}", arg[iarg], yes, no);
+  if (strcmp(arg[iarg + 1], yes) == 0) return true;
+  if (strcmp(arg[iarg + 1], no) == 0) return false;
+  error->all(FLERR, "bond_style lmpdem/cohfrict: {} must be {} or {}", arg[iarg], yes, no);
+  return false;
+}
+
 void BondLmpdemCohFrict::settings(int narg, char **arg)
 {
   int iarg = 0;
@@ -113,24 +124,12 @@ void BondLmpdemCohFrict::settings(int narg, char **arg)
     } else if (strcmp(arg[iarg], "tension") == 0) {
       // contact (default): after a tension break a still-overlapping pair stays a cohesionless
       // contact measured from r0; end: the interaction ends at once (YADE's literal rule)
-      if (iarg + 2 > narg) error->all(FLERR, "bond_style lmpdem/cohfrict: tension needs contact or end");
-      if (strcmp(arg[iarg + 1], "contact") == 0)
-        tension_contact = true;
-      else if (strcmp(arg[iarg + 1], "end") == 0)
-        tension_contact = false;
-      else
-        error->all(FLERR, "bond_style lmpdem/cohfrict: tension must be contact or end");
+      tension_contact = two_way(narg, arg, iarg, "contact", "end");
       iarg += 2;
     } else if (strcmp(arg[iarg], "kernel") == 0) {
       // lanes (default): the vector kernel; scalar: the reference path only (for testing that
       // both give identical results)
-      if (iarg + 2 > narg) error->all(FLERR, "bond_style lmpdem/cohfrict: kernel needs lanes or scalar");
-      if (strcmp(arg[iarg + 1], "lanes") == 0)
-        use_lanes = true;
-      else if (strcmp(arg[iarg + 1], "scalar") == 0)
-        use_lanes = false;
-      else
-        error->all(FLERR, "bond_style lmpdem/cohfrict: kernel must be lanes or scalar");
+      use_lanes = two_way(narg, arg, iarg, "lanes", "scalar");
       iarg += 2;
     } else
       error->all(FLERR, "Unknown bond_style lmpdem/cohfrict keyword {}", arg[iarg]);

@@ -30,6 +30,7 @@ class BondLmpdemCohFrict : public Bond {
   double equilibrium_distance(int) override;
   void write_restart(FILE *) override;
   void write_restart_settings(FILE *) override;
+  bool two_way(int narg, char **arg, int iarg, const char *yes, const char *no);
   void read_restart_settings(FILE *) override;
   void read_restart(FILE *) override;
   void write_data(FILE *) override;

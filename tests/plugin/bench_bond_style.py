@@ -11,22 +11,13 @@ import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from plugin_helpers import EC, KN, KS, NUC, TANMU, cluster_data, run_lmp  # noqa: E402
+from plugin_helpers import EC, KN, KS, NUC, TANMU, cluster_data, lattice_setup, run_lmp  # noqa: E402
 
 from lmpdem import runtime  # noqa: E402
 
 NSTEPS = 2000
 
-COMMON = """
-units si
-boundary f f f
-atom_style bpm/sphere
-atom_modify map array
-newton on off
-comm_modify vel yes cutoff 0.0035
-special_bonds lj 0 1 1 coul 1 1 1
-read_data cluster.data extra/bond/per/atom 2 extra/special/per/atom 24
-"""
+COMMON = lattice_setup(2)
 
 RUN = """
 neighbor 0.0002 bin

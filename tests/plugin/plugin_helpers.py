@@ -171,7 +171,9 @@ def cluster_data(path, n=(6, 6, 6), spacing=2.0e-3, seed_phase=12.9898, diagonal
     return len(atoms), len(bonds)
 
 
-CLUSTER_SETUP = """
+def lattice_setup(extra_bonds: int = 4) -> str:
+    """Header of the decks that read cluster.data (written by cluster_data)."""
+    return f"""
 units si
 boundary f f f
 atom_style bpm/sphere
@@ -179,8 +181,11 @@ atom_modify map array
 newton on off
 comm_modify vel yes cutoff 0.0035
 special_bonds lj 0 1 1 coul 1 1 1
-read_data cluster.data extra/bond/per/atom 4 extra/special/per/atom 24
+read_data cluster.data extra/bond/per/atom {extra_bonds} extra/special/per/atom 24
 """
+
+
+CLUSTER_SETUP = lattice_setup(4)
 
 # Strong in tension, weak in cohesion (T = 500 MPa, C = 20 MPa): with the spins below the
 # cluster shows shear breaks, sliding bonds and pair contacts within a couple of thousand steps.

@@ -8,7 +8,7 @@ increment (ks = 0 lanes); the lattice has fixed plates (zero spin: phi = 0 lanes
 import numpy as np
 import pytest
 
-from plugin_helpers import (CLUSTER_FIXES, CLUSTER_PHYSICS, CLUSTER_SETUP, CLUSTER_START,
+from plugin_helpers import (lattice_setup, CLUSTER_FIXES, CLUSTER_PHYSICS, CLUSTER_SETUP, CLUSTER_START,
                             DUMP_FINAL, EC, NUC, TANMU, cluster_data, read_breaks, read_dump,
                             run_lmp, write_cluster)
 from lmpdem import runtime
@@ -41,16 +41,7 @@ def test_lanes_equal_scalar_cluster(tmp_path, nuc):
         assert sum(1 for b in lanes[2] if b[3] == "shear") > 100    # the scenario breaks bonds
 
 
-LATTICE = """
-plugin load {plugin}
-units si
-boundary f f f
-atom_style bpm/sphere
-atom_modify map array
-newton on off
-comm_modify vel yes cutoff 0.0035
-special_bonds lj 0 1 1 coul 1 1 1
-read_data cluster.data extra/bond/per/atom 2 extra/special/per/atom 24
+LATTICE = "plugin load {plugin}\n" + lattice_setup(2).replace("{", "{{").replace("}", "}}") + """
 bond_style lmpdem/cohfrict kernel {kernel}
 bond_coeff 1 {EC} {NUC} {TANMU} 25e6 140e6
 pair_style lmpdem/contact
