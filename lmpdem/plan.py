@@ -27,6 +27,11 @@ BYTES_PER_BOND = 400
 
 def plan(spec) -> dict:
     """Estimates for a scene file (SceneSpec) of a concrete specimen."""
+    from .errors import ParameterError
+
+    if not spec.is_specimen:
+        raise ParameterError(f"specimen.shape = {spec.specimen.shape!r}: plan needs a concrete "
+                             "specimen (shape 'prism' or 'dogbone', or a preset)")
     sp = spec.specimen_spec()
     o = sp.outline
     g = sp.grading

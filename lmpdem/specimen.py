@@ -52,9 +52,8 @@ class SpecimenSpec:
         check_range("specimen.size_class_ratio", self.size_class_ratio, 1.0, 1.5)
         check_range("specimen.bond_gap", self.bond_gap, 0.0, 1.0)
         o, g = self.outline, self.grading
+        # the outer size (the paper's smallest dog-bone, h = 75 mm, has a 30 mm neck with 12 mm grains)
         smallest = min(o.width, o.height) if o.dimension == 2 else min(o.width, o.height, o.depth)
-        if o.shape == "dogbone":
-            smallest = min(smallest, o.min_width)
         if smallest < 3 * g.d_max:
             raise ParameterError(f"specimen size {smallest} m is smaller than 3 x grading.d_max = "
                                  f"{3 * g.d_max} m")
