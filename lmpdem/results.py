@@ -1,9 +1,13 @@
 """Reading a results file and summarising it (``lmpdem summary``).
 
 Young's modulus is the slope of a least-squares line through the stress-strain points whose
-stress magnitude lies between 10 % and 40 % of the peak, before the peak (the linear elastic
+stress magnitude lies between 10 % and 40 % of the first peak, before it (the linear elastic
 start; the window is returned with the value).  Stresses are positive in tension; peak_stress
-is a magnitude.  SI units.
+is a magnitude.  The first peak is the running maximum of |stress| at the first output where
+|stress| has fallen FIRST_PEAK_DROP below it, counting only outputs after the running maximum
+has reached FIRST_PEAK_FLOOR of the global peak (start-up transients of the plate are no peak):
+the first softening, which differs from the global peak when a cracked specimen re-hardens
+between the plates.  SI units.
 """
 from __future__ import annotations
 
@@ -16,7 +20,9 @@ import numpy as np
 
 from .recorders import MODE_CODE
 
-E_WINDOW = (0.10, 0.40)  # fractions of the peak stress used for Young's modulus
+E_WINDOW = (0.10, 0.40)  # fractions of the first peak used for Young's modulus
+FIRST_PEAK_DROP = 0.05   # relative fall below the running maximum that marks the first peak
+FIRST_PEAK_FLOOR = 0.25  # fraction of the global peak the running maximum must have reached
 
 
 @dataclass
@@ -59,17 +65,31 @@ def read(path) -> Results:
 
 
 def young_modulus(strain, stress, window=E_WINDOW) -> tuple[float, tuple[float, float]]:
-    """Slope [Pa] through points with |stress| in window x peak before the peak; the strain range."""
+    """Slope [Pa] through points with |stress| in window x first peak before it; the strain range."""
     s = np.abs(stress)
     if len(s) < 3 or s.max() <= 0:
         return math.nan, (math.nan, math.nan)
-    ip = int(np.argmax(s))
+    ip = first_peak(s)
     sel = np.zeros(len(s), bool)
     sel[: ip + 1] = (s[: ip + 1] >= window[0] * s[ip]) & (s[: ip + 1] <= window[1] * s[ip])
     if sel.sum() < 2:
         sel[: ip + 1] = True
     slope = np.polyfit(strain[sel], stress[sel], 1)[0] if sel.sum() >= 2 else math.nan
     return float(slope), (float(strain[sel].min()), float(strain[sel].max()))
+
+
+def first_peak(stress, drop=FIRST_PEAK_DROP, floor=FIRST_PEAK_FLOOR) -> int:
+    """Index of the first peak of |stress| (the global peak when it never falls by ``drop``)."""
+    s = np.abs(np.asarray(stress, float))
+    if len(s) == 0:
+        raise ValueError("stress: empty series")
+    if not 0.0 < drop < 1.0:
+        raise ValueError(f"drop must be in (0, 1), got {drop}")
+    running = np.maximum.accumulate(s)
+    fallen = np.nonzero((s < (1.0 - drop) * running) & (running >= floor * s.max()))[0]
+    if len(fallen) == 0:
+        return int(np.argmax(s))
+    return int(np.argmax(s[: fallen[0]]))
 
 
 def summary(path) -> dict:
@@ -82,6 +102,7 @@ def summary(path) -> dict:
     strain, stress = s["strain"], s["stress"]
     E, win = young_modulus(strain, stress)
     ip = int(np.argmax(np.abs(stress)))
+    i1 = first_peak(stress)
     modes = r.breaks["mode"] if len(r.breaks) else np.zeros(0)
     err = s.get("balance_error", np.array([np.nan]))
     out.update({
@@ -89,6 +110,8 @@ def summary(path) -> dict:
         "young_modulus_strain_window": list(win),
         "peak_stress": float(abs(stress[ip])),
         "strain_at_peak": float(strain[ip]),
+        "first_peak_stress": float(abs(stress[i1])),
+        "strain_at_first_peak": float(strain[i1]),
         "n_particles": int(r.attrs.get("n_particles", 0)),
         "n_bonds": int(r.attrs.get("n_bonds", 0)),
         "n_bonds_broken": int(len(r.breaks)),

@@ -28,6 +28,7 @@ from .timestep import choose_timestep
 
 EDGE_GROUPS = ("lmpdem_edge_lo", "lmpdem_edge_hi")
 SNAP_BONDS = ("lmpdem_snap_bond", "lmpdem_snap_bprop")
+SNAP_CONTACTS = "lmpdem_snap_contact"
 
 
 @dataclass(frozen=True)
@@ -94,9 +95,14 @@ class UniaxialTest:
         for name, sel in zip(EDGE_GROUPS, (lo, hi)):
             cmds += [f"group {name} id {_id_list(np.flatnonzero(sel) + 1)}",
                      f"compute {name} {name} reduce ave x"]
-        if self.scene.n_bonds:
+        if self.scene.n_bonds and self.model.bond_law == "plugin":
+            # F_n, |F_s|, state, id_A, id_B of every bond still in the list (intact or sliding)
+            cmds.append(f"compute {SNAP_BONDS[0]} all bond/local b1 b2 b3 b5 b6")
+        elif self.scene.n_bonds:
             cmds += [f"compute {SNAP_BONDS[0]} all bond/local dist",
                      f"compute {SNAP_BONDS[1]} all property/local batom1 batom2"]
+        if self.model.contact_law == "plugin":
+            cmds.append(f"compute {SNAP_CONTACTS} all lmpdem/contact/local")
         # the same quantities in LAMMPS' own log, for decks run by lmp (API runs log nothing)
         thermo = ["step", "time"] + [f"f_{fid}[{k}]" for fid in WORK_FIXES.values() for k in (1, 2, 4)]
         if self.scene.n_bonds and self.model.bond_law == "plugin":
@@ -154,9 +160,18 @@ class UniaxialTest:
         a = sim.engine.snapshot("x", "v", "omega", "radius", "type", "molecule")
         arrays = {"id": a["id"], "x": a["x"], "v": a["v"], "omega": a["omega"], "radius": a["radius"],
                   "type": a["type"], "role": a["molecule"]}
-        if self.scene.n_bonds:
-            ids = sim.engine.local_array(SNAP_BONDS[1]).astype(np.int64)
-            arrays["bonds"] = ids if len(ids) else np.zeros((0, 2), np.int64)
+        if self.scene.n_bonds and self.model.bond_law == "plugin":
+            b = sim.engine.local_array(SNAP_BONDS[0])
+            b = b[b[:, 2] > 0]
+            arrays["bonds"] = b[:, 3:5].astype(np.int64)
+            arrays["bond_force"] = b[:, 0:2]
+            arrays["bond_state"] = b[:, 2].astype(np.int8)
+        elif self.scene.n_bonds:
+            arrays["bonds"] = sim.engine.local_array(SNAP_BONDS[1]).astype(np.int64).reshape(-1, 2)
+        if self.model.contact_law == "plugin":
+            c = sim.engine.local_array(SNAP_CONTACTS)
+            arrays["contacts"] = c[:, 0:2].astype(np.int64)
+            arrays["contact_force"] = c[:, 2:4]
         rec.snapshot({"step": row["step"], "time": row["time"], "strain": row["strain"],
                       "stress": row["stress"]}, arrays)
 

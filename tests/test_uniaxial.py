@@ -26,7 +26,7 @@ def run_small(tmp_path, mode, **kw):
     damping = 0.08 if mode == "compression" else 0.1
     test = UniaxialTest(sp, UniaxialLoading(mode, strain_rate=1.0, final_strain=strain,
                                             stop_fraction=stop),
-                        Model(damping=damping), RunOutput(progress=False, snapshots=(2e-4,), **kw))
+                        Model(damping=damping), RunOutput(progress=False, snapshots=(2e-4, 6e-3), **kw))
     path = tmp_path / f"{mode}.h5"
     return test.run(path), results.read(path)
 
@@ -87,10 +87,36 @@ def test_results_file_contents(compression):
                 "kinetic_elastic_ratio"):
         assert key in s and len(s[key]) == len(s["step"])
     assert len(r.breaks) == summary["n_bonds_broken"]
-    assert r.snapshots and {"x", "radius", "v", "omega", "bonds"} <= set(r.snapshots[0])
+    assert r.snapshots and {"x", "radius", "v", "omega", "bonds", "bond_force",
+                            "contacts", "contact_force"} <= set(r.snapshots[0])
     assert r.attrs["lmpdem_version"] and r.attrs["lammps_version"] == "20250722"
     # compression: the specimen expands laterally
     assert s["lateral_strain"][-1] > 0
+
+
+def test_snapshot_forces_hold_the_recorded_elastic_energy(compression):
+    """Bond and contact lists with forces: sum F_n^2 / 2K_n over each list equals the normal
+    elastic energy the run recorded at that output (K_n = E_c 2R_A R_B/(R_A+R_B), one phase,
+    15 GPa for every pair, plates included).  Tolerance 1e-9: the same numbers summed in
+    another order."""
+    summary, r = compression
+    s = r.series
+    seen_contacts = 0
+    for snap in r.snapshots:
+        row = int(np.nonzero(s["step"] == snap["attrs"]["step"])[0][0])
+        radius = dict(zip(snap["id"], snap["radius"]))
+        for pairs, force, key in ((snap["bonds"], snap["bond_force"], "E_n_bond"),
+                                  (snap["contacts"], snap["contact_force"], "E_n_contact")):
+            assert pairs.shape == (len(force), 2) and np.all(pairs[:, 0] < pairs[:, 1])
+            ra = np.array([radius[i] for i in pairs[:, 0]])
+            rb = np.array([radius[i] for i in pairs[:, 1]])
+            kn = 15e9 * 2 * ra * rb / (ra + rb)
+            energy = np.sum(force[:, 0] ** 2 / (2 * kn))
+            assert energy == pytest.approx(s[key][row], rel=1e-9, abs=1e-30)
+        assert np.all(snap["contact_force"][:, 0] > 0)             # contacts only push
+        assert np.all(np.isin(snap["bond_state"], (1, 2)))          # intact or sliding
+        seen_contacts += len(snap["contacts"])
+    assert seen_contacts > 0, "the later snapshot has unbonded contacts"
 
 
 def test_dump_is_read_by_mdanalysis(compression):

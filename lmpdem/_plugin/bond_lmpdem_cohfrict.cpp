@@ -57,8 +57,8 @@ BondLmpdemCohFrict::BondLmpdemCohFrict(LAMMPS *_lmp) :
 {
   partial_flag = 1;
   writedata = 1;
-  single_extra = 4;
-  svector = new double[4];
+  single_extra = 6;
+  svector = new double[single_extra];
   for (double &c : cur) c = 0.0;
 }
 
@@ -715,11 +715,11 @@ void BondLmpdemCohFrict::write_data(FILE *fp)
 }
 
 // For compute bond/local: energy = stored elastic energy, fforce = F_n / r (LAMMPS' sign
-// convention: force on i = fforce * (x_i - x_j)); svector = F_n, |F_s|, state, r0.
+// convention: force on i = fforce * (x_i - x_j)); svector = F_n, |F_s|, state, r0, id_i, id_j.
 double BondLmpdemCohFrict::single(int type, double rsq, int i, int j, double &fforce)
 {
   fforce = 0.0;
-  for (int k = 0; k < 4; k++) svector[k] = 0.0;
+  for (int k = 0; k < single_extra; k++) svector[k] = 0.0;
   if (type <= 0 || idx_hist < 0) return 0.0;
   const int nlocal = atom->nlocal;
   int s = (i < nlocal) ? slot_of(i, atom->tag[j]) : -1;
@@ -743,6 +743,8 @@ double BondLmpdemCohFrict::single(int type, double rsq, int i, int j, double &ff
   svector[1] = std::sqrt(fs2);
   svector[2] = state;
   svector[3] = h[H_R0];
+  svector[4] = static_cast<double>(atom->tag[i]);
+  svector[5] = static_cast<double>(atom->tag[j]);
   return spring_energy(fn * fn, kn) + spring_energy(fs2, ks);
 }
 

@@ -4,6 +4,7 @@
 #include "pair_lmpdem_contact.h"
 
 #include "error.h"
+#include "memory.h"
 #include "force.h"
 #include "update.h"
 
@@ -42,6 +43,13 @@ void ComputeLmpdemBond::compute_vector()
   bond->tallies(vector);
 }
 
+static PairLmpdemContact *contact_pair(Error *error, Force *force, const char *who)
+{
+  auto *pair = dynamic_cast<PairLmpdemContact *>(force->pair_match("lmpdem/contact", 1));
+  if (!pair) error->all(FLERR, "compute {} requires pair_style lmpdem/contact", who);
+  return pair;
+}
+
 ComputeLmpdemContact::ComputeLmpdemContact(LAMMPS *_lmp, int narg, char **arg) :
     Compute(_lmp, narg, arg)
 {
@@ -61,14 +69,51 @@ ComputeLmpdemContact::~ComputeLmpdemContact()
 
 void ComputeLmpdemContact::init()
 {
-  if (!force->pair_match("lmpdem/contact", 1))
-    error->all(FLERR, "compute lmpdem/contact requires pair_style lmpdem/contact");
+  contact_pair(error, force, "lmpdem/contact");
 }
 
 void ComputeLmpdemContact::compute_vector()
 {
   invoked_vector = update->ntimestep;
-  auto *pair = dynamic_cast<PairLmpdemContact *>(force->pair_match("lmpdem/contact", 1));
-  if (!pair) error->all(FLERR, "compute lmpdem/contact requires pair_style lmpdem/contact");
-  pair->tallies(vector);
+  contact_pair(error, force, "lmpdem/contact")->tallies(vector);
+}
+
+ComputeLmpdemContactLocal::ComputeLmpdemContactLocal(LAMMPS *_lmp, int narg, char **arg) :
+    Compute(_lmp, narg, arg), nmax(0), rows(nullptr)
+{
+  if (narg != 3)
+    error->all(FLERR, "Illegal compute lmpdem/contact/local command: compute ID group "
+                      "lmpdem/contact/local");
+  local_flag = 1;
+  size_local_cols = 4;
+}
+
+ComputeLmpdemContactLocal::~ComputeLmpdemContactLocal()
+{
+  memory->destroy(rows);
+}
+
+void ComputeLmpdemContactLocal::init()
+{
+  contact_pair(error, force, "lmpdem/contact/local");
+}
+
+void ComputeLmpdemContactLocal::compute_local()
+{
+  invoked_local = update->ntimestep;
+  PairLmpdemContact *pair = contact_pair(error, force, "lmpdem/contact/local");
+  const int n = pair->contact_rows(nullptr);
+  if (n > nmax) {
+    nmax = n;
+    memory->destroy(rows);
+    memory->create(rows, nmax, size_local_cols, "lmpdem/contact/local:rows");
+  }
+  pair->contact_rows(rows);
+  size_local_rows = n;
+  array_local = rows;
+}
+
+double ComputeLmpdemContactLocal::memory_usage()
+{
+  return static_cast<double>(nmax) * size_local_cols * sizeof(double);
 }

@@ -5,6 +5,7 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "domain.h"
 #include "error.h"
 #include "force.h"
 #include "memory.h"
@@ -304,6 +305,45 @@ void PairLmpdemContact::compute(int eflag, int vflag)
   cur[0] = cur_en;
   cur[1] = cur_es;
   cur[2] = cur_n;
+}
+
+// One row per contact touching at the last force evaluation, each contact once (on the rank
+// owning its lower-tag atom): id_A, id_B, F_n, |F_s| (rows == nullptr: count only).
+int PairLmpdemContact::contact_rows(double **rows)
+{
+  if (idx_hist < 0) return 0;
+  double **hist = atom->darray[idx_hist];
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  const tagint *tag = atom->tag;
+  int n = 0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    const double *h = hist[i];
+    const int nc = static_cast<int>(h[0]);
+    for (int k = 0; k < nc; k++) {
+      const double *hs = h + 1 + NS * k;
+      const auto tj = static_cast<tagint>(hs[S_TAG]);
+      if (tag[i] > tj) continue;
+      int j = atom->map(tj);
+      if (j < 0)
+        error->one(FLERR, "compute lmpdem/contact/local: partner {} of atom {} is not present", tj,
+                   tag[i]);
+      j = domain->closest_image(i, j);
+      if (rows) {
+        Geometry g;
+        geometry(x[i], x[j], radius[i], radius[j], g);
+        const double kn = normal_stiffness(Ec[type[i]][type[j]], radius[i], radius[j]);
+        const V3 fs = load3(hs + S_FS);
+        rows[n][0] = static_cast<double>(tag[i]);
+        rows[n][1] = static_cast<double>(tj);
+        rows[n][2] = kn * g.delta;
+        rows[n][3] = std::sqrt(dot(fs, fs));
+      }
+      n++;
+    }
+  }
+  return n;
 }
 
 void PairLmpdemContact::tallies(double *out)

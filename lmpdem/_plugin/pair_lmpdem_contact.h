@@ -33,6 +33,8 @@ class PairLmpdemContact : public Pair {
 
   // global tallies (collective): E_normal, E_shear, cumulative friction, number of contacts
   void tallies(double *out);
+  // current contacts (id_A, id_B, F_n, |F_s|) into rows[n][4]; the count (rows may be null)
+  int contact_rows(double **rows);
 
  protected:
   double **Ec, **nuc, **tanmu;

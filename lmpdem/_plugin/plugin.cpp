@@ -36,6 +36,8 @@ const Style STYLES[] = {
      &make2<ComputeLmpdemBond>},
     {"compute", "lmpdem/contact", "energy tallies of pair_style lmpdem/contact", nullptr,
      &make2<ComputeLmpdemContact>},
+    {"compute", "lmpdem/contact/local", "contact list with forces of pair_style lmpdem/contact",
+     nullptr, &make2<ComputeLmpdemContactLocal>},
     {"fix", "lmpdem/damping/tally", "dissipation of fix damping/cundall", nullptr,
      &make2<FixLmpdemDampingTally>},
     {"fix", "lmpdem/work", "external work of a driven group", nullptr, &make2<FixLmpdemWork>},

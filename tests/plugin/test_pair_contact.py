@@ -77,3 +77,35 @@ def test_sliding_friction_with_rebuilds_and_sorting(L):
     delta = 2.5e-6
     assert tq[0, 2] == pytest.approx(-(RA - delta / 2) * cap, rel=1e-8)
     assert tq[1, 2] == pytest.approx(-(RB - delta / 2) * cap, rel=1e-8)
+
+
+def _contact_rows(L):
+    a = L.numpy.extract_compute("cl", 2, 2)              # LMP_STYLE_LOCAL, LMP_TYPE_ARRAY
+    return np.zeros((0, 4)) if a is None else np.atleast_2d(np.array(a))
+
+
+def test_contact_local_lists_the_stored_contact_force(L):
+    """compute lmpdem/contact/local: id_A, id_B, F_n = K_n delta, |F_s| = the capped spring;
+    reading it must not advance the history (the next evaluation gives the same force)."""
+    two_spheres(L, gap=0.0, bonded=False)
+    L.commands_list(["compute cl all lmpdem/contact/local",
+                     "fix ma a move linear 0 0 0 units box",
+                     "fix mb b move linear -0.025 0 0 units box", "run 10000", "unfix mb",
+                     "set atom 1 omega 0 0 5e3", "set atom 2 omega 0 0 5e3", "run 3000"])
+    rows = _contact_rows(L)
+    assert rows.shape == (1, 4)
+    ida, idb, fn, fs = rows[0]
+    x, f = per_atom(L, "x"), per_atom(L, "f")[1]
+    delta = RA + RB - np.linalg.norm(x[1] - x[0])
+    assert (ida, idb) == (1.0, 2.0)
+    assert fn == pytest.approx(KN * delta, rel=RTOL) and fn == pytest.approx(f[0], rel=RTOL)
+    assert fs == pytest.approx(abs(f[1]), rel=RTOL) and fs == pytest.approx(fn * TANMU, rel=RTOL)
+    L.command("run 0")
+    assert per_atom(L, "f")[1] == pytest.approx(f, rel=RTOL)
+
+
+def test_contact_local_is_empty_for_a_bonded_pair(L):
+    two_spheres(L, gap=-2e-6, bonded=True)
+    L.commands_list(["compute cl all lmpdem/contact/local",
+                     "fix ma all move linear 0 0 0 units box", "run 1"])
+    assert _contact_rows(L).shape == (0, 4)
