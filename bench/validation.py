@@ -32,6 +32,10 @@ RUNS = {
     "compression_2d_r1e-1": ("inputs/compression_2d.toml", ["loading.strain_rate=0.1"]),
     "compression_2d_r1e-2": ("inputs/compression_2d.toml", ["loading.strain_rate=0.01"]),
     "compression_2d_layerB_r1e-1": ("inputs/compression_2d.toml", ["loading.strain_rate=0.1"] + LAYER),
+    # YADE's literal tension rule: an overlapping pair is handed to the contact law at once
+    "compression_2d_end_r1e-1": ("inputs/compression_2d.toml",
+                                 ["loading.strain_rate=0.1", "model.tension_break=end",
+                                  "loading.final_strain=0.001"]),
     "tension_2d_r1e-1": ("inputs/tension_2d.toml", ["loading.strain_rate=0.1"]),
     "tension_2d_r1e-2": ("inputs/tension_2d.toml", ["loading.strain_rate=0.01"]),
     "tension_2d_r1e-3": ("inputs/tension_2d.toml", []),                  # the paper's rate

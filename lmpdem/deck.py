@@ -13,8 +13,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import ParameterError, check_choice, check_int, check_range
-from .loading import Operation, Stage
-from .scene import Scene, inertia_factor
+from .loading import Operation, RigidPlates, Stage
+from .scene import Scene, inertia_factor, touching_pairs
 from .timestep import DEFAULT_SAFETY, StabilityLimit, choose_timestep, stability_limit
 
 BOND_LAWS = ("plugin", "bpm-python")
@@ -56,7 +56,7 @@ class Model:
     skin: float | None = None
     contact_classes: int | None = None  # granular: bin radii into this many types (settling only)
     dynamic_radius: bool = False        # radii change during the run (packing growth)
-    contact_slots: int = 24             # lmpdem/contact: most simultaneous contacts of one atom
+    contact_slots: int | None = None    # lmpdem/contact: most contacts of one atom (None: auto)
     tension_break: str = "contact"      # plugin: "contact" (from r0 while overlapping) or "end"
 
     def __post_init__(self):
@@ -73,7 +73,8 @@ class Model:
             check_range("timestep", self.timestep, 0.0, lo_open=True, unit="s")
         if self.skin is not None:
             check_range("skin", self.skin, 0.0, lo_open=True, unit="m")
-        check_int("contact_slots", self.contact_slots, 1, 1000)
+        if self.contact_slots is not None:
+            check_int("contact_slots", self.contact_slots, 1, 1000)
         check_choice("tension_break", self.tension_break, ("contact", "end"))
         if self.contact_classes is not None:
             check_int("contact_classes", self.contact_classes, 1, MAX_ATOM_TYPES)
@@ -279,7 +280,7 @@ def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | 
         # lmpdem's styles and energy tallies (the file sits next to the deck)
         f"plugin load ./{PLUGIN_FILE}",  # dlopen() searches no folder for a bare name
         "pair_style granular" if model.contact_law == "granular" else
-        f"pair_style lmpdem/contact slots {model.contact_slots}",
+        f"pair_style lmpdem/contact slots {model.contact_slots or contact_slots_for(scene, stages)}",
         f"read_data {DATA_NAME}",
     ]
     if scene.n_bonds:
@@ -345,6 +346,31 @@ def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | 
 
     meta = {"timestep": dt, "limit": limit, "types": types, "total_steps": step}
     return Deck(e, data, files, meta)
+
+
+SLOTS_MIN = 24     # history slots of lmpdem/contact per atom, at least
+SLOTS_GAP = 0.1    # unbonded pairs closer than this x R_min to touching count as contacts ...
+SLOTS_SPARE = 16   # ... plus this many for contacts made later
+
+
+def contact_slots_for(scene: Scene, stages: list[Stage]) -> int:
+    """History slots per atom for pair lmpdem/contact: the most unbonded pairs of one atom that
+    touch or nearly touch (gap below SLOTS_GAP x R_min) at the start, plus SLOTS_SPARE, at least
+    SLOTS_MIN.  Pairs inside one rigid plate never interact (neigh_modify exclude) and do not
+    count.  Dense polydisperse 3D packings (V_I > 64 %: spheres overlap) need far more than 24
+    where specimen grains meet an unbonded plate."""
+    near = touching_pairs(scene.positions, scene.radii, SLOTS_GAP)
+    if len(near) and scene.n_bonds:
+        n = np.int64(scene.n_particles)
+        b = np.sort(scene.bonds, axis=1)
+        near = near[~np.isin(near[:, 0] * n + near[:, 1], b[:, 0] * n + b[:, 1])]
+    rigid = {scene.roles.index(r) for st in stages for op in st.add.values()
+             if isinstance(op, RigidPlates) for r in op.roles}
+    if len(near) and rigid:
+        ra, rb = scene.role[near[:, 0]], scene.role[near[:, 1]]
+        near = near[~((ra == rb) & np.isin(ra, list(rigid)))]
+    most = int(np.bincount(near.ravel()).max()) if len(near) else 0
+    return max(SLOTS_MIN, most + SLOTS_SPARE)
 
 
 def _plugin_contact_coeffs(scene: Scene, types: AtomTypes) -> list[str]:

@@ -145,6 +145,12 @@ class ModelSection:
     timestep_safety: float = field(0.2, "fraction of the stability limit 2/omega_max", lo=0, hi=1,
                                    lo_open=True, hi_open=True)
     check_every: int = field(1, "bpm-python: steps between checks of the exact criterion", lo=1)
+    contact_slots: int | None = field(None, "plugin contacts: most unbonded contacts of one grain; "
+                                      "default from the packing (lmpdem.deck.contact_slots_for)",
+                                      lo=1, hi=1000)
+    tension_break: str = field("contact", "plugin: after a tension break an overlapping pair stays "
+                               "a contact from r0 (contact) or is handed to the pair style at "
+                               "once (end, YADE's literal rule)", choices=("contact", "end"))
     density_scaling: float = field(1.0, "specimens: every mass multiplied by this factor (dt grows "
                                    "by its square root; recorded in the results)", lo=1, hi=1e12)
 
@@ -208,7 +214,8 @@ class SceneSpec:
     def model_obj(self) -> Model:
         m = self.model
         return Model(bond_law=m.bond_law, contact_law=m.contact_law, damping=m.damping,
-                     timestep=m.timestep, timestep_safety=m.timestep_safety, check_every=m.check_every)
+                     timestep=m.timestep, timestep_safety=m.timestep_safety, check_every=m.check_every,
+                     contact_slots=m.contact_slots, tension_break=m.tension_break)
 
     # -- concrete specimens -----------------------------------------------------------------------
     def outline(self):
@@ -243,7 +250,7 @@ class SceneSpec:
                                     damping=pk.damping, unbalanced_tol=pk.unbalanced_tol,
                                     max_relax_steps=pk.max_relax_steps),
             plate_thickness=sp.plate_thickness if sp.plate_thickness is not None else 0.5 * g.d_max,
-            size_class_ratio=sp.size_class_ratio, bond_gap=sp.bond_gap, plate_bonds=True,
+            size_class_ratio=sp.size_class_ratio, bond_gap=sp.bond_gap,
             measure_2d=sp.measure_2d, layer_depth=sp.layer_depth)
 
     def loading_obj(self):

@@ -32,7 +32,9 @@ class SpecimenSpec:
     size_class_ratio: diameters rounded to classes spaced by this ratio (1: exact); the granular
       contact law needs it (one atom type per distinct radius).
     bond_gap: pairs with a gap up to bond_gap x R_min are bonded too (0: touching pairs only).
-    plate_bonds: bond plate grains to the specimen (glued, for tension).
+    Plate grains are always bonded to the specimen grains they touch (smooth glue that never
+    fails, docs/conventions.md): a dense packing overlaps them, and only bonds remove those
+    forces (the paper's "all contact forces were deleted").
     """
 
     outline: Outline = field(default_factory=Outline)
@@ -43,7 +45,6 @@ class SpecimenSpec:
     plate_thickness: float | None = None   # m; default d_max
     size_class_ratio: float = 1.02
     bond_gap: float = 0.0
-    plate_bonds: bool = False
     measure_2d: str = "area"
     layer_depth: float | None = None       # m; default d50
 
@@ -107,10 +108,7 @@ def build_specimen(spec: SpecimenSpec, use_cache: bool = True, progress=None) ->
     phase = np.where(role > 0, spec.phases.plate_phase, phase)
     bonds = touching_pairs(x, radii, spec.bond_gap)
     plate_a, plate_b = role[bonds[:, 0]] > 0, role[bonds[:, 1]] > 0
-    keep = ~(plate_a & plate_b)
-    if not spec.plate_bonds:
-        keep &= ~(plate_a | plate_b)
-    bonds = bonds[keep]
+    bonds = bonds[~(plate_a & plate_b)]
     scene = Scene(x, radii, spec.phases.materials, phase, bonds, ROLES, role, o.dimension,
                   interactions=spec.phases.interactions())
     stats = specimen_stats(spec, scene, pk)

@@ -41,5 +41,5 @@ def small_spec(mode="compression", dimension=2, phases="one", **kw):
     g = GradingCurve(1e-3, 2e-3, 4e-3) if dimension == 2 else GradingCurve(1.5e-3, 2.5e-3, 4e-3)
     kw = {"outline": o, "grading": g, "plate_thickness": 2e-3,
           "phases": phases if isinstance(phases, PhaseModel) else PhaseModel(phases),
-          "plate_bonds": True, **kw}
+          **kw}
     return SpecimenSpec(**kw)

@@ -55,7 +55,6 @@ CASES = {
 SCALE = 0.3          # 0.03 m cube
 GRADING = dict(d_min=1e-3, d50=2e-3, d_max=8e-3)
 PLATE_THICKNESS = 2e-3
-PLATE_BONDS = True   # glued plates: see bench/speed.md (unbonded plates start with huge contact forces)
 DAMPING = 0.08
 VELOCITY = 0.05      # m/s, top plate moving down
 
@@ -70,8 +69,7 @@ def specimen():
     from lmpdem.specimen import SpecimenSpec, build_specimen
 
     spec = SpecimenSpec(outline=named_outline("compression", 3, scale=SCALE),
-                        grading=GradingCurve(**GRADING), plate_thickness=PLATE_THICKNESS,
-                        plate_bonds=PLATE_BONDS)
+                        grading=GradingCurve(**GRADING), plate_thickness=PLATE_THICKNESS)
     return build_specimen(spec)
 
 
@@ -97,7 +95,7 @@ def export(steps: int) -> dict:
         "material": {k: getattr(concrete, k) for k in
                      ("E_c", "nu_c", "friction_deg", "cohesion", "tensile", "density")},
         "plate": {"E_c": plate.E_c, "nu_c": 0.0, "friction_deg": 0.0, "density": plate.density,
-                  "bonded_to_specimen": PLATE_BONDS},
+                  "bonded_to_specimen": True},
         "roles": list(scene.roles),
         "specimen": {"scale": SCALE, "grading_m": GRADING, "plate_thickness_m": PLATE_THICKNESS,
                      **sp.stats},
@@ -347,19 +345,16 @@ def render_md(R: dict) -> str:
         f"({sp['n_specimen']} specimen, {sp['n_plate']} plate grains), **{sp['n_bonds']} bonds**, exported to "
         "YADE (positions, radii, bonds; YADE's cohesive links are exactly these bonds). One-phase "
         "concrete: E_c 15 GPa, nu_c 0.2, mu 30 deg, C 140 MPa, T 25 MPa, rho 2500 kg/m^3. "
-        + ("Plate grains are glued to the specimen (`SpecimenSpec(plate_bonds=True)`: plate bonds "
+        + ("Plate grains are glued to the specimen (plate bonds "
            "with K_s 0, mu 0 and strength 1e15 Pa, i.e. never breaking; plate grains are not "
            "bonded to each other and touch smoothly)." if P["plate"].get("bonded_to_specimen") else
            "Plate grains are smooth (K_s 0, mu 0) and not bonded to the specimen."),
         "",
-        "Why glued plates: with `plate_bonds=False` (the default for compression) the settled "
-        "packing (V_I 0.9) leaves the plate-specimen pairs as unbonded contacts with their packing "
-        "overlaps (up to 0.52 mm here), i.e. about 1.45 MN of contact force on the top plate at step 0 "
-        "(single contacts up to 380 x the bond tensile strength T R_min^2): the specimen is "
-        "crushed in the first steps (YADE: 99 % of the bonds broken after 200 steps), and plate "
-        "grains have up to 70 simultaneous contacts, more than `pair_style lmpdem/contact`'s default "
-        "24 slots (the run stops: 'atom 40 has more than 24 contacts'), which `Model` cannot raise. "
-        "Glued 2 mm plates leave at most 18 unbonded contacts per grain, all between plate grains.",
+        "Why glued plates (lmpdem always glues them): unglued, the settled packing (V_I 0.9) "
+        "would leave the plate-specimen pairs as unbonded contacts with their packing overlaps (up "
+        "to 0.52 mm here), i.e. about 1.45 MN of contact force on the top plate at step 0 (single "
+        "contacts up to 380 x the bond tensile strength T R_min^2): the specimen was crushed in "
+        "the first steps (YADE: 99 % of the bonds broken after 200 steps).",
         "",
         f"{P['steps']} steps of dt = {P['timestep']:.4g} s (lmpdem's choice, 0.2 x 2/omega_max; the "
         f"same in both codes), bottom plate grains held, top plate grains moved down at "
