@@ -111,9 +111,38 @@ def figures(rows):
         plt.close(fig)
 
 
+def markdown(rows):
+    """The two tables of docs/validation.md."""
+    head = ("| run | grains | z0 | depth | rate [1/s] | E [GPa] | first peak [MPa] | at [%] | "
+            "peak [MPa] | at [%] | breaks T/S | shares at first peak: elastic / damping / "
+            "friction / broken / kinetic | balance err | wall [s] |")
+    out = [head, "|" + "---|" * (head.count("|") - 1)]
+    for name, d in rows.items():
+        sh = d["energy_shares_at_first_peak"]
+        shares_txt = (f"{sh['elastic']:.3f} / {sh['damping']:.3f} / {sh['friction']:.3f} / "
+                      f"{sh['broken']:.3f} / {sh['kinetic']:.3f}")
+        if d["energy_balance_error"] > 0.02:
+            shares_txt = "not meaningful (energy created, see below)"
+        out.append(
+            f"| {name} | {d['n_particles']} | {d['coordination_initial']:.2f} | "
+            f"{d['depth_2d'] * 1e3:g} mm | {d['strain_rate']:g} | {d['young_modulus'] / 1e9:.1f} | "
+            f"{d['first_peak_stress'] / 1e6:.2f} | {abs(d['strain_at_first_peak']) * 100:.4f} | "
+            f"{d['peak_stress'] / 1e6:.2f} | {abs(d['strain_at_peak']) * 100:.4f} | "
+            f"{d['n_broken_tension']}/{d['n_broken_shear']} | "
+            f"{shares_txt} | {d['energy_balance_error']:.1e} | {d['wall_time_s']:.0f} |")
+    out += ["", "| run | E x depth [N/m] | first peak x depth [N/m] | peak x depth [N/m] |",
+            "|---|---|---|---|"]
+    for name, d in rows.items():
+        t = d["depth_2d"]
+        out.append(f"| {name} | {d['young_modulus'] * t:.3g} | {d['first_peak_stress'] * t:.3g} | "
+                   f"{d['peak_stress'] * t:.3g} |")
+    return "\n".join(out)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--run", action="store_true", help="run the cases whose results are missing")
+    ap.add_argument("--markdown", action="store_true", help="print the tables of docs/validation.md")
     ap.add_argument("--only", nargs="*", choices=sorted(RUNS), help="restrict to these cases")
     a = ap.parse_args()
     names = a.only or list(RUNS)
@@ -125,6 +154,8 @@ def main():
     rows = collect(list(RUNS))
     (HERE / "validation.json").write_text(json.dumps({"paper": PAPER, "runs": rows}, indent=1))
     figures(rows)
+    if a.markdown:
+        print(markdown(rows))
     for name, d in rows.items():
         print(f"{name:30s} E {d['young_modulus'] / 1e9:6.2f} GPa  first peak "
               f"{d['first_peak_stress'] / 1e6:6.2f} MPa at {abs(d['strain_at_first_peak']) * 100:.4f} %"
