@@ -1,7 +1,8 @@
 """The paper's 2D one-phase compression prism, through the Python API.
 
 Packs the specimen (cached), compresses it at the strain rate given on the command line
-(default 1e-2 1/s; the paper's 1e-3 1/s takes about 17 h on one core, see `lmpdem plan`),
+(default 1e-2 1/s, 21 minutes; the paper's 1e-3 1/s takes about 3.5 h on one core:
+docs/validation.md),
 writes out/compression_2d.h5 and the figures, prints the summary.
 
     .venv/bin/python examples/compression_2d.py [strain_rate]

@@ -18,8 +18,9 @@ from .scene import element_mass, inertia_factor
 COORDINATION = {2: 4.0, 3: 6.2}
 #: neighbours of the most crowded small sphere (Gershgorin bound of the time step)
 Z_MAX = {2: 6, 3: 12}
-#: measured on this machine (bench/speed.md): plugin path, one core
-PARTICLE_STEPS_PER_S = 1.5e6
+#: measured on this machine, plugin law, one core (median-like figures): 2D from the paper's prism
+#: and dog-bone runs at 1e-2 /s (bench/validation.json: 4.3-4.6 M), 3D from bench/speed.md (1.8 M)
+PARTICLE_STEPS_PER_S = {2: 4.0e6, 3: 1.8e6}
 #: resident memory per particle and per bond (LAMMPS arrays, neighbour lists, Python copies)
 BYTES_PER_PARTICLE = 2500
 BYTES_PER_BOND = 400
@@ -69,8 +70,8 @@ def plan(spec) -> dict:
         "plate_velocity_m_s": lo.sign * lo.strain_rate * gauge.length,
         "steps": steps,
         "memory_MB": (n * BYTES_PER_PARTICLE + n_bonds * BYTES_PER_BOND) / 1e6,
-        "wall_time_h_1core": n * steps / PARTICLE_STEPS_PER_S / 3600,
-        "throughput_assumed_particle_steps_per_s": PARTICLE_STEPS_PER_S,
+        "wall_time_h_1core": n * steps / PARTICLE_STEPS_PER_S[dim] / 3600,
+        "throughput_assumed_particle_steps_per_s": PARTICLE_STEPS_PER_S[dim],
         "density_scaling": spec.model.density_scaling,
         "mean_particle_measure": o.measure() * sp.recipe.volume_ratio / n if n else math.nan,
         "measure_per_particle_equivalent_d_m": (o.measure() * sp.recipe.volume_ratio / n / c) ** (1 / p)
