@@ -14,7 +14,9 @@ setCohesionOnNewContacts stay False, so every other contact is frictional only. 
 CohFrictMat with poisson 0 (K_s = 0, smooth) and friction 0, not cohesive by contact (the exported plate-specimen
 bonds are glue: lmpdem's strength 1e15 Pa, K_s 0 as lmpdem's plate bonds); bottom plate blocked,
 top plate blocked with a prescribed velocity.  NewtonIntegrator with Cundall damping, no gravity.
-The time step is lmpdem's (from PARAMS.json).  Prints and writes the timing of O.run alone.
+The time step is lmpdem's (from PARAMS.json).  Prints and writes the timing of O.run alone; with
+"record_every" in PARAMS.json also the series (step, top-plate force, intact bonds) every that
+many steps (bench/yade/failure.py; the recording is inside the timed run).
 """
 import json
 import math
@@ -58,8 +60,10 @@ ip2 = Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=False, setCohesion
 law = Law2_ScGeom6D_CohFrictPhys_CohesionMoment()
 O.engines = [
     ForceResetter(),
-    InsertionSortCollider([Bo1_Sphere_Aabb()]),
-    InteractionLoop([Ig2_Sphere_Sphere_ScGeom6D()], [ip2], [law]),
+    # bonds across a gap (a shrunk specimen) need a detection range beyond R_A + R_B
+    InsertionSortCollider([Bo1_Sphere_Aabb(aabbEnlargeFactor=P.get("detection_factor", 1.0))]),
+    InteractionLoop([Ig2_Sphere_Sphere_ScGeom6D(
+        interactionDetectionFactor=P.get("detection_factor", 1.0))], [ip2], [law]),
     NewtonIntegrator(damping=P["damping"], gravity=(0, 0, 0)),
 ]
 O.dt = P["timestep"]
@@ -86,6 +90,16 @@ n_cohesive0 = cohesive_count()
 top = [k for k in range(n) if role[k] == 2]
 steps = int(P["steps"])
 
+series = []   # (step, top-plate force [N], intact bonds): with params "record_every"
+
+
+def record():
+    series.append((int(O.iter), float(sum(O.forces.f(k)[2] for k in top)), cohesive_count()))
+
+
+if P.get("record_every"):
+    O.engines = O.engines + [PyRunner(iterPeriod=int(P["record_every"]), command="record()")]
+
 t0 = time.perf_counter()
 O.run(steps, True)
 wall = time.perf_counter() - t0
@@ -106,6 +120,7 @@ out = {
     "top_plate_force_N": f_top,   # +z: the specimen pushes the top plate up
     "top_plate_displacement_m": v_top * steps * O.dt,
     "max_initial_bond_overlap_m": float(max(pen0)) if pen0 else 0.0,
+    "series": series,
 }
 print("YADE_RESULT", json.dumps(out))
 json.dump(out, open(out_path, "w"), indent=1)
