@@ -18,8 +18,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import subprocess
 import sys
 import tempfile
 import time
@@ -87,19 +85,7 @@ def run_case(case: str, reuse: bool = False) -> dict:
     out = run_bench.OUT / f"failure_{case}.json"
     if reuse and out.exists():
         return json.loads(out.read_text())
-    out.unlink(missing_ok=True)
-    env = {**os.environ, **run_bench.ONE_CORE_ENV,
-           "LMPDEM_CACHE": os.environ.get("LMPDEM_CACHE", str(HERE / "cache"))}
-    if case == "yade":
-        cmd = ["yade", "-n", "-x", "-j1", str(HERE / "yade_case.py"), str(run_bench.OUT / "specimen.npz"),
-               str(run_bench.OUT / "failure_params.json"), str(out)]
-    else:
-        cmd = [sys.executable, str(Path(__file__).resolve()), "--one", case, "--out", str(out)]
-    p = subprocess.run(cmd, env=env, capture_output=True, text=True, cwd=ROOT)
-    if p.returncode != 0 or not out.exists():
-        sys.stderr.write(p.stdout[-3000:] + p.stderr[-3000:])
-        raise SystemExit(f"case {case} failed (rc {p.returncode}): {' '.join(cmd)}")
-    return json.loads(out.read_text())
+    return run_bench.run_process(case, out, run_bench.OUT / "failure_params.json", Path(__file__).resolve())
 
 
 def curve(res: dict, P: dict) -> dict:

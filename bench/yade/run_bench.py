@@ -196,21 +196,26 @@ def yade_version() -> str:
         return "not installed"
 
 
-def run_one(case: str, k: int) -> dict:
-    out = OUT / f"run_{case}_{k}.json"
+def run_process(case: str, out: Path, params: Path, driver: Path) -> dict:
+    """One case in a fresh process on one core: YADE (yade_case.py on the exported specimen with
+    ``params``) or an lmpdem case (``driver --one CASE --out OUT``); its JSON result."""
     out.unlink(missing_ok=True)
     env = {**os.environ, **ONE_CORE_ENV, "LMPDEM_CACHE": os.environ.get("LMPDEM_CACHE", str(HERE / "cache"))}
     if case == "yade":
         cmd = ["yade", "-n", "-x", "-j1", str(HERE / "yade_case.py"), str(OUT / "specimen.npz"),
-               str(OUT / "params.json"), str(out)]
+               str(params), str(out)]
     else:
-        cmd = [sys.executable, str(Path(__file__).resolve()), "--one", case, "--out", str(out)]
-    load = os.getloadavg()[0]
+        cmd = [sys.executable, str(driver), "--one", case, "--out", str(out)]
     p = subprocess.run(cmd, env=env, capture_output=True, text=True, cwd=ROOT)
     if p.returncode != 0 or not out.exists():
         sys.stderr.write(p.stdout[-3000:] + p.stderr[-3000:])
-        raise SystemExit(f"case {case} run {k} failed (rc {p.returncode}): {' '.join(cmd)}")
-    res = json.loads(out.read_text())
+        raise SystemExit(f"case {case} failed (rc {p.returncode}): {' '.join(cmd)}")
+    return json.loads(out.read_text())
+
+
+def run_one(case: str, k: int) -> dict:
+    load = os.getloadavg()[0]
+    res = run_process(case, OUT / f"run_{case}_{k}.json", OUT / "params.json", Path(__file__).resolve())
     res["loadavg_1min_before"] = load
     return res
 

@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 
 using namespace LAMMPS_NS;
 using namespace LMPDEM;
@@ -502,16 +503,9 @@ template <class T> void BondLmpdemCohFrict::bond_lanes(Ctx &c, int n)
     }
     const double f0 = L::get(fs.x, l), f1 = L::get(fs.y, l), f2 = L::get(fs.z, l);
     const double n0 = L::get(np.x, l), n1 = L::get(np.y, l), n2 = L::get(np.z, l);
-    // r0 and the state (intact) are unchanged
-    if (double *hh = hA[l]) {
-      hh[H_FS] = f0;
-      hh[H_FS + 1] = f1;
-      hh[H_FS + 2] = f2;
-      hh[H_NPREV] = n0;
-      hh[H_NPREV + 1] = n1;
-      hh[H_NPREV + 2] = n2;
-    }
-    if (double *hh = hB[l]) {
+    // both atoms' copies of the bond history; r0 and the state (intact) are unchanged
+    for (double *hh : {hA[l], hB[l]}) {
+      if (!hh) continue;
       hh[H_FS] = f0;
       hh[H_FS + 1] = f1;
       hh[H_FS + 2] = f2;

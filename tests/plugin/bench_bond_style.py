@@ -11,7 +11,7 @@ import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from plugin_helpers import EC, KN, KS, NUC, TANMU, cluster_data, lattice_setup, run_lmp  # noqa: E402
+from plugin_helpers import EC, KN, KS, NUC, TANMU, cluster_data, lattice_press, lattice_setup, run_lmp  # noqa: E402
 
 from lmpdem import runtime  # noqa: E402
 
@@ -19,23 +19,10 @@ NSTEPS = 2000
 
 COMMON = lattice_setup(2)
 
-RUN = """
-neighbor 0.0002 bin
-neigh_modify every 1 delay 0 check yes
-timestep 5e-8
-variable zmax equal bound(all,zmax)-1e-4
-region top block INF INF INF INF ${{zmax}} INF
-group top region top
-group bottom type 2
-group bottom subtract bottom top
-group inner type 1
-fix integ inner nve/bpm/sphere
-fix damp inner damping/cundall 0.1 0.1
-fix mbot bottom move linear 0 0 0 units box
-fix mtop top move linear 0 0 -0.01 units box
+RUN = lattice_press(0.01) + f"""
 thermo 1000
 thermo_style custom step bonds
-run {n}
+run {NSTEPS}
 """
 
 STYLES = {
@@ -77,7 +64,7 @@ def main():
         natoms, nbonds = cluster_data(w / "cluster.data", n=(16, 16, 16), diagonals=diag)
         print(f"{natoms} atoms, {nbonds} bonds, {NSTEPS} steps, 1 rank, best of {repeat}")
         for name, phys in STYLES.items():
-            deck = f"plugin load {plugin}\n" + COMMON + phys + RUN.format(n=NSTEPS)
+            deck = f"plugin load {plugin}\n" + COMMON + phys + RUN
             best = None
             for _ in range(repeat):       # the machine may be shared: keep the fastest run
                 run_lmp(deck, w, timeout=600)

@@ -227,6 +227,26 @@ set group inner omega v_wx v_wy v_wz
 """
 
 
+
+def lattice_press(v_top: float) -> str:
+    """Loading of the lattice decks: the bottom layer held, the top layer moved down at v_top
+    [m/s], the inner spheres integrated with Cundall damping 0.1; dt 5e-8 s."""
+    return f"""
+neighbor 0.0002 bin
+neigh_modify every 1 delay 0 check yes
+timestep 5e-8
+variable zmax equal bound(all,zmax)-1e-4
+region top block INF INF INF INF ${{zmax}} INF
+group top region top
+group bottom type 2
+group bottom subtract bottom top
+group inner type 1
+fix integ inner nve/bpm/sphere
+fix damp inner damping/cundall 0.1 0.1
+fix mbot bottom move linear 0 0 0 units box
+fix mtop top move linear 0 0 {-v_top} units box
+"""
+
 def cluster_deck(log="log breaks.txt", nsteps=2000, processors=None, extra_end=""):
     """Bonded 6x6x6 cluster (cluster_data(..., diagonals=False, rmean=1e-3, ramp=8e-7)), bottom
     layer fixed, top layer driven, spinning inner particles."""

@@ -8,7 +8,7 @@ increment (ks = 0 lanes); the lattice has fixed plates (zero spin: phi = 0 lanes
 import numpy as np
 import pytest
 
-from plugin_helpers import (lattice_setup, CLUSTER_FIXES, CLUSTER_PHYSICS, CLUSTER_SETUP, CLUSTER_START,
+from plugin_helpers import (lattice_press, lattice_setup, CLUSTER_FIXES, CLUSTER_PHYSICS, CLUSTER_SETUP, CLUSTER_START,
                             DUMP_FINAL, EC, NUC, TANMU, cluster_data, read_breaks, read_dump,
                             run_lmp, write_cluster)
 from lmpdem import runtime
@@ -41,32 +41,21 @@ def test_lanes_equal_scalar_cluster(tmp_path, nuc):
         assert sum(1 for b in lanes[2] if b[3] == "shear") > 100    # the scenario breaks bonds
 
 
-LATTICE = "plugin load {plugin}\n" + lattice_setup(2).replace("{", "{{").replace("}", "}}") + """
+def _lattice_deck(kernel):
+    return (f"plugin load {runtime.plugin_path()}\n" + lattice_setup(2) + f"""
 bond_style lmpdem/cohfrict kernel {kernel}
 bond_coeff 1 {EC} {NUC} {TANMU} 25e6 140e6
 pair_style lmpdem/contact
 pair_coeff * * {EC} {NUC} {TANMU}
 compute cb all lmpdem/bond
 compute cc all lmpdem/contact
-neighbor 0.0002 bin
-neigh_modify every 1 delay 0 check yes
-timestep 5e-8
-variable zmax equal bound(all,zmax)-1e-4
-region top block INF INF INF INF ${{zmax}} INF
-group top region top
-group bottom type 2
-group bottom subtract bottom top
-group inner type 1
-fix integ inner nve/bpm/sphere
-fix damp inner damping/cundall 0.1 0.1
-fix mbot bottom move linear 0 0 0 units box
-fix mtop top move linear 0 0 -0.05 units box
+""" + lattice_press(0.05) + """
 thermo 100
 thermo_style custom step pe ebond c_cb[1] c_cb[2]
 run 300
 write_dump all custom final.dump id x y z vx vy vz omegax omegay omegaz fx fy fz modify sort id format float %.17g
 print "$(c_cb[1]:%.17g) $(c_cb[2]:%.17g) $(c_cb[5]) $(c_cc[1]:%.17g) $(bonds)" file tallies.txt screen no
-"""
+""")
 
 
 def test_lanes_equal_scalar_lattice(tmp_path):
@@ -77,7 +66,7 @@ def test_lanes_equal_scalar_lattice(tmp_path):
 
     out = {}
     for k in ("lanes", "scalar"):
-        deck = LATTICE.format(plugin=runtime.plugin_path(), kernel=k, EC=EC, NUC=NUC, TANMU=TANMU)
+        deck = _lattice_deck(k)
         w = tmp_path / k
         w.mkdir()
         write(w / "cluster.data")
