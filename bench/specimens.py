@@ -16,6 +16,7 @@ sys.path.insert(0, str(HERE.parent))
 
 from lmpdem.geometry import named_outline  # noqa: E402
 from lmpdem.grading import GradingCurve, Recipe  # noqa: E402
+from lmpdem.plates import Plates  # noqa: E402
 from lmpdem.specimen import SpecimenSpec, build_specimen  # noqa: E402
 
 PAPER = {  # section 3 of the paper: sphere count and coordination number
@@ -29,7 +30,7 @@ PAPER = {  # section 3 of the paper: sphere count and coordination number
 def case(preset, dim, d_min, pack=True, scale=1.0, d_max=12e-3, **spec_kw):
     o = named_outline(preset, dim, scale)
     spec = SpecimenSpec(outline=o, grading=GradingCurve(d_min, 2e-3, d_max), recipe=Recipe(0.90),
-                        plate_thickness=0.5 * d_max, **spec_kw)
+                        plates=Plates(thickness=0.5 * d_max), **spec_kw)
     row = {"preset": preset, "dimension": dim, "d_min": d_min, "d_max": d_max, "scale": scale,
            "expected": round(spec.expected_count()), **{k: v for k, v in spec_kw.items()}}
     paper = PAPER.get((preset, dim, d_min))
@@ -52,7 +53,7 @@ def main():
             rows.append(case(preset, 2, d_min))
         rows.append(case(preset, 2, 1e-3, measure_2d="layer"))
         rows.append(case(preset, 2, 1e-3, measure_2d="layer", layer_depth=3.2e-3))
-        rows.append(case(preset, 2, 1e-3, bond_gap=0.1))
+        rows.append(case(preset, 2, 1e-3, bond_range=1.1))
         rows.append(case(preset, 3, 1e-3, pack=False))
     if "--3d" in sys.argv:
         rows.append(case("compression", 3, 1e-3, scale=0.3, d_max=8e-3))

@@ -1,18 +1,21 @@
-"""The paper's headline 2D one-phase runs (section 3): compression and tension, side by side with
-the paper's E, f_c, f_t, peak strains and energy shares.
+"""The paper's headline one-phase runs (section 3) beside its statements: 2D compression and
+tension at both packing conventions and the 30 mm 3D cube, for every plate model, and the
+bond-range (lambda) study.
 
 Each run is a named scene file plus `--set` overrides, run by the `lmpdem` CLI into
 out/validation/NAME.h5 (packings cached in out/cache).  Collects the summaries into
 bench/validation.json and draws docs/figures/validation_*.png.  Run:
-    .venv/bin/python bench/validation.py --run            # runs what is missing, then collects
-    .venv/bin/python bench/validation.py                  # collects existing results only
-    .venv/bin/python bench/validation.py --run --only tension_2d_r1e-2
+    .venv/bin/python bench/validation.py --run [--jobs 2]   # runs what is missing, then collects
+    .venv/bin/python bench/validation.py                    # collects existing results only
+    .venv/bin/python bench/validation.py --run --only tension_2d_grains_r1e-2
+    .venv/bin/python bench/validation.py --markdown         # the tables of docs/validation.md
 """
 import argparse
 import json
 import os
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -28,25 +31,58 @@ FIGS = ROOT / "docs" / "figures"
 # the paper's one-layer convention reproduced by counts (docs/specimens.md): sphere volume over
 # a 3.2 mm layer, stress over the same depth
 LAYER = ["specimen.measure_2d=layer", "specimen.layer_depth=0.0032", "output.depth_2d=0.0032"]
-RUNS = {
-    "compression_2d_r1e-1": ("inputs/compression_2d.toml", ["loading.strain_rate=0.1"]),
-    "compression_2d_r1e-2": ("inputs/compression_2d.toml", ["loading.strain_rate=0.01"]),
-    "compression_2d_layerB_r1e-1": ("inputs/compression_2d.toml", ["loading.strain_rate=0.1"] + LAYER),
+TENSION_3D = ["loading.mode=tension", "loading.final_strain=0.0006", "model.damping=0.1"]
+PLATES = ("grains", "rigid", "wall")
+LAMBDAS = (1.0, 1.1, 1.2, 1.3, 1.4, 1.5)
+
+
+def _runs() -> dict:
+    runs = {}
+    for plates in PLATES:
+        p = [f"plates.model={plates}"]
+        runs[f"compression_2d_{plates}_r1e-1"] = ("inputs/compression_2d.toml", ["loading.strain_rate=0.1"] + p)
+        runs[f"compression_2dL_{plates}_r1e-1"] = ("inputs/compression_2d.toml",
+                                                   ["loading.strain_rate=0.1"] + LAYER + p)
+        runs[f"compression_3d_{plates}_r1e-1"] = ("inputs/cube_3d_30mm.toml", p)
+        if plates != "wall":   # platens do not pull
+            runs[f"tension_2d_{plates}_r1e-2"] = ("inputs/tension_2d.toml", ["loading.strain_rate=0.01"] + p)
+            runs[f"tension_2dL_{plates}_r1e-2"] = ("inputs/tension_2d.toml",
+                                                   ["loading.strain_rate=0.01"] + LAYER + p)
+            runs[f"tension_3d_{plates}_r1e-1"] = ("inputs/cube_3d_30mm.toml", TENSION_3D + p)
+    # rate checks of the default: compression at 1e-2 /s, tension at the paper's 1e-3 /s
+    runs["compression_2d_grains_r1e-2"] = ("inputs/compression_2d.toml", ["loading.strain_rate=0.01"])
+    runs["tension_2d_grains_r1e-3"] = ("inputs/tension_2d.toml", [])
     # YADE's literal tension rule: an overlapping pair is handed to the contact law at once
-    "compression_2d_end_r1e-1": ("inputs/compression_2d.toml",
-                                 ["loading.strain_rate=0.1", "model.tension_break=end",
-                                  "loading.final_strain=0.001"]),
-    "tension_2d_r1e-1": ("inputs/tension_2d.toml", ["loading.strain_rate=0.1"]),
-    "tension_2d_r1e-2": ("inputs/tension_2d.toml", ["loading.strain_rate=0.01"]),
-    "tension_2d_r1e-3": ("inputs/tension_2d.toml", []),                  # the paper's rate
-    "tension_2d_layerB_r1e-2": ("inputs/tension_2d.toml", ["loading.strain_rate=0.01"] + LAYER),
-}
+    runs["compression_2d_grains_end_r1e-1"] = ("inputs/compression_2d.toml",
+                                               ["loading.strain_rate=0.1", "model.tension_break=end",
+                                                "loading.final_strain=0.001"])
+    return runs
+
+
+def _lambda_runs() -> dict:
+    """Bond range lambda (specimen.bond_range) on the paper's 2D counts and on the 3D cube."""
+    runs = {}
+    for lam in LAMBDAS:
+        b = [f"specimen.bond_range={lam}"]
+        runs[f"lambda{lam:.1f}_compression_2dL"] = ("inputs/compression_2d.toml",
+                                                    ["loading.strain_rate=0.1"] + LAYER + b)
+        runs[f"lambda{lam:.1f}_tension_2dL"] = ("inputs/tension_2d.toml",
+                                                ["loading.strain_rate=0.01"] + LAYER + b)
+        runs[f"lambda{lam:.1f}_compression_3d"] = ("inputs/cube_3d_30mm.toml", b)
+        runs[f"lambda{lam:.1f}_tension_3d"] = ("inputs/cube_3d_30mm.toml", TENSION_3D + b)
+    return runs
+
+
+RUNS = _runs()
+LAMBDA_RUNS = _lambda_runs()
+ALL = {**RUNS, **LAMBDA_RUNS}
 PAPER = {"E": 30e9, "f_c": 43e6, "f_t": 4.5e6, "strain_peak_c": 1.5e-3, "strain_peak_t": 1.5e-4,
-         "shares_peak_c": {"elastic": 0.60, "plastic": 0.03, "damping": 0.15}}
+         "shares_peak_c": {"elastic": 0.60, "plastic": 0.03, "damping": 0.15},
+         "coordination": {"2": "5-6", "3": 11}}
 
 
 def command(name):
-    scene, sets = RUNS[name]
+    scene, sets = ALL[name]
     cmd = [str(ROOT / ".venv" / "bin" / "lmpdem"), "run", scene, "-o", str(OUT / f"{name}.h5"),
            "--json", "--set", "output.progress=false"]
     for s in sets:
@@ -56,7 +92,8 @@ def command(name):
 
 def run(name):
     OUT.mkdir(parents=True, exist_ok=True)
-    env = dict(os.environ, LMPDEM_CACHE=str(ROOT / "out" / "cache"))
+    env = dict(os.environ, LMPDEM_CACHE=str(ROOT / "out" / "cache"), OMP_NUM_THREADS="1")
+    print("running", " ".join(command(name)), flush=True)
     with open(OUT / f"{name}.json", "w") as fo, open(OUT / f"{name}.log", "w") as fe:
         subprocess.run(command(name), cwd=ROOT, env=env, stdout=fo, stderr=fe, check=True)
 
@@ -77,11 +114,20 @@ def collect(names):
         d = summary(path)
         r = read(path)
         d["energy_shares_at_first_peak"] = shares(r.series, first_peak(r.series["stress"]))
-        d["command"] = " ".join(["lmpdem"] + command(name)[1:])
+        d["command"] = " ".join(["lmpdem"] + [c for c in command(name)[1:]]).replace(str(ROOT) + "/", "")
         d["coordination_initial"] = float(r.series["coordination"][0])
+        d["bond_coordination_specimen"] = float(r.attrs["specimen_stats"]["coordination_bonds_specimen"])
         d["depth_2d"] = float(r.attrs["depth_2d"])
+        d["plates"] = r.attrs.get("plates", "")
+        d["file"] = str(path.relative_to(ROOT))
         rows[name] = d
     return rows
+
+
+def _curve(name):
+    s = read(OUT / f"{name}.h5").series
+    sign = -1.0 if name.startswith("compression") or "_compression" in name else 1.0
+    return sign * s["strain"] * 100, sign * s["stress"] / 1e6
 
 
 def figures(rows):
@@ -91,76 +137,164 @@ def figures(rows):
     import matplotlib.pyplot as plt
 
     FIGS.mkdir(parents=True, exist_ok=True)
-    for mode, sign in (("compression", -1.0), ("tension", 1.0)):
-        fig, ax = plt.subplots(figsize=(6, 4.2))
-        for name in rows:
-            if not name.startswith(mode):
-                continue
-            s = read(OUT / f"{name}.h5").series
-            ax.plot(sign * s["strain"] * 100, sign * s["stress"] / 1e6, lw=1.2, label=name)
-        peak = PAPER["f_c"] if mode == "compression" else PAPER["f_t"]
-        strain = PAPER["strain_peak_c"] if mode == "compression" else PAPER["strain_peak_t"]
-        ax.plot([strain * 100], [peak / 1e6], "k*", ms=12, label="paper: peak (V_I = 90 %)")
-        ax.plot([0, peak / PAPER["E"] * 100], [0, peak / 1e6], "k:", label="paper: E = 30 GPa")
-        ax.set_xlabel(f"{'compressive' if sign < 0 else 'tensile'} strain [%]")
-        ax.set_ylabel("stress [MPa]")
-        ax.legend(fontsize=7)
-        ax.grid(alpha=0.3)
+    styles = {"grains": "C0-", "rigid": "C3--", "wall": "C2-."}
+    for mode in ("compression", "tension"):
+        fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+        for ax, case, title in zip(axes, ("2d", "2dL", "3d"),
+                                   ("2D, area convention", "2D, the paper's counts (layer)",
+                                    "3D, 30 mm cube")):
+            for name in rows:
+                parts = name.split("_")
+                if parts[0] != mode or parts[1] != case or len(parts) != 4:
+                    continue
+                e, s = _curve(name)
+                ax.plot(e, s, styles[parts[2]], lw=1.2, label=f"{parts[2]} ({parts[3][1:]} /s)")
+            if case != "3d":
+                peak = PAPER["f_c"] if mode == "compression" else PAPER["f_t"]
+                strain = PAPER["strain_peak_c"] if mode == "compression" else PAPER["strain_peak_t"]
+                ax.axvline(strain * 100, color="k", ls=":", lw=1, label="paper: strain at peak")
+            ax.set_title(title, fontsize=9)
+            ax.set_xlabel(f"{'compressive' if mode == 'compression' else 'tensile'} strain [%]")
+            ax.set_ylabel("stress [MPa]")
+            ax.legend(fontsize=7)
+            ax.grid(alpha=0.3)
         fig.tight_layout()
         fig.savefig(FIGS / f"validation_{mode}.png", dpi=100)
         plt.close(fig)
+    crack_figure(rows, plt)
+    lambda_figure(rows, plt)
 
 
-def markdown(rows):
-    """The two tables of docs/validation.md."""
-    head = ("| run | grains | z0 | depth | rate [1/s] | E [GPa] | first peak [MPa] | at [%] | "
-            "peak [MPa] | at [%] | breaks T/S | shares at first peak: elastic / damping / "
-            "friction / broken / kinetic | balance err | wall [s] |")
+def crack_figure(rows, plt):
+    """Broken bonds at the end of each 2D run (2D, area convention): tension breaks red, shear
+    blue; one panel per plate model and mode."""
+    names = [n for n in (f"compression_2d_{p}_r1e-1" for p in PLATES) if n in rows] + \
+        [n for n in (f"tension_2d_{p}_r1e-2" for p in PLATES[:2]) if n in rows]
+    if not names:
+        return
+    fig, axes = plt.subplots(1, len(names), figsize=(3.2 * len(names), 3.9))
+    for ax, name in zip(np.atleast_1d(axes), names):
+        r = read(OUT / f"{name}.h5")
+        b = r.breaks
+        for code, col in ((1, "r"), (2, "b")):
+            sel = b["mode"] == code
+            ax.plot(b["x"][sel] * 1e3, b["y"][sel] * 1e3, ".", color=col, ms=2.5)
+        ax.set_aspect("equal")
+        ax.set_xlim(0, 100)
+        ax.set_ylim(0, 150 if name.startswith("tension") else 100)
+        ax.set_title(f"{name}\n{len(b)} breaks, end strain {abs(r.series['strain'][-1]) * 100:.3f} %",
+                     fontsize=7)
+        ax.tick_params(labelsize=6)
+    fig.tight_layout()
+    fig.savefig(FIGS / "validation_cracks.png", dpi=110)
+    plt.close(fig)
+
+
+def lambda_figure(rows, plt):
+    fig, axes = plt.subplots(1, 4, figsize=(15, 3.8))
+    for ax, case in zip(axes, ("compression_2dL", "tension_2dL", "compression_3d", "tension_3d")):
+        for lam in LAMBDAS:
+            name = f"lambda{lam:.1f}_{case}"
+            if name in rows:
+                e, s = _curve(name)
+                ax.plot(e, s, lw=1.1, label=f"lambda {lam:.1f} (z {rows[name]['bond_coordination_specimen']:.1f})")
+        ax.set_title(case, fontsize=9)
+        ax.set_xlabel("strain [%]")
+        ax.set_ylabel("stress [MPa]")
+        ax.legend(fontsize=6)
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(FIGS / "validation_lambda.png", dpi=100)
+    plt.close(fig)
+
+
+def _shape(d):
+    p = d["post_peak"]
+    soft = p["softened_over_peak_strain"]
+    return f"{p['rehardening']:.2f} / {soft:.2f}" if np.isfinite(soft) else f"{p['rehardening']:.2f} / -"
+
+
+def markdown(rows, names):
+    """Tables of docs/validation.md for the given runs."""
+    head = ("| run | plates | grains | z0 | depth | rate [1/s] | E [GPa] | peak [MPa] | at [%] | "
+            "first peak [MPa] | at [%] | re-hardening / softened at | breaks T/S | "
+            "shares at peak: elastic / damping / friction / broken / kinetic | balance err | wall [s] |")
     out = [head, "|" + "---|" * (head.count("|") - 1)]
-    for name, d in rows.items():
-        sh = d["energy_shares_at_first_peak"]
-        shares_txt = (f"{sh['elastic']:.3f} / {sh['damping']:.3f} / {sh['friction']:.3f} / "
+    for name in names:
+        if name not in rows:
+            continue
+        d = rows[name]
+        sh = d["energy_shares_at_peak"]
+        shares_txt = (f"{sh['elastic']:.2f} / {sh['damping']:.2f} / {sh['friction']:.3f} / "
                       f"{sh['broken']:.3f} / {sh['kinetic']:.3f}")
         if d["energy_balance_error"] > 0.02:
             shares_txt = "not meaningful (energy created, see below)"
+        depth = f"{d['depth_2d'] * 1e3:g} mm" if "3d" not in name else "-"
         out.append(
-            f"| {name} | {d['n_particles']} | {d['coordination_initial']:.2f} | "
-            f"{d['depth_2d'] * 1e3:g} mm | {d['strain_rate']:g} | {d['young_modulus'] / 1e9:.1f} | "
-            f"{d['first_peak_stress'] / 1e6:.2f} | {abs(d['strain_at_first_peak']) * 100:.4f} | "
+            f"| {name} | {d['plates']} | {d['n_particles']} | {d['coordination_initial']:.2f} | "
+            f"{depth} | {d['strain_rate']:g} | {d['young_modulus'] / 1e9:.1f} | "
             f"{d['peak_stress'] / 1e6:.2f} | {abs(d['strain_at_peak']) * 100:.4f} | "
-            f"{d['n_broken_tension']}/{d['n_broken_shear']} | "
+            f"{d['first_peak_stress'] / 1e6:.2f} | {abs(d['strain_at_first_peak']) * 100:.4f} | "
+            f"{_shape(d)} | {d['n_broken_tension']}/{d['n_broken_shear']} | "
             f"{shares_txt} | {d['energy_balance_error']:.1e} | {d['wall_time_s']:.0f} |")
-    out += ["", "| run | E x depth [N/m] | first peak x depth [N/m] | peak x depth [N/m] |",
-            "|---|---|---|---|"]
-    for name, d in rows.items():
-        t = d["depth_2d"]
-        out.append(f"| {name} | {d['young_modulus'] * t:.3g} | {d['first_peak_stress'] * t:.3g} | "
-                   f"{d['peak_stress'] * t:.3g} |")
+    return "\n".join(out)
+
+
+def ratio_table(rows):
+    """f_c / f_t and the convention-free E x depth per plate model and convention."""
+    out = ["| plates | convention | f_c [MPa] | f_t [MPa] | f_c / f_t | E_c-test x depth [N/m] | E_t-test x depth [N/m] |",
+           "|---|---|---|---|---|---|---|"]
+    for plates in PLATES[:2]:
+        for case, label in (("2d", "2D area"), ("2dL", "2D layer (paper's counts)"), ("3d", "3D cube")):
+            c = rows.get(f"compression_{case}_{plates}_r1e-1")
+            t = rows.get(f"tension_{case}_{plates}_r1e-{'1' if case == '3d' else '2'}")
+            if not (c and t):
+                continue
+            depth = 1.0 if case == "3d" else c["depth_2d"]
+            e_c = f"{c['young_modulus'] * depth:.3g}" if case != "3d" else f"{c['young_modulus'] / 1e9:.1f} GPa"
+            e_t = f"{t['young_modulus'] * depth:.3g}" if case != "3d" else f"{t['young_modulus'] / 1e9:.1f} GPa"
+            out.append(f"| {plates} | {label} | {c['peak_stress'] / 1e6:.2f} | {t['peak_stress'] / 1e6:.2f} | "
+                       f"{c['peak_stress'] / t['peak_stress']:.1f} | {e_c} | {e_t} |")
+    return "\n".join(out)
+
+
+def lambda_table(rows):
+    out = ["| lambda | case | grains | bonds/grain z (specimen) | E [GPa] | E over t = d_min [GPa] | peak [MPa] | at [%] | "
+           "re-hardening / softened at | wall [s] |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for case in ("compression_2dL", "tension_2dL", "compression_3d", "tension_3d"):
+        for lam in LAMBDAS:
+            d = rows.get(f"lambda{lam:.1f}_{case}")
+            if d is None:
+                continue
+            thin = f"{d['young_modulus'] * d['depth_2d'] / 1e-3 / 1e9:.1f}" if "2d" in case else "-"
+            out.append(f"| {lam:.1f} | {case} | {d['n_particles']} | {d['bond_coordination_specimen']:.2f} | "
+                       f"{d['young_modulus'] / 1e9:.1f} | {thin} | {d['peak_stress'] / 1e6:.2f} | "
+                       f"{abs(d['strain_at_peak']) * 100:.4f} | {_shape(d)} | {d['wall_time_s']:.0f} |")
     return "\n".join(out)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--run", action="store_true", help="run the cases whose results are missing")
+    ap.add_argument("--jobs", type=int, default=1, help="runs at a time (one core each)")
     ap.add_argument("--markdown", action="store_true", help="print the tables of docs/validation.md")
-    ap.add_argument("--only", nargs="*", choices=sorted(RUNS), help="restrict to these cases")
+    ap.add_argument("--only", nargs="*", help="restrict to these cases (names or prefixes)")
     a = ap.parse_args()
-    names = a.only or list(RUNS)
+    names = [n for n in ALL if not a.only or any(n.startswith(p) for p in a.only)]
     if a.run:
-        for name in names:
-            if not (OUT / f"{name}.h5").exists() or not summary(OUT / f"{name}.h5").get("complete"):
-                print("running", " ".join(command(name)), flush=True)
-                run(name)
-    rows = collect(list(RUNS))
+        todo = [n for n in names if not (OUT / f"{n}.h5").exists()
+                or not summary(OUT / f"{n}.h5").get("complete")]
+        with ThreadPoolExecutor(max_workers=a.jobs) as pool:
+            list(pool.map(run, todo))
+    rows = collect(list(ALL))
     (HERE / "validation.json").write_text(json.dumps({"paper": PAPER, "runs": rows}, indent=1))
     figures(rows)
     if a.markdown:
-        print(markdown(rows))
+        print(markdown(rows, list(RUNS)), "", ratio_table(rows), "", lambda_table(rows), sep="\n")
     for name, d in rows.items():
-        print(f"{name:30s} E {d['young_modulus'] / 1e9:6.2f} GPa  first peak "
-              f"{d['first_peak_stress'] / 1e6:6.2f} MPa at {abs(d['strain_at_first_peak']) * 100:.4f} %"
-              f"  peak {d['peak_stress'] / 1e6:6.2f} MPa at {abs(d['strain_at_peak']) * 100:.4f} %"
-              f"  breaks {d['n_broken_tension']}/{d['n_broken_shear']}  {d['wall_time_s']:.0f} s"
+        print(f"{name:34s} E {d['young_modulus'] / 1e9:6.2f} GPa  peak {d['peak_stress'] / 1e6:6.2f} MPa "
+              f"at {abs(d['strain_at_peak']) * 100:.4f} %  shape {_shape(d)}  breaks "
+              f"{d['n_broken_tension']}/{d['n_broken_shear']}  {d['wall_time_s']:.0f} s"
               f"  {'complete' if d['complete'] else 'INCOMPLETE'}")
 
 

@@ -13,7 +13,7 @@ from pathlib import Path
 from lmpdem import Model
 from lmpdem.geometry import named_outline
 from lmpdem.grading import GradingCurve, Recipe
-from lmpdem.plates import UniaxialLoading
+from lmpdem.plates import Plates, UniaxialLoading
 from lmpdem.plots import plot_all
 from lmpdem.results import format_summary
 from lmpdem.specimen import SpecimenSpec, build_specimen
@@ -22,7 +22,7 @@ from lmpdem.uniaxial import RunOutput, UniaxialTest
 rate = float(sys.argv[1]) if len(sys.argv) > 1 else 1e-2
 spec = SpecimenSpec(outline=named_outline("compression", 2),
                     grading=GradingCurve(d_min=1e-3, d50=2e-3, d_max=12e-3),
-                    recipe=Recipe(volume_ratio=0.90), plate_thickness=6e-3)
+                    recipe=Recipe(volume_ratio=0.90), plates=Plates(thickness=6e-3))
 specimen = build_specimen(spec)
 print(specimen.stats)
 test = UniaxialTest(specimen, UniaxialLoading("compression", strain_rate=rate, final_strain=4e-3,

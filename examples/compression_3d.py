@@ -10,7 +10,7 @@ from pathlib import Path
 from lmpdem import Model
 from lmpdem.geometry import named_outline
 from lmpdem.grading import GradingCurve
-from lmpdem.plates import UniaxialLoading
+from lmpdem.plates import Plates, UniaxialLoading
 from lmpdem.results import format_summary
 from lmpdem.specimen import SpecimenSpec, build_specimen
 from lmpdem.uniaxial import RunOutput, UniaxialTest
@@ -19,7 +19,7 @@ scale = float(sys.argv[1]) if len(sys.argv) > 1 else 0.3
 rate = float(sys.argv[2]) if len(sys.argv) > 2 else 0.1
 d_max = min(12e-3, 0.1 * scale / 3)
 spec = SpecimenSpec(outline=named_outline("compression", 3, scale),
-                    grading=GradingCurve(1e-3, 2e-3, max(d_max, 2.5e-3)), plate_thickness=0.5 * d_max)
+                    grading=GradingCurve(1e-3, 2e-3, max(d_max, 2.5e-3)), plates=Plates(thickness=0.5 * d_max))
 specimen = build_specimen(spec)
 print(specimen.stats)
 test = UniaxialTest(specimen, UniaxialLoading("compression", strain_rate=rate, final_strain=4e-3,

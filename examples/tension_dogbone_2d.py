@@ -10,7 +10,7 @@ from pathlib import Path
 from lmpdem import Model
 from lmpdem.geometry import named_outline
 from lmpdem.grading import GradingCurve
-from lmpdem.plates import UniaxialLoading
+from lmpdem.plates import Plates, UniaxialLoading
 from lmpdem.plots import plot_all
 from lmpdem.results import format_summary
 from lmpdem.specimen import SpecimenSpec, build_specimen
@@ -19,7 +19,7 @@ from lmpdem.uniaxial import RunOutput, UniaxialTest
 rate = float(sys.argv[1]) if len(sys.argv) > 1 else 1e-2
 scale = float(sys.argv[2]) if len(sys.argv) > 2 else 1.0
 spec = SpecimenSpec(outline=named_outline("tension", 2, scale),
-                    grading=GradingCurve(1e-3, 2e-3, 12e-3), plate_thickness=6e-3)
+                    grading=GradingCurve(1e-3, 2e-3, 12e-3), plates=Plates(thickness=6e-3))
 specimen = build_specimen(spec)
 test = UniaxialTest(specimen, UniaxialLoading("tension", strain_rate=rate, final_strain=6e-4,
                                               stop_fraction=0.2),

@@ -9,7 +9,7 @@ from lmpdem import Model
 from lmpdem.geometry import named_outline
 from lmpdem.grading import GradingCurve
 from lmpdem.phases import PhaseModel
-from lmpdem.plates import UniaxialLoading
+from lmpdem.plates import Plates, UniaxialLoading
 from lmpdem.results import format_summary
 from lmpdem.specimen import SpecimenSpec, build_specimen
 from lmpdem.uniaxial import RunOutput, UniaxialTest
@@ -17,7 +17,7 @@ from lmpdem.uniaxial import RunOutput, UniaxialTest
 rate = float(sys.argv[1]) if len(sys.argv) > 1 else 1e-2
 spec = SpecimenSpec(outline=named_outline("compression", 2),
                     grading=GradingCurve(0.5e-3, 2e-3, 12e-3), phases=PhaseModel("three"),
-                    plate_thickness=6e-3)
+                    plates=Plates(thickness=6e-3))
 specimen = build_specimen(spec)
 test = UniaxialTest(specimen, UniaxialLoading("compression", strain_rate=rate, final_strain=4e-3,
                                               stop_fraction=0.3), Model(damping=0.08), RunOutput())

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import ParameterError, check_choice, check_int, check_range
-from .loading import Operation, RigidPlates, Stage
+from .loading import Operation, Stage
 from .scene import Scene, inertia_factor, touching_pairs
 from .timestep import DEFAULT_SAFETY, StabilityLimit, choose_timestep, stability_limit
 
@@ -152,21 +152,21 @@ class AtomTypes:
         return len(self.phase)
 
 
-def network_limit(scene: Scene) -> StabilityLimit:
-    """Stability limit of the initial network: bonds plus touching unbonded pairs."""
-    from .scene import touching_pairs
-
+def network_limit(scene: Scene, ground=None) -> StabilityLimit:
+    """Stability limit of the initial network: bonds plus touching unbonded pairs, and
+    ``ground`` springs (particle indices, stiffnesses, axis) to walls."""
     pairs = touching_pairs(scene.positions, scene.radii)
     if scene.n_bonds:
         pairs = np.unique(np.concatenate([pairs, np.sort(scene.bonds, axis=1)]), axis=0)
-    if len(pairs) == 0:
+    if len(pairs) == 0 and ground is None:
         return StabilityLimit(0.0, True)
     ra, rb = scene.radii[pairs[:, 0]], scene.radii[pairs[:, 1]]
     inter = [scene.interactions(int(scene.phase[i]), int(scene.phase[j])) for i, j in pairs]
     kn = np.array([it.E_c for it in inter]) * 2 * ra * rb / (ra + rb)
     ks = np.array([it.nu_c for it in inter]) * kn
     return stability_limit(scene.positions, scene.radii, scene.masses(), pairs, kn, ks,
-                           inertia_factor(scene.dimension, scene.mass_2d), scene.dimension)
+                           inertia_factor(scene.dimension, scene.mass_2d), scene.dimension,
+                           ground=ground)
 
 
 def _data_file(scene: Scene, types: AtomTypes, bond_types: np.ndarray, box_lo, box_hi,
@@ -356,16 +356,16 @@ SLOTS_SPARE = 16   # ... plus this many for contacts made later
 def contact_slots_for(scene: Scene, stages: list[Stage]) -> int:
     """History slots per atom for pair lmpdem/contact: the most unbonded pairs of one atom that
     touch or nearly touch (gap below SLOTS_GAP x R_min) at the start, plus SLOTS_SPARE, at least
-    SLOTS_MIN.  Pairs inside one rigid plate never interact (neigh_modify exclude) and do not
-    count.  Dense polydisperse 3D packings (V_I > 64 %: spheres overlap) need far more than 24
-    where specimen grains meet an unbonded plate."""
+    SLOTS_MIN.  Pairs inside one plate never interact (neigh_modify exclude: operations that
+    ``separate`` their roles) and do not count.  Dense polydisperse 3D packings (V_I > 64 %:
+    spheres overlap) need far more than 24 where specimen grains meet an unbonded plate."""
     near = touching_pairs(scene.positions, scene.radii, SLOTS_GAP)
     if len(near) and scene.n_bonds:
         n = np.int64(scene.n_particles)
         b = np.sort(scene.bonds, axis=1)
         near = near[~np.isin(near[:, 0] * n + near[:, 1], b[:, 0] * n + b[:, 1])]
     rigid = {scene.roles.index(r) for st in stages for op in st.add.values()
-             if isinstance(op, RigidPlates) for r in op.roles}
+             if op.separates for r in op.roles}
     if len(near) and rigid:
         ra, rb = scene.role[near[:, 0]], scene.role[near[:, 1]]
         near = near[~((ra == rb) & np.isin(ra, list(rigid)))]

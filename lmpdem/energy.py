@@ -1,7 +1,9 @@
 """Energy bookkeeping: every term of W = E_e + E_k + D_friction + D_damping + D_broken.
 
-W        external work of the plates on the specimen (fix lmpdem/work, trapezoid rule)
-E_e      elastic energy stored in bonds and contacts, normal and tangential parts
+W        external work of the plates on the specimen (fix lmpdem/work or lmpdem/platen,
+         trapezoid rule)
+E_e      elastic energy stored in bonds and contacts, normal and tangential parts, and in the
+         grains' contacts with platens (plates.model "wall")
 E_k      kinetic energy, translational and rotational (I = 2/5 m r^2; 2D discs 1/2 m r^2),
          counted from its value at the start (the top plate moves from step 0)
 D_*      cumulative dissipation: frictional sliding (sliding bonds and contacts), Cundall
@@ -17,34 +19,33 @@ import math
 import numpy as np
 
 from .deck import CONTACT_TALLY
+from .plates import PLATE_DAMP_TALLIES, PLATE_FIXES
 from .scene import inertia_factor
 
 KE_COMPUTE = "lmpdem_ke"
 EROT_COMPUTE = "lmpdem_erot"
-WORK_FIXES = {"plate_bottom": "lmpdem_work_bottom", "plate_top": "lmpdem_work_top"}
 DAMP_TALLY = "lmpdem_damp_tally"
-TERMS = ("W", "E_n_bond", "E_s_bond", "E_n_contact", "E_s_contact", "E_kin_trans", "E_kin_rot",
-         "D_friction", "D_damping", "D_broken")
+TERMS = ("W", "E_n_bond", "E_s_bond", "E_n_contact", "E_s_contact", "E_wall", "E_kin_trans",
+         "E_kin_rot", "D_friction", "D_damping", "D_broken")
 
 
-def energy_commands(dimension: int, mass_2d: str, axis: int, plates=True) -> list[str]:
-    """Computes and fixes the bookkeeping reads; placed before the integrator (see deck)."""
+def energy_commands(dimension: int, mass_2d: str) -> list[str]:
+    """Computes the bookkeeping reads (kinetic energies); the plates' work comes from the
+    plate fixes (``plates.plate_commands``)."""
     f = inertia_factor(dimension, mass_2d)
-    dim = "xyz"[axis]
     w = f"c_{EROT_COMPUTE}_w"
-    out = [f"compute {KE_COMPUTE} all ke",
-           f"compute {EROT_COMPUTE}_w all property/atom omegax omegay omegaz",
-           f"variable {EROT_COMPUTE}_a atom {f!r}*mass*radius^2*({w}[1]^2+{w}[2]^2+{w}[3]^2)/2",
-           f"compute {EROT_COMPUTE} all reduce sum v_{EROT_COMPUTE}_a"]
-    if plates:
-        out += [f"fix {fid} {role} lmpdem/work {dim}" for role, fid in WORK_FIXES.items()]
-    return out
+    return [f"compute {KE_COMPUTE} all ke",
+            f"compute {EROT_COMPUTE}_w all property/atom omegax omegay omegaz",
+            f"variable {EROT_COMPUTE}_a atom {f!r}*mass*radius^2*({w}[1]^2+{w}[2]^2+{w}[3]^2)/2",
+            f"compute {EROT_COMPUTE} all reduce sum v_{EROT_COMPUTE}_a"]
 
 
 class EnergyMeter:
-    """Reads every term from a running Simulation (collective under MPI)."""
+    """Reads every term from a running Simulation (collective under MPI).
 
-    def __init__(self, sim, plates=True):
+    plates: None (no plate fixes: W = 0), or the plates.Plates of a uniaxial test."""
+
+    def __init__(self, sim, plates=None):
         self.sim = sim
         self.plates = plates
         self.ke0 = None
@@ -67,13 +68,17 @@ class EnergyMeter:
         e["E_kin_rot"] = eng.global_scalar(EROT_COMPUTE)
         if sim.model.damping > 0 or sim.model.alpha_angular > 0:
             e["D_damping"] = eng.fix_scalar(DAMP_TALLY)
-        if self.plates:
-            e["W"] = sum(eng.fix_scalar(fid) for fid in WORK_FIXES.values())
+        if self.plates is not None:
+            e["W"] = sum(eng.fix_scalar(fid) for fid in PLATE_FIXES.values())
+            if self.plates.model == "grains" and sim.model.damping > 0:
+                e["D_damping"] += sum(eng.fix_scalar(fid) for fid in PLATE_DAMP_TALLIES)
+            if not self.plates.has_grains:
+                e["E_wall"] = sum(float(eng.fix_vector(fid, 5)[4]) for fid in PLATE_FIXES.values())
         ke = e["E_kin_trans"] + e["E_kin_rot"]
         if self.ke0 is None:
             self.ke0 = ke
         e["dE_kin"] = ke - self.ke0
-        stored = e["E_n_bond"] + e["E_s_bond"] + e["E_n_contact"] + e["E_s_contact"]
+        stored = e["E_n_bond"] + e["E_s_bond"] + e["E_n_contact"] + e["E_s_contact"] + e["E_wall"]
         internal = stored + e["dE_kin"] + e["D_damping"] + e["D_broken"] + \
             (0.0 if math.isnan(e["D_friction"]) else e["D_friction"])
         e["E_elastic"] = stored

@@ -22,6 +22,8 @@ class Operation:
 
     #: True if the operation prescribes the motion of its particles (they leave nve and damping).
     kinematic = False
+    #: True if the grains of each of its roles do not interact with each other.
+    separates = False
 
     @property
     def roles(self) -> tuple:
@@ -172,6 +174,7 @@ class RigidPlates(Operation):
     axis: int = 2
     dimension: int = 3
     kinematic = True
+    separates = True
 
     @property
     def roles(self) -> tuple:
@@ -195,3 +198,42 @@ class RigidPlates(Operation):
         cmds.append(f"fix {fix_id} {group} rigid molecule force * {' '.join(flags)} "
                     "torque * off off off")
         return cmds
+
+
+@dataclass(frozen=True)
+class PlateGrains(Operation):
+    """Every particle of ``role`` moves at ``velocity`` [m/s] along ``axis`` and is free across
+    it, each on its own, without rotating; particles of the role do not interact with each other.
+
+    The paper's smooth, horizontally free plate of grains (see ``plates``).  The free components
+    get Cundall damping ``damping`` like every other grain (its dissipation tallied in fix
+    ``<id>_damp_tally``).  The axial velocity is set at the start, so the kinetic energy of the
+    driven plate is there from step 0."""
+
+    velocity: float = 0.0
+    axis: int = 2
+    damping: float = 0.0
+    kinematic = True
+    separates = True
+
+    @staticmethod
+    def tally_id(fix_id: str) -> str:
+        return f"{fix_id}_damp_tally"
+
+    def commands(self, fix_id, step0):
+        v = ["NULL", "NULL", "NULL"]
+        v[self.axis] = repr(float(self.velocity))
+        v = " ".join(v)
+        cmds = [f"neigh_modify exclude molecule/intra {self.role}",
+                f"velocity {self.role} set {v} units box",
+                f"fix {fix_id} {self.role} move linear {v} units box"]
+        if self.damping > 0:
+            a = repr(float(self.damping))
+            cmds += [f"fix {fix_id}_damp {self.role} damping/cundall {a} 0.0",
+                     f"fix {self.tally_id(fix_id)} {self.role} lmpdem/damping/tally {a} 0.0 "
+                     f"driven {'xyz'[self.axis]}"]
+        return cmds
+
+    def release(self, fix_id):
+        extra = [f"unfix {self.tally_id(fix_id)}", f"unfix {fix_id}_damp"] if self.damping > 0 else []
+        return extra + [f"unfix {fix_id}"]

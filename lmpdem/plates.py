@@ -1,25 +1,78 @@
 """Loading plates and the uniaxial test: strain, stress and the stages that drive the plates.
 
-The plates are the grain layers of roles "plate_bottom" and "plate_top" (see ``specimen``).  Each
-moves as one rigid body (``loading.RigidPlates``): the bottom plate is fixed along the loading
-axis, the top plate moves at constant velocity along it, both are free to translate across it
-and cannot rotate — the paper's smooth, horizontally free boundaries (their interactions with
-the specimen also have no shear stiffness and no friction, ``phases``).
+Three plate models (``Plates.model``), each a different physical boundary:
 
-Strain = (displacement of the top plate) / L0, L0 = height - 2 x plate thickness (the concrete
-between the plates; the plates are rigid); positive in tension.  Stress = axial reaction of the
-top plate / A, A = the narrowest cross-section (prism: width x depth; dog-bone: 0.6 D x depth),
-positive in tension.  In 2D the depth is ``depth_2d`` (see docs/conventions.md).  SI units.
+* ``grains`` (default, the paper's): the grain layers at the bottom and top faces (roles
+  "plate_bottom", "plate_top") are the plates.  Every plate grain has its axial velocity
+  prescribed (bottom 0, top v), moves freely across the axis on its own (with the Cundall
+  damping of every grain, as YADE damps the free degrees of freedom of a driven body) and does
+  not rotate; grains of one plate do not touch each other.  The plate is glued to the specimen by the bonds
+  the packing made (smooth: no shear stiffness, no friction, a strength that never fails), so it
+  pulls in tension and lets the specimen's end faces spread: the paper's "ideally smooth",
+  horizontally free boundaries.
+* ``rigid``: the same grain layers, each moving as one rigid body (axial velocity prescribed,
+  free to translate across the axis, no rotation).  The glue bonds then hold the end faces at
+  the plate's width: confined ends.
+* ``wall``: no plate grains; two flat frictionless platens (plugin fix ``lmpdem/platen``) with
+  the contact law's stiffness against a flat, K_n = 2 E_c R, no glue: the smooth steel plate of
+  a lab test.  Compression only.
+
+Strain = (axial displacement of the top plate - of the bottom plate) / L0, L0 = height - 2 x
+plate thickness (grains, rigid: the concrete between the plates) or the height (wall); positive
+in tension.  Stress = mean axial reaction of the two plates / A, A = the narrowest cross-section
+(prism: width x depth; dog-bone: 0.6 D x depth), positive in tension.  In 2D the depth is
+``depth_2d`` (see docs/conventions.md).  SI units.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .errors import check_choice, check_range
+import numpy as np
+
+from .errors import ParameterError, check_choice, check_range
 from .geometry import Outline
-from .loading import RigidPlates, Stage
+from .loading import PlateGrains, RigidPlates, Stage
 
 MODES = ("compression", "tension")
+PLATE_MODELS = ("grains", "rigid", "wall")
+#: fix ids of the two plates; each fix's vector is (work [J], axial force on the plate [N],
+#: velocity [m/s], displacement [m]) (lmpdem/work for grain plates, lmpdem/platen for walls)
+PLATE_FIXES = {"bottom": "lmpdem_plate_bottom", "top": "lmpdem_plate_top"}
+PLATE_ROLES = {"bottom": "plate_bottom", "top": "plate_top"}
+#: damping tallies of grain plates (their stage operations are named after the roles)
+PLATE_DAMP_TALLIES = tuple(PlateGrains.tally_id(role) for role in PLATE_ROLES.values())
+
+
+@dataclass(frozen=True)
+class Plates:
+    """The boundary that loads the specimen (see the module docstring).
+
+    model: "grains" (default), "rigid" or "wall".
+    thickness: grains and rigid: the grains whose centres lie within this distance [m] of the
+      bottom / top face form the plates; default d_max / 2.  Not used by "wall"."""
+
+    model: str = "grains"
+    thickness: float | None = None
+
+    def __post_init__(self):
+        check_choice("plates.model", self.model, PLATE_MODELS)
+        if self.thickness is not None:
+            check_range("plates.thickness", self.thickness, 0.0, lo_open=True, unit="m")
+
+    @property
+    def has_grains(self) -> bool:
+        return self.model != "wall"
+
+    def layer(self, d_max: float) -> float:
+        """Thickness [m] of each plate's grain layer (0 for walls)."""
+        if not self.has_grains:
+            return 0.0
+        return 0.5 * d_max if self.thickness is None else self.thickness
+
+    def check_mode(self, mode: str) -> None:
+        if self.model == "wall" and mode == "tension":
+            raise ParameterError("plates.model = 'wall' only pushes (frictionless platens without "
+                                 "glue): a tension test needs plates.model = 'grains' or 'rigid'")
 
 
 @dataclass(frozen=True)
@@ -59,8 +112,9 @@ class Gauge:
     axis: int       # loading axis index
 
     @classmethod
-    def of(cls, outline: Outline, plate_thickness: float, depth_2d: float | None = None) -> "Gauge":
-        length = outline.height - 2 * plate_thickness
+    def of(cls, outline: Outline, layer: float, depth_2d: float | None = None) -> "Gauge":
+        """``layer``: thickness of each plate's grain layer [m] (0: walls at the faces)."""
+        length = outline.height - 2 * layer
         width = outline.min_width
         depth = outline.depth if outline.dimension == 3 else depth_2d
         if depth is None:
@@ -73,9 +127,47 @@ def plate_velocity(loading: UniaxialLoading, gauge: Gauge) -> float:
     return loading.sign * loading.strain_rate * gauge.length
 
 
-def uniaxial_stages(loading: UniaxialLoading, gauge: Gauge, dimension: int, timestep: float) -> list[Stage]:
-    """One stage: bottom plate held axially, top plate driven, until the final strain."""
+def uniaxial_stages(loading: UniaxialLoading, plates: Plates, gauge: Gauge, dimension: int,
+                    timestep: float, damping: float = 0.0) -> list[Stage]:
+    """One stage: bottom plate held axially, top plate driven, until the final strain.
+
+    damping: Cundall damping of the free components of grain plates (the model's)."""
+    plates.check_mode(loading.mode)
     v = plate_velocity(loading, gauge)
-    steps = int(round(loading.strain_limit / (loading.strain_rate * timestep)))
-    ops = {"plates": RigidPlates("plate_bottom", ("plate_top",), (0.0, v), gauge.axis, dimension)}
-    return [Stage(max(steps, 1), ops, name=loading.mode)]
+    steps = max(int(round(loading.strain_limit / (loading.strain_rate * timestep))), 1)
+    if plates.model == "grains":
+        ops = {PLATE_ROLES[end]: PlateGrains(PLATE_ROLES[end], vel, gauge.axis, damping)
+               for end, vel in (("bottom", 0.0), ("top", v))}
+    elif plates.model == "rigid":
+        ops = {"plates": RigidPlates(PLATE_ROLES["bottom"], (PLATE_ROLES["top"],), (0.0, v),
+                                     gauge.axis, dimension)}
+    else:
+        ops = {}  # the platens are fixes of the measuring commands (they move themselves)
+    return [Stage(steps, ops, name=loading.mode)]
+
+
+def plate_commands(plates: Plates, outline: Outline, velocity: float,
+                   wall_moduli: list[float]) -> list[str]:
+    """The fixes PLATE_FIXES: work and reaction of the grain plates, or the platens themselves.
+
+    wall_moduli: E_c of the contact of each atom type with a platen (walls only).  Placed
+    before the integrator and damping (see deck.build): a platen's force is damped like a
+    contact force."""
+    dim = "xyz"[outline.axis]
+    if plates.has_grains:
+        return [f"fix {fid} {PLATE_ROLES[end]} lmpdem/work {dim}" for end, fid in PLATE_FIXES.items()]
+    moduli = " ".join(repr(float(e)) for e in wall_moduli)
+    return [f"fix {PLATE_FIXES['bottom']} specimen lmpdem/platen {dim} lower 0.0 0.0 {moduli}",
+            f"fix {PLATE_FIXES['top']} specimen lmpdem/platen {dim} upper "
+            f"{float(outline.height)!r} {float(velocity)!r} {moduli}"]
+
+
+def wall_springs(plates: Plates, outline: Outline, positions, radii, moduli) -> tuple | None:
+    """(particle indices, stiffness [N/m]) of the grains touching a platen at the start, for the
+    stability limit (None without walls).  ``moduli``: E_c of each particle against a platen."""
+    if plates.has_grains:
+        return None
+    h = np.asarray(positions)[:, outline.axis]
+    r = np.asarray(radii)
+    touch = np.flatnonzero((h - r <= 0.0) | (h + r >= outline.height))
+    return touch, 2.0 * np.asarray(moduli)[touch] * r[touch]

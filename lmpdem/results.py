@@ -23,6 +23,8 @@ from .recorders import MODE_CODE
 E_WINDOW = (0.10, 0.40)  # fractions of the first peak used for Young's modulus
 FIRST_PEAK_DROP = 0.05   # relative fall below the running maximum that marks the first peak
 FIRST_PEAK_FLOOR = 0.25  # fraction of the global peak the running maximum must have reached
+FIRST_DROP = 0.10        # post-peak shape: the first fall of 10 % below the running maximum ...
+SOFTENED = 0.80          # ... and the first stress below 80 % of the peak after the peak
 
 
 @dataclass
@@ -92,6 +94,30 @@ def first_peak(stress, drop=FIRST_PEAK_DROP, floor=FIRST_PEAK_FLOOR) -> int:
     return int(np.argmax(s[: fallen[0]]))
 
 
+def post_peak_shape(strain, stress) -> dict:
+    """How the curve behaves after its peak (magnitudes; NaN where a point is not reached).
+
+    stress_before_first_drop: the running maximum of |stress| where it first falls FIRST_DROP
+      below it (counted once the running maximum has reached FIRST_PEAK_FLOOR of the peak);
+    rehardening: peak / stress_before_first_drop (1: the first drop comes at the peak);
+    strain_softened: |strain| where |stress| first falls below SOFTENED x peak after the peak;
+    softened_over_peak_strain: strain_softened / |strain at peak| (brittleness: near 1 is a
+      sudden drop, large values a slow decline)."""
+    s = np.abs(np.asarray(stress, float))
+    e = np.abs(np.asarray(strain, float))
+    ip = int(np.argmax(s))
+    running = np.maximum.accumulate(s)
+    drops = np.nonzero((s < (1.0 - FIRST_DROP) * running) & (running >= FIRST_PEAK_FLOOR * s[ip]))[0]
+    before = float(running[drops[0]]) if len(drops) else math.nan
+    after = np.nonzero(s[ip:] < SOFTENED * s[ip])[0]
+    soft = float(e[ip + after[0]]) if len(after) else math.nan
+    return {"stress_before_first_drop": before,
+            "strain_at_first_drop": float(e[drops[0]]) if len(drops) else math.nan,
+            "rehardening": float(s[ip] / before) if len(drops) else math.nan,
+            "strain_softened": soft,
+            "softened_over_peak_strain": soft / float(e[ip]) if e[ip] > 0 else math.nan}
+
+
 def summary(path) -> dict:
     r = read(path)
     s = r.series
@@ -132,6 +158,7 @@ def summary(path) -> dict:
     steps = out["steps"]
     if out["wall_time_s"] > 0:
         out["particle_steps_per_s"] = out["n_particles"] * steps / out["wall_time_s"]
+    out["post_peak"] = post_peak_shape(strain, stress)
     ie = s.get("inertial_number")
     if ie is not None and np.any(np.isfinite(ie[: ip + 1])):
         out["inertial_number_max_prepeak"] = float(np.nanmax(ie[: ip + 1]))

@@ -182,3 +182,21 @@ def touching_pairs(positions, radii, tolerance: float = 0.0) -> np.ndarray:
     keep = d - (r[i] + r[j]) <= tolerance * np.minimum(r[i], r[j])
     pairs = np.sort(cand[keep], axis=1)
     return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))].astype(np.int64)
+
+
+def pairs_in_range(positions, radii, factor: float = 1.0) -> np.ndarray:
+    """Pairs (i < j) whose centre distance is at most ``factor`` x (R_i + R_j): the pairs a
+    packing bonds (factor 1: touching or overlapping; above 1: YADE's interaction-detection
+    factor, neighbours across small gaps too)."""
+    from scipy.spatial import cKDTree
+
+    x = np.asarray(positions, dtype=float)
+    r = np.asarray(radii, dtype=float)
+    check_positive("radii", r.min())
+    cand = cKDTree(x).query_pairs(2.0 * r.max() * factor, output_type="ndarray")
+    if cand.size == 0:
+        return np.zeros((0, 2), dtype=np.int64)
+    i, j = cand[:, 0], cand[:, 1]
+    keep = np.linalg.norm(x[i] - x[j], axis=1) <= factor * (r[i] + r[j])
+    pairs = np.sort(cand[keep], axis=1)
+    return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))].astype(np.int64)

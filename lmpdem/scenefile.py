@@ -35,16 +35,26 @@ class SpecimenSection:
     width: float = field(0.1, "width across x (dog-bone: D, the end width)", unit="m", lo=0, lo_open=True)
     height: float = field(0.1, "height along the loading axis (dog-bone: 1.5 D)", unit="m", lo=0, lo_open=True)
     depth: float = field(0.1, "3D depth t", unit="m", lo=0, lo_open=True)
-    plate_thickness: float | None = field(None, "grains with centres this close to the bottom/top "
-                                          "face form the rigid plates; default d_max/2", unit="m",
-                                          lo=0, lo_open=True)
     size_class_ratio: float = field(1.02, "diameters rounded to classes d_k = 1 mm x ratio^k (needed "
                                     "by contact_law granular; 1 = exact)", lo=1, hi=1.5)
-    bond_gap: float = field(0.0, "also bond pairs with a gap up to bond_gap x R_min", lo=0, hi=1)
+    bond_range: float = field(1.0, "lambda: bond every pair with centre distance <= lambda x "
+                              "(R_A + R_B), stress-free (YADE's interaction-detection factor)",
+                              lo=1, hi=2)
     measure_2d: str = field("area", "2D V_I: disc area / specimen area, or sphere volume / "
                             "(area x layer_depth)", choices=("area", "layer"))
     layer_depth: float | None = field(None, "2D 'layer' measure depth; default d50", unit="m",
                                       lo=0, lo_open=True)
+
+
+@dataclass
+class PlatesSection:
+    model: str = field("grains", "grains: every plate grain driven axially and free across "
+                       "(the paper's smooth plates); rigid: each plate one rigid body (confined "
+                       "ends); wall: flat frictionless platens, no glue (compression only)",
+                       choices=("grains", "rigid", "wall"))
+    thickness: float | None = field(None, "grains/rigid: grains with centres this close to the "
+                                    "bottom/top face form the plates; default d_max/2", unit="m",
+                                    lo=0, lo_open=True)
 
 
 @dataclass
@@ -181,7 +191,7 @@ class OutputSection:
 
 
 SECTIONS = {
-    "specimen": SpecimenSection, "grading": GradingSection, "packing": PackingSection,
+    "specimen": SpecimenSection, "plates": PlatesSection, "grading": GradingSection, "packing": PackingSection,
     "phases": PhasesSection, "material": MaterialSection, "aggregate": AggregateSection,
     "cement": CementSection, "itz": ItzSection, "model": ModelSection, "loading": LoadingSection,
     "output": OutputSection, "pair": PairSection, "cluster": ClusterSection,
@@ -192,6 +202,7 @@ SPECIMEN_SHAPES = ("prism", "dogbone")
 @dataclass
 class SceneSpec:
     specimen: SpecimenSection
+    plates: PlatesSection
     grading: GradingSection
     packing: PackingSection
     phases: PhasesSection
@@ -234,6 +245,7 @@ class SceneSpec:
         from .grading import GradingCurve, Recipe
         from .packing import PackingSettings
         from .phases import PhaseModel
+        from .plates import Plates
         from .specimen import SpecimenSpec
 
         g, pk, ph, sp = self.grading, self.packing, self.phases, self.specimen
@@ -249,8 +261,8 @@ class SceneSpec:
             packing=PackingSettings(seed=pk.seed, placement_ratio=pk.placement_ratio,
                                     damping=pk.damping, unbalanced_tol=pk.unbalanced_tol,
                                     max_relax_steps=pk.max_relax_steps),
-            plate_thickness=sp.plate_thickness if sp.plate_thickness is not None else 0.5 * g.d_max,
-            size_class_ratio=sp.size_class_ratio, bond_gap=sp.bond_gap,
+            plates=Plates(self.plates.model, self.plates.thickness),
+            size_class_ratio=sp.size_class_ratio, bond_range=sp.bond_range,
             measure_2d=sp.measure_2d, layer_depth=sp.layer_depth)
 
     def loading_obj(self):
@@ -268,6 +280,7 @@ class SceneSpec:
             raise ParameterError(f"specimen.shape = {self.specimen.shape!r}: `run` needs a concrete "
                                  f"specimen ({' or '.join(SPECIMEN_SHAPES)}, or a preset)")
         spec = self.specimen_spec()
+        spec.plates.check_mode(self.loading.mode)  # before anything is packed
         specimen = build_specimen(spec, use_cache=self.packing.cache, progress=progress)
         out = self.output
         return UniaxialTest(specimen, self.loading_obj(), self.model_obj(),

@@ -3,8 +3,9 @@
 After settling every touching (or overlapping) pair gets a bond whose rest length is its current
 distance, so the specimen starts stress-free ("all contact forces between spheres were deleted");
 the friction angle then takes its final value through the phase materials.  The grains whose
-centres lie within ``plate_thickness`` of the bottom / top face become the rigid plates
-(roles "plate_bottom" / "plate_top"); plate grains are not bonded to each other.  SI units.
+centres lie within the plate thickness of the bottom / top face become the plates
+(roles "plate_bottom" / "plate_top") unless the plates are walls (``plates.Plates``); plate
+grains are not bonded to each other.  SI units.
 """
 from __future__ import annotations
 
@@ -17,7 +18,8 @@ from .geometry import Outline
 from .grading import GradingCurve, Recipe, measure_coeff, snap_to_classes
 from .packing import Packing, PackingSettings, pack
 from .phases import PhaseModel
-from .scene import Scene, touching_pairs
+from .plates import Plates
+from .scene import Scene, pairs_in_range, touching_pairs
 
 ROLES = ("specimen", "plate_bottom", "plate_top")
 MEASURES_2D = ("area", "layer")
@@ -31,7 +33,9 @@ class SpecimenSpec:
       (specimen area x layer_depth), a 3D measure of the one-layer specimen).
     size_class_ratio: diameters rounded to classes spaced by this ratio (1: exact); the granular
       contact law needs it (one atom type per distinct radius).
-    bond_gap: pairs with a gap up to bond_gap x R_min are bonded too (0: touching pairs only).
+    bond_range: lambda; every pair with centre distance <= lambda x (R_A + R_B) is bonded,
+      stress-free (1: touching and overlapping pairs; YADE's interaction-detection factor).
+    plates: the plate model and the thickness of the plate layers (``plates.Plates``).
     Plate grains are always bonded to the specimen grains they touch (smooth glue that never
     fails, docs/conventions.md): a dense packing overlaps them, and only bonds remove those
     forces (the paper's "all contact forces were deleted").
@@ -42,29 +46,29 @@ class SpecimenSpec:
     recipe: Recipe = field(default_factory=Recipe)
     phases: PhaseModel = field(default_factory=PhaseModel)
     packing: PackingSettings = field(default_factory=PackingSettings)
-    plate_thickness: float | None = None   # m; default d_max
+    plates: Plates = field(default_factory=Plates)
     size_class_ratio: float = 1.02
-    bond_gap: float = 0.0
+    bond_range: float = 1.0
     measure_2d: str = "area"
     layer_depth: float | None = None       # m; default d50
 
     def __post_init__(self):
         check_choice("specimen.measure_2d", self.measure_2d, MEASURES_2D)
         check_range("specimen.size_class_ratio", self.size_class_ratio, 1.0, 1.5)
-        check_range("specimen.bond_gap", self.bond_gap, 0.0, 1.0)
+        check_range("specimen.bond_range", self.bond_range, 1.0, 2.0)
         o, g = self.outline, self.grading
         # the outer size (the paper's smallest dog-bone, h = 75 mm, has a 30 mm neck with 12 mm grains)
         smallest = min(o.width, o.height) if o.dimension == 2 else min(o.width, o.height, o.depth)
         if smallest < 3 * g.d_max:
             raise ParameterError(f"specimen size {smallest} m is smaller than 3 x grading.d_max = "
                                  f"{3 * g.d_max} m")
-        if self.plate_thickness is not None:
-            check_range("specimen.plate_thickness", self.plate_thickness, 0.0, 0.25 * o.height,
-                        lo_open=True, unit="m")
+        if self.plates.has_grains:
+            check_range("plates.thickness", self.plate_t, 0.0, 0.25 * o.height, lo_open=True, unit="m")
 
     @property
     def plate_t(self) -> float:
-        return self.grading.d_max if self.plate_thickness is None else self.plate_thickness
+        """Thickness of each plate's grain layer [m] (0 for walls)."""
+        return self.plates.layer(self.grading.d_max)
 
     def measure_setup(self) -> tuple[float, int]:
         """(specimen measure, dimension of the particle measure) for the recipe."""
@@ -103,10 +107,11 @@ def build_specimen(spec: SpecimenSpec, use_cache: bool = True, progress=None) ->
     phase = spec.phases.assign(d)
     h = x[:, o.axis]
     role = np.zeros(len(d), dtype=np.int64)
-    role[h <= spec.plate_t] = 1
-    role[h >= o.height - spec.plate_t] = 2
+    if spec.plates.has_grains:
+        role[h <= spec.plate_t] = 1
+        role[h >= o.height - spec.plate_t] = 2
     phase = np.where(role > 0, spec.phases.plate_phase, phase)
-    bonds = touching_pairs(x, radii, spec.bond_gap)
+    bonds = pairs_in_range(x, radii, spec.bond_range)
     plate_a, plate_b = role[bonds[:, 0]] > 0, role[bonds[:, 1]] > 0
     bonds = bonds[~(plate_a & plate_b)]
     scene = Scene(x, radii, spec.phases.materials, phase, bonds, ROLES, role, o.dimension,

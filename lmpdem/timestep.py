@@ -40,11 +40,12 @@ def _cross_matrices(n):
     ], axis=1)
 
 
-def stiffness_matrix(positions, radii, pairs, kn, ks, dimension=3):
+def stiffness_matrix(positions, radii, pairs, kn, ks, dimension=3, ground=None):
     """Sparse linear stiffness K (6 dof per particle: x y z, rx ry rz) of the given pairs.
 
     For pair (a, b) with normal n (a to b): normal energy K_n (n.(u_b-u_a))^2 / 2, tangential
-    energy K_s |P(u_b-u_a) + R_a [n]x th_a + R_b [n]x th_b|^2 / 2 (contact point at the radii)."""
+    energy K_s |P(u_b-u_a) + R_a [n]x th_a + R_b [n]x th_b|^2 / 2 (contact point at the radii).
+    ground: (particle indices, stiffnesses, axis) of springs to a fixed wall along one axis."""
     x = np.asarray(positions, dtype=float)
     r = np.asarray(radii, dtype=float)
     pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
@@ -67,6 +68,11 @@ def stiffness_matrix(positions, radii, pairs, kn, ks, dimension=3):
     cols = np.tile(dof, (1, 12)).ravel()
     N = 6 * len(r)
     K = sp.csr_matrix((Kc.ravel(), (rows, cols)), shape=(N, N))
+    if ground is not None:
+        idx, kg, axis = ground
+        dof_g = 6 * np.asarray(idx, dtype=np.int64) + axis
+        K = K + sp.csr_matrix((np.broadcast_to(np.asarray(kg, float), dof_g.shape), (dof_g, dof_g)),
+                              shape=(N, N))
     if dimension == 2:
         keep = np.flatnonzero(np.tile(np.array([1, 1, 0, 0, 0, 1], bool), len(r)))
         K = K[keep][:, keep]
@@ -83,11 +89,12 @@ def mass_vector(masses, radii, inertia_factor, dimension=3):
 
 
 def stability_limit(positions, radii, masses, pairs, kn, ks, inertia_factor=0.4,
-                    dimension=3, exact_limit=EXACT_LIMIT) -> StabilityLimit:
-    """omega_max of the linearised pair network (see module docstring)."""
-    if len(np.asarray(pairs).reshape(-1, 2)) == 0:
+                    dimension=3, exact_limit=EXACT_LIMIT, ground=None) -> StabilityLimit:
+    """omega_max of the linearised pair network (see module docstring), with optional springs
+    to the ground (``stiffness_matrix``)."""
+    if len(np.asarray(pairs).reshape(-1, 2)) == 0 and ground is None:
         return StabilityLimit(omega_max=0.0, exact=True)
-    K = stiffness_matrix(positions, radii, pairs, kn, ks, dimension)
+    K = stiffness_matrix(positions, radii, pairs, kn, ks, dimension, ground)
     s = 1.0 / np.sqrt(mass_vector(masses, radii, inertia_factor, dimension))
     A = sp.diags(s) @ K @ sp.diags(s)
     n = A.shape[0]

@@ -1,7 +1,7 @@
 """Uniaxial compression and tension of a specimen: the main job of the package.
 
-``UniaxialTest(specimen, loading, model, ...).run("out.h5")`` builds the deck (rigid plates,
-energy tallies), runs it with an output every ``every`` steps, writes the results file and
+``UniaxialTest(specimen, loading, model, ...).run("out.h5")`` builds the deck (the specimen's
+plate model, energy tallies), runs it with an output every ``every`` steps, writes the results file and
 returns the summary.  At every output: strain, stress, lateral and volumetric strain, contacts,
 intact and broken bonds by mode, coordination number, every energy term and the balance error,
 and the quasi-static indicators (inertial number and kinetic/elastic energy ratio).  SI units.
@@ -17,10 +17,11 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
-from .deck import Model, network_limit
-from .energy import EnergyMeter, WORK_FIXES, energy_commands, granular_commands
+from .deck import AtomTypes, Model, network_limit
+from .energy import EnergyMeter, energy_commands, granular_commands
 from .errors import check_int, check_range
-from .plates import Gauge, UniaxialLoading, uniaxial_stages
+from .plates import (PLATE_FIXES, Gauge, UniaxialLoading, plate_commands, plate_velocity,
+                     uniaxial_stages, wall_springs)
 from .recorders import HDF5Recorder, ProgressBar
 from .simulation import Simulation
 from .specimen import Specimen
@@ -68,11 +69,20 @@ class UniaxialTest:
                                         interactions=scene.interactions)
         self.scene = scene
         self.depth_2d = depth_2d if depth_2d is not None else spec.grading.d50
+        self.plates = spec.plates
+        self.plates.check_mode(loading.mode)
         self.gauge = Gauge.of(o, spec.plate_t, self.depth_2d)
-        self.limit = network_limit(scene)
+        # E_c of each grain against a platen: the phase's contact with the plate phase
+        plate = spec.phases.plate_phase
+        wall_e = np.array([scene.interactions(int(p), plate).E_c for p in range(len(scene.phases))])
+        ground = wall_springs(self.plates, o, scene.positions, scene.radii, wall_e[scene.phase])
+        self.limit = network_limit(scene, None if ground is None else (*ground, o.axis))
         dt = choose_timestep(self.limit, model.timestep, model.timestep_safety)
         self.model = dataclasses.replace(model, timestep=dt)
-        self.stages = uniaxial_stages(loading, self.gauge, o.dimension, dt)
+        types = AtomTypes.build(scene, self.model.contact_law == "granular", self.model.contact_classes)
+        self.wall_moduli = wall_e[types.phase].tolist()
+        self.stages = uniaxial_stages(loading, self.plates, self.gauge, o.dimension, dt,
+                                      self.model.damping)
         self.total_steps = sum(s.steps for s in self.stages)
         self.every = output.every or max(1, self.total_steps // 400)
         self.attrs = dict(attrs or {})
@@ -80,7 +90,9 @@ class UniaxialTest:
     # -- deck extras ------------------------------------------------------------------------------
     def _extra_commands(self) -> list[str]:
         sc, o = self.scene, self.specimen.spec.outline
-        cmds = energy_commands(sc.dimension, sc.mass_2d, o.axis)
+        cmds = energy_commands(sc.dimension, sc.mass_2d)
+        cmds += plate_commands(self.plates, o, plate_velocity(self.loading, self.gauge),
+                               self.wall_moduli)
         if self.model.contact_law == "granular":
             cmds += granular_commands()
         # lateral strain: mean x of the specimen grains along both sides of the middle half
@@ -104,7 +116,7 @@ class UniaxialTest:
         if self.model.contact_law == "plugin":
             cmds.append(f"compute {SNAP_CONTACTS} all lmpdem/contact/local")
         # the same quantities in LAMMPS' own log, for decks run by lmp (API runs log nothing)
-        thermo = ["step", "time"] + [f"f_{fid}[{k}]" for fid in WORK_FIXES.values() for k in (1, 2, 4)]
+        thermo = ["step", "time"] + [f"f_{fid}[{k}]" for fid in PLATE_FIXES.values() for k in (1, 2, 4)]
         if self.scene.n_bonds and self.model.bond_law == "plugin":
             from .deck import BOND_TALLY
 
@@ -120,8 +132,8 @@ class UniaxialTest:
     # -- state at an output step -------------------------------------------------------------
     def _state(self, sim, meter) -> dict:
         eng = sim.engine
-        top = eng.fix_vector(WORK_FIXES["plate_top"], 4)  # W, reaction, velocity, displacement
-        bot = eng.fix_vector(WORK_FIXES["plate_bottom"], 4)
+        top = eng.fix_vector(PLATE_FIXES["top"], 4)  # W, reaction, velocity, displacement
+        bot = eng.fix_vector(PLATE_FIXES["bottom"], 4)
         disp = float(top[3]) - float(bot[3])
         strain = disp / self.gauge.length
         f_top, f_bot = float(top[1]), float(bot[1])
@@ -150,7 +162,7 @@ class UniaxialTest:
                "coordination": 2.0 * interactions / n,
                "inertial_number": inertial,
                "kinetic_elastic_ratio": e["dE_kin"] / e["E_elastic"] if e["E_elastic"] > 0 else math.nan}
-        for k in ("W", "E_n_bond", "E_s_bond", "E_n_contact", "E_s_contact", "E_kin_trans",
+        for k in ("W", "E_n_bond", "E_s_bond", "E_n_contact", "E_s_contact", "E_wall", "E_kin_trans",
                   "E_kin_rot", "dE_kin", "D_friction", "D_damping", "D_broken", "E_elastic",
                   "E_internal", "balance_error"):
             row[k] = e[k]
@@ -183,7 +195,7 @@ class UniaxialTest:
         sim = Simulation(self.scene, self.model, self.stages, workdir=workdir,
                          outputs=self._extra_commands(), limit=self.limit)
         rank = sim.engine.rank
-        meter = EnergyMeter(sim)
+        meter = EnergyMeter(sim, self.plates)
         attrs = {
             "lmpdem_version": __version__, "lammps_version": str(sim.lmp.version()),
             "bond_law": self.model.bond_law, "contact_law": self.model.contact_law,
@@ -191,6 +203,7 @@ class UniaxialTest:
             "stability_limit_exact": int(self.limit.exact), "timestep_safety": self.model.timestep_safety,
             "density_scaling": self.density_scaling, "damping": self.model.damping,
             "mode": self.loading.mode, "strain_rate": self.loading.strain_rate,
+            "plates": self.plates.model, "plate_thickness": self.specimen.spec.plate_t,
             "final_strain": self.loading.strain_limit, "stop_fraction": self.loading.stop_fraction,
             "gauge_length": self.gauge.length, "area": self.gauge.area, "depth_2d": self.depth_2d,
             "dimension": self.scene.dimension, "n_particles": self.scene.n_particles,

@@ -30,16 +30,18 @@ def clean_env():
 
 
 def small_spec(mode="compression", dimension=2, phases="one", **kw):
-    """A specimen of a couple of hundred grains: 30 mm prism / 45 mm dog-bone, d 1-4 mm."""
+    """A specimen of a couple of hundred grains: 30 mm prism / 45 mm dog-bone, d 1-4 mm;
+    ``plate_model`` picks the plates (default grains, 2 mm thick)."""
     from lmpdem.geometry import Outline
     from lmpdem.grading import GradingCurve
     from lmpdem.phases import PhaseModel
+    from lmpdem.plates import Plates
     from lmpdem.specimen import SpecimenSpec
 
     shape = "prism" if mode == "compression" else "dogbone"
     o = Outline(shape, 0.03, 0.03 if shape == "prism" else 0.045, 0.02, dimension)
     g = GradingCurve(1e-3, 2e-3, 4e-3) if dimension == 2 else GradingCurve(1.5e-3, 2.5e-3, 4e-3)
-    kw = {"outline": o, "grading": g, "plate_thickness": 2e-3,
+    kw = {"outline": o, "grading": g, "plates": Plates(kw.pop("plate_model", "grains"), 2e-3),
           "phases": phases if isinstance(phases, PhaseModel) else PhaseModel(phases),
           **kw}
     return SpecimenSpec(**kw)

@@ -14,7 +14,8 @@ shape = "dogbone"
 dimension = 2
 width = 0.03
 height = 0.045
-plate_thickness = 2e-3
+[plates]
+thickness = 2e-3
 [grading]
 d_min = 1e-3
 d50 = 2e-3
@@ -63,7 +64,7 @@ def test_one_and_two_ranks_agree_before_the_first_break(tmp_path):
     tension = names.index("c_lmpdem_bond_tally[7]")
     first = int(np.argmax(a[:, tension] > 0)) or len(a)
     assert first > 5, "the first break must come after a few outputs"
-    react = names.index("f_lmpdem_work_top[2]")
+    react = names.index("f_lmpdem_plate_top[2]")
     ra, rb = a[:first, react], b[:first, react]
     assert np.max(np.abs(ra - rb)) <= 1e-9 * np.max(np.abs(ra))
     assert np.array_equal(a[:first, names.index("c_lmpdem_bond_tally[5]")],

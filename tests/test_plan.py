@@ -25,7 +25,7 @@ def test_plan_of_the_paper_3d_specimen_is_fast():
 def test_plan_matches_a_packed_specimen(tmp_path):
     scene = tmp_path / "s.toml"
     scene.write_text('[specimen]\nshape = "prism"\ndimension = 2\nwidth = 0.03\nheight = 0.03\n'
-                     'plate_thickness = 2e-3\n[grading]\nd_min = 1e-3\nd50 = 2e-3\nd_max = 4e-3\n')
+                     '[plates]\nthickness = 2e-3\n[grading]\nd_min = 1e-3\nd50 = 2e-3\nd_max = 4e-3\n')
     spec = scenefile.load(scene)
     p = plan(spec)
     test = spec.uniaxial_test()

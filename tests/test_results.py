@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from lmpdem.results import first_peak, young_modulus
+from lmpdem.results import first_peak, post_peak_shape, young_modulus
 
 
 def test_first_peak_before_rehardening():
@@ -44,3 +44,22 @@ def test_first_peak_skips_start_up_transient():
     # an overshoot to 1 and back to 0.5 while the global peak is 10 is the plate starting, not a peak
     s = np.array([0, 1.0, 0.5, 3, 6, 10, 4])
     assert first_peak(s) == 5
+
+
+def test_post_peak_shape_of_a_softening_curve():
+    # linear to 10 at strain 1, then down by 1 per 0.1 of strain: 8 (< 0.8 x 10) at 1.2
+    e = np.r_[np.linspace(0, 1, 11), 1 + 0.1 * np.arange(1, 6)]
+    s = np.r_[np.linspace(0, 10, 11), 10 - np.arange(1, 6)]
+    shape = post_peak_shape(-e, -s)          # compression: signs do not matter
+    assert shape["stress_before_first_drop"] == 10 and shape["rehardening"] == 1
+    assert shape["strain_at_first_drop"] == pytest.approx(1.2)   # 8 < 0.9 x 10 first at 1.2
+    assert shape["strain_softened"] == pytest.approx(1.3)        # 7 < 0.8 x 10 first
+    assert shape["softened_over_peak_strain"] == pytest.approx(1.3)
+
+
+def test_post_peak_shape_measures_rehardening():
+    # first peak 10, a drop to 8.5 (> 10 %), re-hardening to 15, never below 0.8 x 15
+    s = np.array([0, 5, 10, 8.5, 11, 15, 14])
+    shape = post_peak_shape(np.arange(7.0), s)
+    assert shape["stress_before_first_drop"] == 10 and shape["rehardening"] == 1.5
+    assert np.isnan(shape["strain_softened"]) and np.isnan(shape["softened_over_peak_strain"])

@@ -96,3 +96,21 @@ def test_bad_specimen_input(kw, match):
 def test_unknown_phase_kind():
     with pytest.raises(ParameterError, match="phases.kind = 'two'"):
         PhaseModel("two")
+
+
+def test_bond_range_bonds_neighbours_across_gaps_stress_free():
+    """lambda = 1.3 bonds every pair with r <= 1.3 (R_A + R_B): more bonds than touching pairs,
+    gaps included, and every bond starts at its rest length."""
+    base = build_specimen(small_spec())
+    wide = build_specimen(small_spec(bond_range=1.3))
+    assert np.array_equal(base.scene.positions, wide.scene.positions)  # same packing
+    assert wide.scene.n_bonds > 1.2 * base.scene.n_bonds
+    x, r, b = wide.scene.positions, wide.scene.radii, wide.scene.bonds
+    gap = np.linalg.norm(x[b[:, 0]] - x[b[:, 1]], axis=1) / (r[b[:, 0]] + r[b[:, 1]])
+    assert gap.max() <= 1.3 and gap.max() > 1.2
+    with Simulation(wide.scene, Model(), [Stage(0)], outputs=["compute fb all bond/local b1 b2"]) as sim:
+        sim.run()
+        f = sim.engine.local_array("fb")
+    assert len(f) == wide.scene.n_bonds and np.max(np.abs(f)) < 1e-6 * 25e6 * r.min() ** 2
+    with pytest.raises(ParameterError, match="specimen.bond_range"):
+        small_spec(bond_range=0.9)

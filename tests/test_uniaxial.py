@@ -20,13 +20,14 @@ from lmpdem.uniaxial import RunOutput, UniaxialTest
 
 def run_small(tmp_path, mode, **kw):
     sp = build_specimen(small_spec(mode))
-    # compression peaks late in this small specimen (about 0.65 %): run until the stress has
-    # fallen to half the peak; tension is brittle (peak about 0.04 %)
+    # compression peaks near 0.23 % in this small specimen: run until the stress has fallen to
+    # half the peak (about 0.25 %, the last snapshot after the first breaks); tension is brittle
+    # (peak about 0.04 %)
     strain, stop = (0.012, 0.5) if mode == "compression" else (3e-3, 0.2)
     damping = 0.08 if mode == "compression" else 0.1
     test = UniaxialTest(sp, UniaxialLoading(mode, strain_rate=1.0, final_strain=strain,
                                             stop_fraction=stop),
-                        Model(damping=damping), RunOutput(progress=False, snapshots=(2e-4, 6e-3), **kw))
+                        Model(damping=damping), RunOutput(progress=False, snapshots=(2e-4, 2.3e-3), **kw))
     path = tmp_path / f"{mode}.h5"
     return test.run(path), results.read(path)
 
@@ -146,7 +147,8 @@ shape = "prism"
 dimension = 2
 width = 0.03
 height = 0.03
-plate_thickness = 2e-3
+[plates]
+thickness = 2e-3
 [grading]
 d_min = 1e-3
 d50 = 2e-3

@@ -66,10 +66,11 @@ def specimen():
     os.environ.setdefault("LMPDEM_CACHE", str(HERE / "cache"))
     from lmpdem.geometry import named_outline
     from lmpdem.grading import GradingCurve
+    from lmpdem.plates import Plates
     from lmpdem.specimen import SpecimenSpec, build_specimen
 
     spec = SpecimenSpec(outline=named_outline("compression", 3, scale=SCALE),
-                        grading=GradingCurve(**GRADING), plate_thickness=PLATE_THICKNESS)
+                        grading=GradingCurve(**GRADING), plates=Plates(thickness=PLATE_THICKNESS))
     return build_specimen(spec)
 
 

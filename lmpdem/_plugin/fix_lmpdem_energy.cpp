@@ -26,17 +26,26 @@ using namespace FixConst;
 FixLmpdemDampingTally::FixLmpdemDampingTally(LAMMPS *_lmp, int narg, char **arg) :
     Fix(_lmp, narg, arg), dlin(0.0), dang(0.0)
 {
-  if (narg < 5 || narg > 6)
-    error->all(FLERR, "Illegal fix lmpdem/damping/tally command: gamma_lin gamma_ang [disc]");
+  if (narg < 5)
+    error->all(FLERR, "Illegal fix lmpdem/damping/tally command: gamma_lin gamma_ang [disc] "
+                      "[driven x|y|z]");
   gamma_lin = utils::numeric(FLERR, arg[3], false, lmp);
   gamma_ang = utils::numeric(FLERR, arg[4], false, lmp);
   if (gamma_lin < 0.0 || gamma_lin >= 1.0 || gamma_ang < 0.0 || gamma_ang >= 1.0)
     error->all(FLERR, "fix lmpdem/damping/tally: damping coefficients must be in [0, 1)");
   inertia = 0.4;
-  if (narg == 6) {
-    if (strcmp(arg[5], "disc") != 0) error->all(FLERR, "fix lmpdem/damping/tally: unknown keyword {}", arg[5]);
-    if (domain->dimension != 2) error->all(FLERR, "fix lmpdem/damping/tally disc requires 2d");
-    inertia = 0.5;
+  driven = -1;
+  for (int a = 5; a < narg; a++) {
+    if (strcmp(arg[a], "disc") == 0) {
+      if (domain->dimension != 2) error->all(FLERR, "fix lmpdem/damping/tally disc requires 2d");
+      inertia = 0.5;
+    } else if (strcmp(arg[a], "driven") == 0 && a + 1 < narg) {
+      // a component whose motion is prescribed (fix move): the force removed there does no work
+      const char *d = arg[++a];
+      driven = (strcmp(d, "x") == 0) ? 0 : (strcmp(d, "y") == 0) ? 1 : (strcmp(d, "z") == 0) ? 2 : -2;
+      if (driven < 0) error->all(FLERR, "fix lmpdem/damping/tally: driven needs x, y or z");
+    } else
+      error->all(FLERR, "fix lmpdem/damping/tally: unknown keyword {}", arg[a]);
   }
   if (!atom->omega_flag || !atom->torque_flag || !atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR, "fix lmpdem/damping/tally requires finite-size particles (sphere, bpm/sphere)");
@@ -92,6 +101,7 @@ void FixLmpdemDampingTally::post_force(int)
     const double hI = dth / (inertia * m * radius[i] * radius[i]);
     const double *fi = f[i], *vi = v[i], *ti = torque[i], *wi = omega[i];
     for (int k = 0; k < kf_end; k++) {
+      if (k == driven) continue;
       const double fp = fi[k];
       // (f - f') (v + dt f'/(2m)), 0 for f' = 0; times dt below
       sl += fp * cl[fp * vi[k] >= 0.0] * (vi[k] + hm * fp);

@@ -1,5 +1,5 @@
 // Energy-tally fixes (pure observers, they never change forces or velocities):
-//   fix ID group lmpdem/damping/tally gamma_lin gamma_ang [disc]
+//   fix ID group lmpdem/damping/tally gamma_lin gamma_ang [disc] [driven x|y|z]
 //   fix ID group lmpdem/work x|y|z
 #ifndef LMPDEM_FIX_ENERGY_H
 #define LMPDEM_FIX_ENERGY_H
@@ -21,6 +21,7 @@ class FixLmpdemDampingTally : public Fix {
 
  protected:
   double gamma_lin, gamma_ang, inertia;
+  int driven;           // force component not tallied (prescribed motion), -1: none
   double dlin, dang;    // this rank's share of the cumulative dissipation (J)
 };
 

@@ -4,6 +4,7 @@
 #include "bond_lmpdem_cohfrict.h"
 #include "compute_lmpdem_tally.h"
 #include "fix_lmpdem_energy.h"
+#include "fix_lmpdem_platen.h"
 #include "pair_lmpdem_contact.h"
 
 #include "error.h"
@@ -41,6 +42,8 @@ const Style STYLES[] = {
     {"fix", "lmpdem/damping/tally", "dissipation of fix damping/cundall", nullptr,
      &make2<FixLmpdemDampingTally>},
     {"fix", "lmpdem/work", "external work of a driven group", nullptr, &make2<FixLmpdemWork>},
+    {"fix", "lmpdem/platen", "flat frictionless moving platen with its work and energy", nullptr,
+     &make2<FixLmpdemPlaten>},
 };
 }    // namespace
 
