@@ -9,7 +9,7 @@ STAMP  := $(VENV)/.lmpdem-installed
 $(STAMP): pyproject.toml setup.py $(wildcard lmpdem/_plugin/*)
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e .
+	$(BIN)/python -m pip install --quiet -e ".[test]"
 	touch $(STAMP)
 
 .PHONY: install demo test verify clean

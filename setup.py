@@ -2,7 +2,7 @@
 
 The plugin is not a Python extension; it is loaded by LAMMPS (`plugin load`).  It is compiled
 against the headers shipped in the `lammps` wheel (pinned in pyproject.toml) and mpi.h from the
-`mpich` wheel, with the compiler line verified in shared/notes/lammps-facts.md.  Symbols resolve
+`mpich` wheel (docs/plugin.md has the compiler line and why it needs no link step).  Symbols resolve
 at load time against the already loaded liblammps.so / libmpi.so, so nothing is linked here.
 """
 import os

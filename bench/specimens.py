@@ -14,10 +14,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from lmpdem.geometry import named_outline  # noqa: E402
-from lmpdem.grading import GradingCurve, Recipe  # noqa: E402
-from lmpdem.plates import Plates  # noqa: E402
-from lmpdem.specimen import SpecimenSpec, build_specimen  # noqa: E402
+from lmpdem import GradingCurve, PackingSettings, Plates, Recipe, SpecimenSpec, build_specimen, named_outline  # noqa: E402
 
 PAPER = {  # section 3 of the paper: sphere count and coordination number
     ("compression", 2, 1e-3): (3992, 5.1), ("compression", 2, 0.5e-3): (8791, 5.3),
@@ -30,7 +27,8 @@ PAPER = {  # section 3 of the paper: sphere count and coordination number
 def case(preset, dim, d_min, pack=True, scale=1.0, d_max=12e-3, **spec_kw):
     o = named_outline(preset, dim, scale)
     spec = SpecimenSpec(outline=o, grading=GradingCurve(d_min, 2e-3, d_max), recipe=Recipe(0.90),
-                        plates=Plates(thickness=0.5 * d_max), **spec_kw)
+                        plates=Plates(thickness=0.5 * d_max),
+                        packing=PackingSettings(cache=False), **spec_kw)
     row = {"preset": preset, "dimension": dim, "d_min": d_min, "d_max": d_max, "scale": scale,
            "expected": round(spec.expected_count()), **{k: v for k, v in spec_kw.items()}}
     paper = PAPER.get((preset, dim, d_min))
@@ -38,7 +36,7 @@ def case(preset, dim, d_min, pack=True, scale=1.0, d_max=12e-3, **spec_kw):
         row["paper_count"], row["paper_coordination"] = paper
     if pack:
         t0 = time.perf_counter()
-        sp = build_specimen(spec, use_cache=False)
+        sp = build_specimen(spec)
         row["packing_wall_s"] = round(time.perf_counter() - t0, 1)
         row.update(sp.stats)
     print(json.dumps(row), flush=True)

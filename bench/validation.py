@@ -24,14 +24,16 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 
-from lmpdem.results import first_peak, read, summary  # noqa: E402
+from lmpdem.run.summary import first_peak  # noqa: E402
+from lmpdem.run.summary import summary  # noqa: E402
+from lmpdem.run.results import read  # noqa: E402
 
 OUT = ROOT / "out" / "validation"
 FIGS = ROOT / "docs" / "figures"
 # the paper's one-layer convention reproduced by counts (docs/specimens.md): sphere volume over
 # a 3.2 mm layer, stress over the same depth
 LAYER = ["specimen.measure_2d=layer", "specimen.layer_depth=0.0032", "output.depth_2d=0.0032"]
-TENSION_3D = ["loading.mode=tension", "loading.final_strain=0.0006", "model.damping=0.1"]
+TENSION_3D = ["loading.mode=tension", "loading.final_strain=0.002", "model.damping=0.1"]
 PLATES = ("grains", "rigid", "wall")
 LAMBDAS = (1.0, 1.1, 1.2, 1.3, 1.4, 1.5)
 
@@ -153,6 +155,7 @@ def figures(rows):
                 peak = PAPER["f_c"] if mode == "compression" else PAPER["f_t"]
                 strain = PAPER["strain_peak_c"] if mode == "compression" else PAPER["strain_peak_t"]
                 ax.axvline(strain * 100, color="k", ls=":", lw=1, label="paper: strain at peak")
+                ax.plot([strain * 100], [peak / 1e6], "k*", ms=10, label="paper: peak stress")
             ax.set_title(title, fontsize=9)
             ax.set_xlabel(f"{'compressive' if mode == 'compression' else 'tensile'} strain [%]")
             ax.set_ylabel("stress [MPa]")

@@ -11,13 +11,9 @@ import sys
 from pathlib import Path
 
 from lmpdem import Model
-from lmpdem.geometry import named_outline
-from lmpdem.grading import GradingCurve, Recipe
-from lmpdem.plates import Plates, UniaxialLoading
-from lmpdem.plots import plot_all
-from lmpdem.results import format_summary
-from lmpdem.specimen import SpecimenSpec, build_specimen
-from lmpdem.uniaxial import RunOutput, UniaxialTest
+from lmpdem import GradingCurve, Plates, Recipe, RunOutput, SpecimenSpec, UniaxialLoading, UniaxialTest, build_specimen, named_outline
+from lmpdem.analysis.plots import plot_all
+from lmpdem.run.summary import format_summary
 
 rate = float(sys.argv[1]) if len(sys.argv) > 1 else 1e-2
 spec = SpecimenSpec(outline=named_outline("compression", 2),

@@ -8,12 +8,8 @@ import sys
 from pathlib import Path
 
 from lmpdem import Model
-from lmpdem.geometry import named_outline
-from lmpdem.grading import GradingCurve
-from lmpdem.plates import Plates, UniaxialLoading
-from lmpdem.results import format_summary
-from lmpdem.specimen import SpecimenSpec, build_specimen
-from lmpdem.uniaxial import RunOutput, UniaxialTest
+from lmpdem import GradingCurve, Plates, RunOutput, SpecimenSpec, UniaxialLoading, UniaxialTest, build_specimen, named_outline
+from lmpdem.run.summary import format_summary
 
 scale = float(sys.argv[1]) if len(sys.argv) > 1 else 0.3
 rate = float(sys.argv[2]) if len(sys.argv) > 2 else 0.1

@@ -6,13 +6,13 @@ Run:  .venv/bin/python examples/two_spheres_shear.py
 import numpy as np
 
 import lmpdem
-from lmpdem.contact import normal_stiffness, shear_limit
+from lmpdem.model.contact import normal_stiffness, shear_limit
 
 RA, RB = 1e-3, 2e-3
 mat = lmpdem.CONCRETE
 scene = lmpdem.Scene(positions=[[0, 0, 0], [RA + RB, 0, 0]], radii=[RA, RB], phases=(mat,),
                      bonds=[[0, 1]], roles=("a", "b"), role=[0, 1])
-model = lmpdem.Model(bond_law="bpm-python", timestep=3e-8)
+model = lmpdem.Model(bond_law="bpm-python", damping=0.0, timestep=3e-8)
 kn = normal_stiffness(mat.E_c, RA, RB)
 delta = 50.0 / kn
 stages = [

@@ -1,15 +1,35 @@
 """lmpdem: bonded-particle DEM of concrete (Nitka & Tejchman) on LAMMPS, verified against closed forms.
 
+The flat API: ``from lmpdem import UniaxialTest, SpecimenSpec, GradingCurve, Model, ...``.
 Importing lmpdem loads nothing heavy; LAMMPS is loaded (with the mpich wheel's libmpi preloaded)
-when the first simulation starts.  SI units everywhere.
+when the first simulation starts.  SI units everywhere.  The layers (docs/architecture.md):
+model -> engine -> specimen -> run -> io / analysis.
 """
-from .deck import Model
+from ._version import __version__
+from .engine.laws import BondState, BreakEvent
+from .engine.operations import Displace, Force, Hold, Move, Orbit, Stage
+from .engine.settings import Model
+from .engine.simulation import Simulation
+from .engine.triggers import Periodic, Trigger
 from .errors import LmpdemError, ParameterError, StabilityError
-from .loading import Displace, Force, Hold, Move, Orbit, Stage
-from .material import CONCRETE, Material
-from .scene import Scene
-from .simulation import Simulation
+from .model.material import CONCRETE, Material
+from .model.phases import PhaseModel
+from .model.scene import Scene
+from .run.loading import UniaxialLoading
+from .run.observables import Observable
+from .run.reporters import Reporter
+from .run.results import read as read_results
+from .run.summary import summary
+from .run.uniaxial import RunOutput, UniaxialTest
+from .specimen.builder import Specimen, SpecimenSpec, build_specimen
+from .specimen.geometry import Outline, named_outline
+from .specimen.grading import GradingCurve, Recipe
+from .specimen.packing import PackingSettings
+from .specimen.plates import Plates
 
-__version__ = "0.1.0"
-__all__ = ["CONCRETE", "Displace", "Force", "Hold", "LmpdemError", "Material", "Model", "Move",
-           "Orbit", "ParameterError", "Scene", "Simulation", "Stage", "StabilityError"]
+__all__ = ["BondState", "BreakEvent", "CONCRETE", "Displace", "Force", "GradingCurve", "Hold",
+           "LmpdemError", "Material", "Model", "Move", "Observable", "Orbit", "Outline",
+           "PackingSettings", "ParameterError", "Periodic", "PhaseModel", "Plates", "Recipe",
+           "Reporter", "RunOutput", "Scene", "Simulation", "Specimen", "SpecimenSpec",
+           "StabilityError", "Stage", "Trigger", "UniaxialLoading", "UniaxialTest", "__version__",
+           "build_specimen", "named_outline", "read_results", "summary"]

@@ -19,27 +19,25 @@ def _verify(args) -> int:
 
 
 def _export(args) -> int:
-    from . import deck as deckmod
-    from . import scenefile
-    from .export import export_deck
+    from .io import scenefile
+    from .io.export import export_deck
 
     spec = scenefile.load(args.scene, args.set)
-    scene, model, stages, outputs = spec.build()
-    d = deckmod.build(scene, model, stages, outputs)
-    path = export_deck(d, args.output, scene, model)
-    print(f"wrote {path} ({len(d.commands)} commands, {scene.n_particles} particles, "
-          f"{scene.n_bonds} bonds); run it with: lmp -in {path.name}  (in {path.parent})")
-    if model.bond_law == "bpm-python" and scene.n_bonds:
-        print("bpm-python: the exact criterion runs in Python: python run_exact.py; "
-              "pure lmp breaks no bond (-var lmpdem_bpm_builtin 1: BPM's own sum criterion)")
+    d = spec.deck()
+    path, note = export_deck(d, args.output)
+    print(f"wrote {path} ({len(d.commands)} commands, {d.meta.n_particles} particles, "
+          f"{d.meta.n_bonds} bonds); "
+          f"run it with: lmp -in {path.name}  (in {path.parent})")
+    if note:
+        print(note)
     return 0
 
 
 def _run(args) -> int:
     import json
 
-    from . import scenefile
-    from .results import format_summary
+    from .io import scenefile
+    from .run.summary import format_summary
 
     spec = scenefile.load(args.scene, args.set)
     test = spec.uniaxial_test()
@@ -54,7 +52,7 @@ def _run(args) -> int:
 def _summary(args) -> int:
     import json
 
-    from .results import format_summary, summary
+    from .run.summary import format_summary, summary
 
     d = summary(args.results)
     print(json.dumps(d, indent=2) if args.json else format_summary(d))
@@ -62,7 +60,7 @@ def _summary(args) -> int:
 
 
 def _plot(args) -> int:
-    from .plots import plot_all
+    from .analysis.plots import plot_all
 
     strains = [float(x) for x in args.strains.split(",")] if args.strains else None
     for f in plot_all(args.results, args.output, strains):
@@ -73,8 +71,8 @@ def _plot(args) -> int:
 def _plan(args) -> int:
     import json
 
-    from . import scenefile
-    from .plan import plan
+    from .io import scenefile
+    from .io.plan import plan
 
     spec = scenefile.load(args.scene, args.set)
     d = plan(spec)
@@ -93,7 +91,7 @@ def _demo(args) -> int:
 
 
 def _schema(args) -> int:
-    from .scenefile import schema_markdown
+    from .io.scenefile import schema_markdown
 
     print(schema_markdown(), end="")
     return 0

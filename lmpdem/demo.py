@@ -1,17 +1,18 @@
-"""``lmpdem demo``: a small real simulation (inputs/demo_compression_2d.toml) with plots and a
-summary: the packing, the compression test, the results file, figures and the summary."""
+"""``lmpdem demo``: a small real simulation (the preset scene lmpdem/presets/demo_compression_2d.toml,
+shipped inside the package) with plots and a summary: the packing, the compression test, the
+results file, figures and the summary."""
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
-DEMO_SCENE = Path(__file__).resolve().parent.parent / "inputs" / "demo_compression_2d.toml"
+DEMO_SCENE = Path(__file__).resolve().parent / "presets" / "demo_compression_2d.toml"
 
 
 def run_demo(output: Path, scene_file: Path = DEMO_SCENE) -> int:
-    from . import scenefile
-    from .plots import plot_all
-    from .results import format_summary
+    from .io import scenefile
+    from .analysis.plots import plot_all
+    from .run.summary import format_summary
 
     output.mkdir(parents=True, exist_ok=True)
     spec = scenefile.load(scene_file)

@@ -20,6 +20,6 @@ def test_unknown_case_and_bad_override_are_errors(tmp_path):
     out = lmpdem("verify", "--case", "nope")
     assert out.returncode == 2 and "unknown verification case 'nope'" in out.stderr
     scene = tmp_path / "s.toml"
-    scene.write_text('[specimen]\nshape = "pair"\n')
+    scene.write_text('[pair]\nbonded = true\n')
     out = lmpdem("export", str(scene), "-o", str(tmp_path / "d"), "--set", "material.E_c=-1")
     assert out.returncode == 2 and "material.E_c" in out.stderr and "allowed range" in out.stderr

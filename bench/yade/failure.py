@@ -63,7 +63,7 @@ def run_lmpdem(tension_break: str, out: Path) -> None:
 
     def record(sim):
         f = sim.engine.atoms("f")
-        series.append((sim.step, float(np.sum(f[top, 2])), int(sim.bond_tally()["intact"])))
+        series.append((sim.step, float(np.sum(f[top, 2])), sim.bond_state().intact))
         return False
 
     with tempfile.TemporaryDirectory(prefix="lmpdem-failure-") as wd:
@@ -77,7 +77,7 @@ def run_lmpdem(tension_break: str, out: Path) -> None:
     out.write_text(json.dumps({
         "code": "lmpdem", "tension_break": tension_break, "wall_s": wall,
         "n_particles": int(scene.n_particles), "n_bonds": int(scene.n_bonds),
-        "breaks_by_mode": {m: sum(1 for e in events if e[4] == m) for m in ("tension", "shear")},
+        "breaks_by_mode": {m: sum(1 for e in events if e.mode == m) for m in ("tension", "shear")},
         "series": series}, indent=1))
 
 
@@ -116,8 +116,8 @@ def main(argv=None):
 
     import numpy as np
 
-    from lmpdem.deck import network_limit
-    from lmpdem.timestep import DEFAULT_SAFETY, choose_timestep
+    from lmpdem.model.timestep import network_limit
+    from lmpdem.model.timestep import DEFAULT_SAFETY, choose_timestep
 
     P = run_bench.export(a.steps)
     sc, s = bench_scene(a.shrink)

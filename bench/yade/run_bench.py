@@ -64,10 +64,10 @@ ONE_CORE_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_TH
 # -- specimen and export ----------------------------------------------------------------------
 def specimen():
     os.environ.setdefault("LMPDEM_CACHE", str(HERE / "cache"))
-    from lmpdem.geometry import named_outline
-    from lmpdem.grading import GradingCurve
-    from lmpdem.plates import Plates
-    from lmpdem.specimen import SpecimenSpec, build_specimen
+    from lmpdem.specimen.geometry import named_outline
+    from lmpdem.specimen.grading import GradingCurve
+    from lmpdem.run.loading import Plates
+    from lmpdem.specimen.builder import SpecimenSpec, build_specimen
 
     spec = SpecimenSpec(outline=named_outline("compression", 3, scale=SCALE),
                         grading=GradingCurve(**GRADING), plates=Plates(thickness=PLATE_THICKNESS))
@@ -78,8 +78,8 @@ def export(steps: int) -> dict:
     """Build the specimen, choose lmpdem's time step, write specimen.npz and params.json."""
     import numpy as np
 
-    from lmpdem.deck import network_limit
-    from lmpdem.timestep import DEFAULT_SAFETY, choose_timestep
+    from lmpdem.model.timestep import network_limit
+    from lmpdem.model.timestep import DEFAULT_SAFETY, choose_timestep
 
     sp = specimen()
     scene = sp.scene
@@ -129,7 +129,7 @@ def run_lmpdem_case(case: str, out_path: Path) -> None:
         wall = time.perf_counter() - t0
         f = sim.engine.atoms("f")
         top = scene.indices("plate_top")
-        tally = sim.bond_tally()
+        tally = sim.bond_state()
         events = sim.break_events()
         res = {
             "code": "lmpdem", "case": case, "bond_law": c["bond_law"], "plugin_sha256": plugin_sha,
@@ -138,8 +138,8 @@ def run_lmpdem_case(case: str, out_path: Path) -> None:
             "steps": int(sim.step), "timestep": float(sim.timestep),
             "wall_s": wall, "setup_s": t_setup,
             "particle_steps_per_s": scene.n_particles * P["steps"] / wall,
-            "intact_bonds": int(tally["intact"]), "broken_bonds": len(events),
-            "breaks_by_mode": {m: sum(1 for e in events if e[4] == m) for m in ("tension", "shear")},
+            "intact_bonds": tally.intact, "broken_bonds": len(events),
+            "breaks_by_mode": {m: sum(1 for e in events if e.mode == m) for m in ("tension", "shear")},
             "top_plate_force_N": float(np.sum(f[top, 2])),
             "top_plate_displacement_m": P["velocity_top"] * P["steps"] * P["timestep"],
         }
@@ -164,7 +164,7 @@ def git_state() -> dict:
 
 
 def plugin_state() -> dict:
-    from lmpdem.runtime import plugin_path
+    from lmpdem.engine.runtime import plugin_path
 
     so = plugin_path()
     src = sorted((ROOT / "lmpdem" / "_plugin").glob("*"))
@@ -324,7 +324,7 @@ def render_md(R: dict) -> str:
         "this page; YADE: `sh bench/yade/install.sh`).",
         "",
         "```",
-        "cd /work/main   # the repository root",
+        "# from the repository root",
         "sh bench/yade/install.sh   # once: YADE 2023.02a from Debian",
         R["command"],
         "```",

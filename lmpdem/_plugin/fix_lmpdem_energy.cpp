@@ -1,5 +1,7 @@
 #include "fix_lmpdem_energy.h"
 
+#include "lmpdem_util.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -134,11 +136,7 @@ void FixLmpdemDampingTally::write_restart(FILE *fp)
   // called on all ranks (Modify::write_restart), so the collective sum is safe here
   double local[2] = {dlin, dang}, all[2];
   MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_SUM, world);
-  if (comm->me == 0) {
-    int size = 2 * sizeof(double);
-    fwrite(&size, sizeof(int), 1, fp);
-    fwrite(all, sizeof(double), 2, fp);
-  }
+  LMPDEM::write_restart_values(lmp, fp, all, 2);
 }
 
 void FixLmpdemDampingTally::restart(char *buf)
@@ -265,12 +263,8 @@ double FixLmpdemWork::compute_vector(int n)
 
 void FixLmpdemWork::write_restart(FILE *fp)
 {
-  if (comm->me == 0) {
-    double list[2] = {work, disp};
-    int size = 2 * sizeof(double);
-    fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 2, fp);
-  }
+  const double list[2] = {work, disp};
+  LMPDEM::write_restart_values(lmp, fp, list, 2);
 }
 
 void FixLmpdemWork::restart(char *buf)

@@ -3,7 +3,6 @@
 #include "lmpdem_util.h"
 
 #include "atom.h"
-#include "comm.h"
 #include "domain.h"
 #include "error.h"
 #include "update.h"
@@ -168,12 +167,8 @@ double FixLmpdemPlaten::compute_vector(int n)
 
 void FixLmpdemPlaten::write_restart(FILE *fp)
 {
-  if (comm->me == 0) {
-    double list[3] = {work, disp, fprev};
-    int size = 3 * sizeof(double);
-    fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 3, fp);
-  }
+  const double list[3] = {work, disp, fprev};
+  LMPDEM::write_restart_values(lmp, fp, list, 3);
 }
 
 void FixLmpdemPlaten::restart(char *buf)

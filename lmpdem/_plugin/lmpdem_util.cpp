@@ -1,6 +1,7 @@
 #include "lmpdem_util.h"
 
 #include "atom.h"
+#include "comm.h"
 #include "error.h"
 #include "fix.h"
 #include "lammps.h"
@@ -46,6 +47,14 @@ Fix *ensure_property_fix(LAMMPS *lmp, const std::string &fix_id, const std::stri
     }
   }
   return fix;
+}
+
+void write_restart_values(LAMMPS *lmp, FILE *fp, const double *values, int n)
+{
+  if (lmp->comm->me != 0) return;
+  int size = n * sizeof(double);
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(values, sizeof(double), n, fp);
 }
 
 void remove_special(LAMMPS *lmp, int i, tagint partner)

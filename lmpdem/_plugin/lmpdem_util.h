@@ -5,6 +5,7 @@
 
 #include "lmptype.h"
 
+#include <cstdio>
 #include <string>
 
 namespace LAMMPS_NS {
@@ -30,6 +31,10 @@ void remove_special(LAMMPS_NS::LAMMPS *lmp, int i, LAMMPS_NS::tagint partner);
 // Clear the special-bond bits of the entries for `partner` in local atom i's lists of every
 // perpetual pairwise neighbour list, so the pair style sees the pair as unbonded at once.
 void clear_neighbor_special(LAMMPS_NS::LAMMPS *lmp, int i, LAMMPS_NS::tagint partner);
+
+// A fix's global restart record: n doubles, written by rank 0 (the values must be the same on
+// every rank or already summed), in the size + values layout Modify::write_restart expects.
+void write_restart_values(LAMMPS_NS::LAMMPS *lmp, FILE *fp, const double *values, int n);
 
 }    // namespace LMPDEM
 

@@ -4,6 +4,7 @@
 #include "bond_lmpdem_cohfrict.h"
 #include "compute_lmpdem_tally.h"
 #include "fix_lmpdem_energy.h"
+#include "fix_lmpdem_peakstop.h"
 #include "fix_lmpdem_platen.h"
 #include "pair_lmpdem_contact.h"
 
@@ -44,6 +45,8 @@ const Style STYLES[] = {
     {"fix", "lmpdem/work", "external work of a driven group", nullptr, &make2<FixLmpdemWork>},
     {"fix", "lmpdem/platen", "flat frictionless moving platen with its work and energy", nullptr,
      &make2<FixLmpdemPlaten>},
+    {"fix", "lmpdem/peakstop", "stop rule: a variable below a fraction of its peak", nullptr,
+     &make2<FixLmpdemPeakStop>},
 };
 }    // namespace
 

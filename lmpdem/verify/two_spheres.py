@@ -9,19 +9,21 @@ import math
 
 import numpy as np
 
-from ..contact import Interaction, cohesion_limit, normal_stiffness, tensile_limit
-from ..deck import Model, build
+from ..model.contact import Interaction, cohesion_limit, normal_stiffness, tensile_limit
+from ..engine.deck import build
+from ..engine.laws import BOND_LAWS
+from ..engine.settings import Model
 from ..errors import StabilityError
-from ..loading import Displace, Hold, Move, Orbit, Stage
-from ..material import CONCRETE, Material
-from ..scene import Scene, element_mass, inertia_factor
-from ..simulation import Simulation
-from ..timestep import stability_limit
+from ..engine.operations import Displace, Hold, Move, Orbit, Stage
+from ..model.material import CONCRETE, Material
+from ..model.scene import Scene, element_mass, inertia_factor
+from ..engine.simulation import Simulation
+from ..model.timestep import stability_limit
 from . import CaseResult
 
 RA, RB = 1e-3, 2e-3
-#: each bond law is verified with its own contact law: BPM with granular, the plugin with its pair
-CONTACT_LAW = {"bpm-python": "granular", "plugin": "plugin"}
+# each bond law is verified with its own (default) contact law: BPM with granular, the plugin
+# with its pair style
 MAT = CONCRETE
 INTER = Interaction.of(MAT)
 CASES = {}
@@ -73,12 +75,12 @@ class Recorder:
 
 
 def n_bonds(sim) -> int:
-    return int(sim.bond_tally()["intact"])
+    return sim.bond_state().intact
 
 
 def bond_energy(sim) -> float:
-    t = sim.bond_tally()
-    return float(t["E_n"] + t["E_s"])
+    t = sim.bond_state()
+    return float(t.E_n + t.E_s)
 
 
 def breaks(sim):
@@ -86,7 +88,7 @@ def breaks(sim):
 
 
 def _model(bond_law, omega_dt, damping=0.0, ra=RA, rb=RB):
-    return Model(bond_law=bond_law, contact_law=CONTACT_LAW[bond_law], damping=damping,
+    return Model(bond_law=bond_law, damping=damping,
                  timestep=omega_dt / omega_normal(ra, rb), check_every=1)
 
 
@@ -107,7 +109,7 @@ def _run(scene, model, stages, stop_after_break=None):
         if stop_after_break is not None:
             def stopper(s):
                 ev = breaks(s)
-                return bool(ev) and s.step >= ev[0][0] + stop_after_break
+                return bool(ev) and s.step >= ev[0].step + stop_after_break
             sim.observe(stopper)
         sim.run()
         return rec, breaks(sim), sim.timestep
@@ -143,8 +145,8 @@ def _tension_break(name, bond_law, ra, rb):
                       stop_after_break=3)
     if not ev:
         return _result(name, "tensile force at break [N]", 0.0, limit, 0.0, "no break", bond_law, False)
-    step_b, mode = ev[0][0], ev[0][4]
-    f_break = -ev[0][8]
+    step_b, mode = ev[0].step, ev[0].mode
+    f_break = -ev[0].F_n
     intact = rec.col("step") < step_b
     stretch = rec.col("r")[intact] - (ra + rb)
     lin = np.max(np.abs(-rec.col("fn")[intact] - kn * stretch)) / limit
@@ -198,7 +200,7 @@ def _shear_case(name, bond_law, fn_target, why):
     rec, ev, limit, _ = _shear_break(bond_law, fn_target)
     if not ev:
         return _result(name, "shear force at break [N]", 0.0, limit, 0.0, "no break", bond_law, False)
-    step_b, mode, fn_b, fs_b = ev[0][0], ev[0][4], ev[0][8], ev[0][9]
+    step_b, mode, fn_b, fs_b = ev[0].step, ev[0].mode, ev[0].F_n, ev[0].F_s
     before = rec.col("step") < step_b
     fs_prev = rec.col("fs")[before][-1]
     fn_prev = rec.col("fn")[before][-1]
@@ -238,7 +240,7 @@ def sliding_after_break(bond_law):
     tan_mu = MAT.tan_mu
     if not ev:
         return _result("sliding_after_break", "|F_s|/F_n", 0.0, tan_mu, 0.0, "no break", bond_law, False)
-    after = rec.col("step") > ev[0][0]
+    after = rec.col("step") > ev[0].step
     fn, fs = rec.col("fn")[after], rec.col("fs")[after]
     carrying = fn > 0
     ratio_end = fs[carrying][-1] / fn[carrying][-1]
@@ -332,11 +334,11 @@ def critical_timestep(bond_law):
     analytic = lim.dt_limit
     refused = False
     try:
-        build(scene, Model(bond_law=bond_law, contact_law=CONTACT_LAW[bond_law], timestep=1.001 * analytic), [Stage(1)])
+        build(scene, Model(bond_law=bond_law, damping=0.0, timestep=1.001 * analytic), [Stage(1)])
     except StabilityError:
         refused = True
-    default_dt = build(scene, Model(bond_law=bond_law, contact_law=CONTACT_LAW[bond_law]), [Stage(1)]).meta["timestep"]
-    model = Model(bond_law=bond_law, contact_law=CONTACT_LAW[bond_law], timestep=0.5 * analytic)
+    default_dt = build(scene, Model(bond_law=bond_law, damping=0.0), [Stage(1)]).meta.timestep.dt
+    model = Model(bond_law=bond_law, damping=0.0, timestep=0.5 * analytic)
     stretch = 0.2e-6
     with Simulation(scene, model, [Stage(0)]) as sim:
         sim.run()
@@ -380,12 +382,12 @@ def break_continuity(bond_law):
     rec, ev, _, kn = _shear_break(bond_law, 30.0, extra_after=20, initial_overlap=overlap0)
     if not ev:
         return _result("break_continuity", "normal force jump [N]", 0.0, 0.0, 0.0, "no break", bond_law, False)
-    step_b = ev[0][0]
+    step_b = ev[0].step
     steps, fn = rec.col("step"), rec.col("fn")
     before = float(fn[steps < step_b][-1])
     later = np.flatnonzero((steps > step_b) & (fn != 0))
     after = float(fn[later[0]]) if later.size else 0.0
-    expected = kn * overlap0 if bond_law == "bpm-python" else 0.0
+    expected = 0.0 if BOND_LAWS[bond_law].contact_keeps_rest_length else kn * overlap0
     jump = after - before
     return _result("break_continuity", "normal force jump [N]", jump, expected, 1e-6,
                    "exact kinematics (distance held); jump measured relative to the force before",

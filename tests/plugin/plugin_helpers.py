@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lmpdem import runtime
+from lmpdem.engine import runtime
 
 # reference material of the tests (paper values): radii, E_c, nu_c, tan(mu), T, C, density
 RA, RB = 1.0e-3, 2.0e-3

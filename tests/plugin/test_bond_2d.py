@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from plugin_helpers import (FC, FT, KN, KS, RA, RB, new_lammps, per_atom, read_breaks,
+from plugin_helpers import (FT, KN, KS, RA, RB, new_lammps, per_atom, read_breaks,
                             sphere_mass, tallies, two_spheres)
 
 

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from plugin_helpers import (CSTR, EC, FC, FT, KN, KS, NUC, RA, RB, TANMU, new_lammps, per_atom,
+from plugin_helpers import (EC, FC, FT, KN, KS, RA, RB, TANMU, new_lammps, per_atom,
                             read_breaks, sphere_mass, tallies, two_spheres)
 
 RTOL = 1e-9

@@ -11,7 +11,7 @@ import pytest
 from plugin_helpers import (lattice_press, lattice_setup, CLUSTER_FIXES, CLUSTER_PHYSICS, CLUSTER_SETUP, CLUSTER_START,
                             DUMP_FINAL, EC, NUC, TANMU, cluster_data, read_breaks, read_dump,
                             run_lmp, write_cluster)
-from lmpdem import runtime
+from lmpdem.engine import runtime
 
 
 def _deck(kernel, nuc):

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR, LMP_TYPE_VECTOR
 
-from plugin_helpers import (EC, KN, NUC, RA, RB, TANMU, header, material_cmds, new_lammps,
+from plugin_helpers import (EC, KN, RA, RB, header, material_cmds, new_lammps,
                             per_atom, sphere_mass, tallies, two_spheres)
 
 

@@ -10,10 +10,10 @@ import shutil
 import numpy as np
 import pytest
 
-from plugin_helpers import (DUMP_FINAL, CLUSTER_FIXES, CLUSTER_PHYSICS, CLUSTER_SETUP, CLUSTER_START,
+from plugin_helpers import (DUMP_FINAL, CLUSTER_FIXES, CLUSTER_PHYSICS,
                             EC, NUC, TANMU, cluster_deck, read_breaks, read_dump, run_lmp,
                             write_cluster)
-from lmpdem import runtime
+from lmpdem.engine import runtime
 
 
 def compare_dumps(a, b):

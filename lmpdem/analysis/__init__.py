@@ -1,0 +1,1 @@
+"""Figures (and, later, the micro-level analyses) of results files."""

@@ -1,0 +1,190 @@
+"""The one source of truth for what LAMMPS is told: a scene, a model and stages become a Deck.
+
+A Deck is an ordered list of entries (LAMMPS command strings, and ``Run`` markers) plus the text of
+a data file and of any included files.  The Python API (``simulation``) executes exactly this list;
+the exporter (``io.export``) writes exactly this list as an input deck for the ``lmp`` binary.
+What depends on the bond and contact law comes from the law objects (``laws``).
+SI units (``units si``).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import ParameterError, check_choice
+from ..model.scene import Scene
+from .laws import AtomTypes, Laws, pick
+from .laws.records import _g
+from .operations import Operation, Stage
+from .settings import Model, Timestep, resolve_timestep
+
+PLUGIN_FILE = "lmpdemplugin.so"     # copied next to every deck
+DATA_NAME = "scene.data"
+
+
+@dataclass(frozen=True)
+class Run:
+    """Marker in a deck: advance ``steps`` time steps (stage ``stage`` of the program)."""
+
+    steps: int
+    stage: int = 0
+    name: str = ""
+
+    def command(self) -> str:
+        return f"run {self.steps}"
+
+
+@dataclass(frozen=True)
+class DeckMeta:
+    """What the run loop needs to know about a deck (not told to LAMMPS)."""
+
+    timestep: Timestep
+    types: AtomTypes
+    laws: Laws
+    total_steps: int
+    n_particles: int
+    n_bonds: int
+
+
+@dataclass
+class Deck:
+    entries: list            # str commands and Run markers, in execution order
+    data: str                # text of DATA_NAME
+    files: dict[str, str] = field(default_factory=dict)  # other files the commands include
+    meta: DeckMeta | None = None
+
+    @property
+    def commands(self) -> list[str]:
+        """The entries as LAMMPS input lines (a Run becomes ``run N``)."""
+        return [e.command() if isinstance(e, Run) else e for e in self.entries]
+
+    def text(self) -> str:
+        return "\n".join(self.commands) + "\n"
+
+
+def _data_file(scene: Scene, types: AtomTypes, bond_types: np.ndarray, box_lo, box_hi,
+               n_bond_types: int) -> str:
+    n, m = scene.n_particles, scene.n_bonds
+    lines = ["lmpdem scene (units si)", "", f"{n} atoms", f"{types.count} atom types"]
+    if m:
+        lines += [f"{m} bonds", f"{n_bond_types} bond types"]
+    lines += ["",
+             f"{_g(box_lo[0])} {_g(box_hi[0])} xlo xhi",
+             f"{_g(box_lo[1])} {_g(box_hi[1])} ylo yhi",
+             f"{_g(box_lo[2])} {_g(box_hi[2])} zlo zhi", ""]
+    # LAMMPS turns the density column into mass with the sphere volume, also in 2D
+    rho = scene.masses() / (4.0 / 3.0 * math.pi * scene.radii**3)
+    lines += ["Atoms # bpm/sphere", ""]
+    x = scene.positions
+    for k in range(n):
+        lines.append(f"{k + 1} {int(scene.role[k])} {int(types.of_particle[k])} "
+                     f"{_g(2 * scene.radii[k])} {_g(rho[k])} {_g(x[k, 0])} {_g(x[k, 1])} {_g(x[k, 2])}")
+    if scene.velocities is not None or scene.omegas is not None:
+        v = np.zeros((n, 3)) if scene.velocities is None else scene.velocities
+        w = np.zeros((n, 3)) if scene.omegas is None else scene.omegas
+        lines += ["", "Velocities", ""]
+        lines += [f"{k + 1} " + " ".join(_g(c) for c in (*v[k], *w[k])) for k in range(n)]
+    if m:
+        lines += ["", "Bonds", ""]
+        lines += [f"{b + 1} {int(bond_types[b])} {int(i) + 1} {int(j) + 1}"
+                  for b, (i, j) in enumerate(scene.bonds)]
+    return "\n".join(lines) + "\n"
+
+
+def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | None = None,
+          box_margin: float | None = None, timestep: Timestep | None = None) -> Deck:
+    """Turn scene + model + stages into the Deck (see module docstring).
+
+    outputs: extra LAMMPS commands (computes, walls, thermo, dumps) placed after the setup,
+    before the integrator and damping fixes.  timestep: the run's time step if already chosen
+    (``settings.resolve_timestep``), else chosen here."""
+    dim = scene.dimension
+    timestep = resolve_timestep(scene, model) if timestep is None else timestep
+    laws = pick(scene, model)
+    types = laws.contact.types()
+    rmax, rmin = float(scene.radii.max()), float(scene.radii.min())
+    skin = model.skin if model.skin is not None else 0.2 * rmin
+    margin = box_margin if box_margin is not None else 2.0 * rmax
+    lo = scene.positions.min(axis=0) - margin
+    hi = scene.positions.max(axis=0) + margin
+    if dim == 2:
+        lo[2], hi[2] = -rmax, rmax
+
+    bond_types, bond_coeffs, files = laws.bond.types_and_coeffs()
+    n_bond_types = int(bond_types.max()) if scene.n_bonds else 0
+    data = _data_file(scene, types, bond_types, lo, hi, n_bond_types)
+
+    e: list = [
+        "units si",
+        f"dimension {dim}",
+        "boundary m m m" if dim == 3 else "boundary m m p",
+        "atom_style bpm/sphere 1" if model.dynamic_radius else "atom_style bpm/sphere",
+        "atom_modify map array",
+        "newton on off",
+        # ghost atoms must carry velocities (contacts, damping) and reach across any bond
+        f"comm_modify vel yes cutoff {_g(2.2 * rmax + skin)}",
+        f"neighbor {_g(skin)} bin",
+        "neigh_modify every 1 delay 0 check yes",
+        # bonded pairs: no pair force while bonded (the bond carries compression and tension)
+        "special_bonds lj 0 1 1 coul 1 1 1",
+        # lmpdem's styles and energy tallies (the file sits next to the deck)
+        f"plugin load ./{PLUGIN_FILE}",  # dlopen() searches no folder for a bare name
+        laws.contact.pair_style(stages),
+        f"read_data {DATA_NAME}",
+    ]
+    if scene.n_bonds:
+        # bond styles with history create their fix at bond_style time: the box must exist
+        e.append(laws.bond.style())
+        e += [f"bond_coeff {c}" for c in bond_coeffs]
+    for k, name in enumerate(scene.roles):
+        e.append(f"group {name} molecule {k}")
+    e += laws.contact.coeffs(types)
+    # what the run loop reads: defined before the extra commands, which may refer to them
+    e += laws.bond.after_coeffs() + laws.contact.after_coeffs()
+    e.append(f"timestep {_g(timestep.dt)}")
+    # extra commands come before the integrator and damping fixes: a force they add (a wall) is
+    # then damped like contact forces, since fixes act in the order they are defined
+    e += list(outputs or [])
+    disc = dim == 2 and scene.mass_2d == "cylinder"
+    e += [
+        "group lmpdem_mobile union all",
+        "fix lmpdem_nve lmpdem_mobile nve/bpm/sphere" + (" disc" if disc else ""),
+    ]
+    if dim == 2:
+        e.append("fix lmpdem_2d all enforce2d")
+    if model.damping > 0 or model.alpha_angular > 0:
+        a, b = _g(model.damping), _g(model.alpha_angular)
+        e += [f"fix lmpdem_damp lmpdem_mobile damping/cundall {a} {b}",
+              f"fix lmpdem_damp_tally lmpdem_mobile lmpdem/damping/tally {a} {b}" + (" disc" if disc else "")]
+    steps = _program(e, scene, stages)
+    return Deck(e, data, files, DeckMeta(timestep, types, laws, steps, scene.n_particles, scene.n_bonds))
+
+
+def _program(e: list, scene: Scene, stages: list[Stage]) -> int:
+    """Append the stages (operations started and stopped, then a Run each) to ``e``; returns the
+    total number of steps."""
+    active: dict[str, Operation] = {}
+    step = 0
+    for s_index, stage in enumerate(stages):
+        for name in stage.remove:
+            if name not in active:
+                raise ParameterError(f"stage {s_index}: cannot remove operation {name!r}: not active")
+            e += active.pop(name).release(name)
+        for name, op in stage.add.items():
+            if name in active:
+                raise ParameterError(f"stage {s_index}: operation {name!r} is already active")
+            for role in op.roles:
+                check_choice(f"stage {s_index} operation {name!r} role", role, scene.roles)
+            e += op.commands(name, step)
+            if op.release(name):
+                active[name] = op
+        driven = sorted({r for op in active.values() if op.kinematic for r in op.roles})
+        # driven particles leave time integration and damping (fixes keep their group bit)
+        e += ["group lmpdem_mobile clear", "group lmpdem_mobile union all"]
+        if driven:
+            e.append("group lmpdem_mobile subtract lmpdem_mobile " + " ".join(driven))
+        e.append(Run(stage.steps, s_index, stage.name))
+        step += stage.steps
+    return step

@@ -1,0 +1,237 @@
+"""Bond laws: lmpdem's bond style (``plugin``) and bpm/rotational checked from Python
+(``bpm-python``); a scene without bonds has ``NoBonds``."""
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+from ...errors import LmpdemError
+from .records import (BOND_TALLY, BREAK_LOG, BUILTIN_COEFFS_NAME, HUGE, SNAP_BONDS, BondState,
+                      BreakEvent, _g, read_break_log)
+
+
+# -- bond laws -----------------------------------------------------------------------------------
+class BondLaw:
+    """Base: a scene without bonds needs nothing of a bond law."""
+
+    name = ""
+    default_contact = "plugin"
+    #: after a break in shear, the pair's contact measures its overlap from the bond's rest
+    #: length (no force jump) rather than from R_A + R_B
+    contact_keeps_rest_length = False
+
+    def __init__(self, scene, model):
+        self.scene = scene
+        self.model = model
+        self.bonded = scene.n_bonds > 0
+
+    def types_and_coeffs(self) -> tuple[np.ndarray, list[str], dict]:
+        """(bond type of every bond, bond_coeff arguments, files the deck includes)."""
+        raise NotImplementedError
+
+    def style(self) -> str:
+        raise NotImplementedError
+
+    def after_coeffs(self) -> list[str]:
+        """Commands after the pair coefficients: switches and what the run loop reads."""
+        return []
+
+    def start(self, sim) -> None:
+        """Called when the first stage starts (the deck's setup has been executed)."""
+
+    def next_check(self, step: int) -> int | None:
+        """Next step at which ``check`` must run (None: never)."""
+        return None
+
+    def check(self, sim) -> None:
+        """Python-side work at a due step (before any observer)."""
+
+    def state(self, sim) -> BondState:
+        raise NotImplementedError
+
+    def breaks(self, sim) -> list[BreakEvent]:
+        raise NotImplementedError
+
+    def snapshot_commands(self) -> list[str]:
+        return []
+
+    def snapshot(self, engine) -> dict:
+        return {}
+
+    def thermo(self) -> list[str]:
+        return []
+
+    def export(self, directory: Path) -> str:
+        """Write what an exported deck needs besides in.lmpdem; returns a note for the user."""
+        return ""
+
+    def close(self) -> None:
+        pass
+
+
+class NoBonds(BondLaw):
+    def types_and_coeffs(self):
+        return np.zeros(0, int), [], {}
+
+    def state(self, sim):
+        return BondState()
+
+    def breaks(self, sim):
+        return []
+
+
+class PluginBond(BondLaw):
+    """lmpdem/cohfrict: the exact law checked every step inside LAMMPS, one bond type per pair
+    of phases; breaks logged by the style."""
+
+    name = "plugin"
+    default_contact = "plugin"
+    contact_keeps_rest_length = True
+
+    def types_and_coeffs(self):
+        sc = self.scene
+        pa = np.minimum(sc.phase[sc.bonds[:, 0]], sc.phase[sc.bonds[:, 1]])
+        pb = np.maximum(sc.phase[sc.bonds[:, 0]], sc.phase[sc.bonds[:, 1]])
+        keys, inv = np.unique(np.stack([pa, pb], axis=1), axis=0, return_inverse=True)
+        coeffs = []
+        for k, (a, b) in enumerate(keys):
+            it = sc.interactions(int(a), int(b))
+            coeffs.append(f"{k + 1} {_g(it.E_c)} {_g(it.nu_c)} {_g(it.tan_mu)} "
+                          f"{_g(it.tensile)} {_g(it.cohesion)}")
+        return inv.reshape(-1) + 1, coeffs, {}
+
+    def style(self):
+        return f"bond_style lmpdem/cohfrict log {BREAK_LOG} tension {self.model.tension_break}"
+
+    def after_coeffs(self):
+        return [f"compute {BOND_TALLY} all lmpdem/bond"]
+
+    def state(self, sim):
+        v = sim.engine.global_vector(BOND_TALLY)
+        return BondState(*(float(x) for x in v[:4]), *(int(x) for x in v[4:8]))
+
+    def breaks(self, sim):
+        return read_break_log(sim.workdir / BREAK_LOG)
+
+    def snapshot_commands(self):
+        # F_n, |F_s|, state, id_A, id_B of every bond still in the list (intact or sliding)
+        return [f"compute {SNAP_BONDS[0]} all bond/local b1 b2 b3 b5 b6"]
+
+    def snapshot(self, engine):
+        b = engine.local_array(SNAP_BONDS[0])
+        b = b[b[:, 2] > 0]
+        return {"bonds": b[:, 3:5].astype(np.int64), "bond_force": b[:, 0:2],
+                "bond_state": b[:, 2].astype(np.int8)}
+
+    def thermo(self):
+        return [f"c_{BOND_TALLY}[{k}]" for k in (1, 2, 3, 5, 7, 8)]
+
+
+class BpmPythonBond(BondLaw):
+    """bpm/rotational with its own criterion disabled (one bond type per bond); the exact
+    criterion is checked from Python every ``check_every`` steps (``bondcheck``).  One rank."""
+
+    name = "bpm-python"
+    default_contact = "granular"
+
+    def __init__(self, scene, model):
+        super().__init__(scene, model)
+        self.checker = None
+
+    def coeffs(self, builtin: bool) -> list[str]:
+        """One bond type per bond: K_r, K_s from the radii; no bending/twisting.  builtin=False
+        disables BPM's criterion; builtin=True sets BPM's own sum criterion F_r/F_rc + |F_s|/F_sc
+        >= 1 with F_rc = T R^2, F_sc = C R^2 (the pure-lmp deck's approximate option)."""
+        sc = self.scene
+        out = []
+        for b, ((i, j), it) in enumerate(zip(sc.bonds, sc.bond_interactions())):
+            ra, rb = sc.radii[i], sc.radii[j]
+            rmin2 = min(ra, rb) ** 2
+            frc = max(it.tensile * rmin2, 1e-300) if builtin else HUGE  # 0 would divide inside BPM
+            fsc = max(it.cohesion * rmin2, 1e-300) if builtin else HUGE
+            out.append(f"{b + 1} {_g(it.kn(ra, rb))} {_g(it.ks(ra, rb))} 0 0 {_g(frc)} {_g(fsc)} "
+                       f"{HUGE:g} {HUGE:g} 0 0 0 0")
+        return out
+
+    def types_and_coeffs(self):
+        files = {BUILTIN_COEFFS_NAME: "\n".join(f"bond_coeff {c}" for c in self.coeffs(True)) + "\n"}
+        return np.arange(1, self.scene.n_bonds + 1), self.coeffs(False), files
+
+    def style(self):
+        return "bond_style bpm/rotational smooth no break yes"
+
+    def after_coeffs(self):
+        from ..bondcheck import bond_commands
+
+        # the pure-lmp deck can switch to BPM's own (approximate) criterion: -var lmpdem_bpm_builtin 1
+        return ["variable lmpdem_bpm_builtin index 0",
+                f'if "${{lmpdem_bpm_builtin}} == 1" then "include {BUILTIN_COEFFS_NAME}"'] + bond_commands()
+
+    def start(self, sim):
+        from ..bondcheck import BondChecker
+
+        if self.checker is None:
+            if sim.engine.nprocs > 1:
+                raise LmpdemError("bond_law='bpm-python' checks bonds from one Python process; "
+                                  "run it on 1 rank (MPI runs use bond_law='plugin')")
+            self.checker = BondChecker(sim.lmp, **checker_arrays(self.scene),
+                                       log_path=sim.workdir / BREAK_LOG)
+
+    def next_check(self, step):
+        k = self.model.check_every
+        return (step // k + 1) * k
+
+    def check(self, sim):
+        if sim.step % self.model.check_every == 0:
+            self.checker.check()
+
+    def state(self, sim):
+        c = self.checker
+        if c is None:
+            return BondState(intact=self.scene.n_bonds)
+        en, es = c.elastic_energy()
+        modes = [e[4] for e in c.events]
+        return BondState(en, es, float(sum(e[10] for e in c.events)), 0.0, len(c.state()["index"]), 0,
+                         modes.count("tension"), modes.count("shear"))
+
+    def breaks(self, sim):
+        return [] if self.checker is None else [BreakEvent(*e) for e in self.checker.events]
+
+    def snapshot_commands(self):
+        return [f"compute {SNAP_BONDS[0]} all bond/local dist",
+                f"compute {SNAP_BONDS[1]} all property/local batom1 batom2"]
+
+    def snapshot(self, engine):
+        return {"bonds": engine.local_array(SNAP_BONDS[1]).astype(np.int64).reshape(-1, 2)}
+
+    def export(self, directory):
+        here = Path(__file__).resolve().parents[1]
+        shutil.copyfile(here / "bondcheck.py", directory / "bondcheck.py")
+        shutil.copyfile(here / "deck_runner.py", directory / "run_exact.py")
+        cfg = {"check_every": self.model.check_every, "arrays": checker_arrays(self.scene)}
+        (directory / "bondcheck.json").write_text(json.dumps(cfg))
+        return ("bpm-python: the exact criterion runs in Python: python run_exact.py; pure lmp "
+                "breaks no bond (-var lmpdem_bpm_builtin 1: BPM's own sum criterion)")
+
+    def close(self):
+        if self.checker is not None:
+            self.checker.close()
+
+
+def checker_arrays(scene) -> dict:
+    """Per-bond arrays of the exact criterion (BondChecker keyword arguments), deck bond order."""
+    a = np.minimum(scene.bonds[:, 0], scene.bonds[:, 1])
+    b = np.maximum(scene.bonds[:, 0], scene.bonds[:, 1])
+    inter = scene.bond_interactions()
+    ra, rb = scene.radii[a], scene.radii[b]
+    rmin2 = np.minimum(ra, rb) ** 2
+    return dict(
+        id_a=(a + 1).tolist(), id_b=(b + 1).tolist(), ra=ra.tolist(), rb=rb.tolist(),
+        kn=[float(it.kn(x, y)) for it, x, y in zip(inter, ra, rb)],
+        ks=[float(it.ks(x, y)) for it, x, y in zip(inter, ra, rb)],
+        f_tension=(np.array([it.tensile for it in inter]) * rmin2).tolist(),
+        f_cohesion=(np.array([it.cohesion for it in inter]) * rmin2).tolist(),
+        tan_mu=[float(it.tan_mu) for it in inter])

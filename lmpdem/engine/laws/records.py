@@ -1,0 +1,82 @@
+"""What the laws report, and the LAMMPS ids they define (shared by the law objects and the
+run layer).  SI units."""
+from __future__ import annotations
+
+from dataclasses import astuple, dataclass
+from pathlib import Path
+
+BREAK_LOG = "breaks.log"
+BOND_TALLY = "lmpdem_bond_tally"         # compute lmpdem/bond
+CONTACT_TALLY = "lmpdem_contact_tally"   # compute lmpdem/contact
+SNAP_BONDS = ("lmpdem_snap_bond", "lmpdem_snap_bprop")
+SNAP_CONTACTS = "lmpdem_snap_contact"
+GRANULAR_PAIRS = "lmpdem_gpairs"
+GRANULAR_TYPES = "lmpdem_gtypes"
+BUILTIN_COEFFS_NAME = "bond_coeffs_builtin.lmp"
+HUGE = 1e300          # disables a BPM breaking threshold
+MAX_ATOM_TYPES = 2000  # one type per (phase, radius) for the granular pair style
+SLOTS_MIN = 24     # history slots of lmpdem/contact per atom, at least
+SLOTS_GAP = 0.1    # unbonded pairs closer than this x R_min to touching count as contacts ...
+SLOTS_SPARE = 16   # ... plus this many for contacts made later
+
+
+def _g(x: float) -> str:
+    """A number as LAMMPS reads it back to the same double."""
+    return repr(float(x))
+
+
+@dataclass(frozen=True)
+class BreakEvent:
+    """One broken bond: when, which pair (A = lower id), how (tension or shear), where (contact
+    point x y z [m]), the forces at break [N] (F_n compression positive) and the elastic energy
+    it released [J]."""
+
+    step: int
+    time: float
+    id_a: int
+    id_b: int
+    mode: str
+    x: float
+    y: float
+    z: float
+    F_n: float
+    F_s: float
+    energy: float
+
+    def astuple(self) -> tuple:
+        return astuple(self)
+
+
+@dataclass(frozen=True)
+class BondState:
+    """The bonds now: elastic energies [J], cumulative energy released by breaks and dissipated
+    by sliding [J], intact and sliding bonds, breaks by mode."""
+
+    E_n: float = 0.0
+    E_s: float = 0.0
+    D_broken: float = 0.0
+    D_friction: float = 0.0
+    intact: int = 0
+    sliding: int = 0
+    n_tension: int = 0
+    n_shear: int = 0
+
+
+def read_break_log(path: Path) -> list[BreakEvent]:
+    """Break records of a log (and of its per-rank files FILE.<rank>), in step order:
+    ``step time id_A id_B mode x y z F_n F_s energy_released`` per line."""
+    path = Path(path)
+    rows = []
+    for f in [path] + sorted(path.parent.glob(path.name + ".*")):
+        if not f.is_file():
+            continue
+        for line in f.read_text().splitlines():
+            if not line or line.startswith("#"):
+                continue
+            p = line.split()
+            if len(p) < 11:  # a line cut by a killed run
+                continue
+            rows.append(BreakEvent(int(p[0]), float(p[1]), int(p[2]), int(p[3]), p[4],
+                                   *(float(v) for v in p[5:11])))
+    rows.sort(key=lambda r: (r.step, r.id_a, r.id_b))
+    return rows

@@ -1,0 +1,74 @@
+"""How the paper's law is put on LAMMPS, and the integration settings: ``Model``; and the one
+place a run's time step is chosen (``resolve_timestep``).  SI units."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..model.timestep import DEFAULT_SAFETY, StabilityLimit, choose_timestep, network_limit
+from ..params import check, param
+from .laws import BOND_LAWS, CONTACT_LAWS, default_contact
+
+
+@dataclass(frozen=True)
+class Model:
+    """Numerical model of a run (the physics is in the scene's materials).
+
+    bond_law "plugin": lmpdem's bond style lmpdem/cohfrict, the exact law checked every step
+    inside LAMMPS; "bpm-python": bpm/rotational with its own criterion disabled, the exact
+    criterion checked from Python every ``check_every`` steps (a failing bond is broken through
+    BPM's own path at the next step).  contact_law "plugin": lmpdem/contact (K_n from the actual
+    radii, the bond's tangential law); "granular": pair_style granular, hooke + linear_history
+    (exact because every distinct radius gets its own atom type)."""
+
+    bond_law: str = param("plugin", "exact bond law inside LAMMPS (plugin) or bpm/rotational "
+                          "checked from Python (bpm-python, one rank)", choices=tuple(BOND_LAWS))
+    contact_law: str | None = param(None, "unbonded contacts; default plugin (with plugin bonds) "
+                                    "or granular (with bpm-python)", choices=tuple(CONTACT_LAWS))
+    damping: float = param(0.08, "Cundall local damping alpha of forces (and torques unless "
+                           "damping_angular is given); the paper's 0.08 (0.1 in its tension "
+                           "energy study)", lo=0, hi=1, hi_open=True)
+    damping_angular: float | None = param(None, "Cundall damping of torques; default: damping",
+                                          lo=0, hi=1, hi_open=True)
+    timestep: float | None = param(None, "time step; default timestep_safety x 2/omega_max of the "
+                                   "initial bond and contact network", "s", lo=0, lo_open=True)
+    timestep_safety: float = param(DEFAULT_SAFETY, "fraction of the stability limit 2/omega_max",
+                                   lo=0, hi=1, lo_open=True, hi_open=True)
+    check_every: int = param(1, "bpm-python: steps between checks of the exact criterion", lo=1)
+    skin: float | None = param(None, "neighbour-list skin; default 0.2 x R_min", "m", lo=0,
+                               lo_open=True)
+    contact_slots: int | None = param(None, "plugin contacts: most unbonded contacts of one grain; "
+                                      "default from the packing (lmpdem.engine.laws.contact_slots_for)",
+                                      lo=1, hi=1000)
+    tension_break: str = param("contact", "plugin: after a tension break an overlapping pair stays "
+                               "a contact from r0 (contact) or is handed to the pair style at once "
+                               "(end, YADE's literal rule)", choices=("contact", "end"))
+    density_scaling: float = param(1.0, "specimens: every mass multiplied by this factor (dt grows "
+                                   "by its square root; recorded in the results)", lo=1, hi=1e12)
+    contact_classes: int | None = param(None, "granular: radii binned into this many atom types "
+                                        "(settling only)", lo=1, hi=2000, scene=False)
+    dynamic_radius: bool = param(False, "radii change during the run (packing growth)", scene=False)
+
+    def __post_init__(self):
+        if self.contact_law is None:
+            if self.bond_law in BOND_LAWS:
+                object.__setattr__(self, "contact_law", default_contact(self.bond_law))
+        check(self, "model")
+
+    @property
+    def alpha_angular(self) -> float:
+        return self.damping if self.damping_angular is None else self.damping_angular
+
+
+@dataclass(frozen=True)
+class Timestep:
+    """The time step of a run [s] and the stability limit it was chosen against."""
+
+    dt: float
+    limit: StabilityLimit
+
+
+def resolve_timestep(scene, model: Model, ground=None) -> Timestep:
+    """``model.timestep`` checked against the stability limit of the scene's initial network
+    (bonds, touching pairs, ``ground`` springs to walls), or safety x the limit if None."""
+    limit = network_limit(scene, ground)
+    return Timestep(choose_timestep(limit, model.timestep, model.timestep_safety), limit)

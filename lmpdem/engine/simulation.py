@@ -1,0 +1,151 @@
+"""Simulation: executes a Deck in LAMMPS, with observers called on their triggers.
+
+Order within a step at which anything is due: (1) the bond law's Python-side work (bond_law
+"bpm-python": the exact criterion every ``check_every`` steps), (2) observers in the order they
+were added.  An observer is ``fn(sim)``; returning True ends the current stage early.  Each
+stage starts with LAMMPS' setup (``run 0``) and calls the observers due at its first step once;
+between due steps LAMMPS runs uninterrupted (``run N pre no post no``), so the trajectory
+equals one ``run`` command.
+"""
+from __future__ import annotations
+
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+from . import deck as deckmod
+from .deck import PLUGIN_FILE, Deck, Run
+from .instance import Engine
+from .laws import BondState, BreakEvent
+from .operations import Stage
+from .settings import Model, Timestep
+from .triggers import Periodic, Trigger
+from ..model.scene import Scene
+
+
+@dataclass
+class Observer:
+    fn: Callable
+    trigger: Trigger
+
+
+class Simulation:
+    """A scene under a model and a program of stages, run through the LAMMPS Python module.
+
+    workdir: where the data file, included files and logs go (a temporary folder if None);
+    timestep: the run's time step if already chosen (``settings.resolve_timestep``)."""
+
+    def __init__(self, scene: Scene, model: Model, stages: list[Stage], workdir=None,
+                 outputs: list[str] | None = None, engine_args: list[str] | None = None, comm=None,
+                 timestep: Timestep | None = None):
+        self.scene = scene
+        self.model = model
+        self.stages = list(stages)
+        self._tmp = None
+        if workdir is None:
+            self._tmp = tempfile.TemporaryDirectory(prefix="lmpdem-")
+            workdir = self._tmp.name
+        self.workdir = Path(workdir)
+        self.workdir.mkdir(parents=True, exist_ok=True)
+        self.deck: Deck = deckmod.build(scene, model, self.stages, outputs, timestep=timestep)
+        self.laws = self.deck.meta.laws
+        write_files(self.deck, self.workdir)
+        self.engine = Engine(self.workdir, engine_args, comm)
+        self.observers: list[Observer] = []
+        self.stage_index = -1
+        self._entry = 0
+        self._last_due = None
+        self.timestep = self.deck.meta.timestep.dt
+
+    # -- API --------------------------------------------------------------------------------
+    def observe(self, fn: Callable, every: int = 1, trigger: Trigger | None = None) -> None:
+        """Call ``fn(sim)`` at the steps of ``trigger`` (default: every ``every`` steps)."""
+        self.observers.append(Observer(fn, trigger or Periodic(every)))
+
+    @property
+    def lmp(self):
+        return self.engine.lmp
+
+    @property
+    def step(self) -> int:
+        return self.engine.step
+
+    def run(self) -> None:
+        """Execute the whole deck (or what is left of it)."""
+        while self._entry < len(self.deck.entries):
+            entry = self.deck.entries[self._entry]
+            self._entry += 1
+            if isinstance(entry, Run):
+                self._run_stage(entry)
+            else:
+                self.engine.command(entry, where=f"deck line {self._entry}")
+
+    def break_events(self) -> list[BreakEvent]:
+        """Breaks so far, in step order."""
+        return self.laws.bond.breaks(self)
+
+    def bond_state(self) -> BondState:
+        """Bond energies and counts now (bpm-python: the bonds of this rank)."""
+        return self.laws.bond.state(self)
+
+    def close(self) -> None:
+        self.laws.bond.close()
+        self.engine.close()
+        if self._tmp is not None:
+            self._tmp.cleanup()
+            self._tmp = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    # -- internals --------------------------------------------------------------------------
+    def _due(self, step: int) -> bool:
+        if step == self._last_due:  # a stage starting where the last one ended
+            return False
+        self._last_due = step
+        self.laws.bond.check(self)
+        stop = False
+        for ob in self.observers:
+            if ob.trigger.due(step) and ob.fn(self):
+                stop = True
+        return stop
+
+    def _run_stage(self, run: Run) -> None:
+        self.stage_index = run.stage
+        eng = self.engine
+        eng.run(0, where=f"deck line {self._entry} (stage {run.stage} setup)")  # forces of the current state
+        self.laws.bond.start(self)
+        start = eng.step
+        end = start + run.steps
+        if self._due(start) or run.steps == 0:
+            return
+        step = start
+        while step < end:
+            nxt = [end] + [ob.trigger.next_after(step) for ob in self.observers]
+            check = self.laws.bond.next_check(step)
+            if check is not None:
+                nxt.append(check)
+            eng.run(min(nxt) - step, where=f"deck line {self._entry} (stage {run.stage})")
+            step = eng.step
+            if self._due(step):
+                return
+
+
+def write_files(deck: Deck, directory: Path) -> None:
+    """Data file, included files and a copy of lmpdem's plugin, next to each other."""
+    from .runtime import plugin_path
+
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    (directory / deckmod.DATA_NAME).write_text(deck.data)
+    target = directory / PLUGIN_FILE
+    src = plugin_path()
+    if not target.exists() or target.stat().st_mtime < src.stat().st_mtime:
+        shutil.copy2(src, target)
+    for name, text in deck.files.items():
+        (directory / name).write_text(text)

@@ -1,0 +1,33 @@
+"""When something runs during a simulation (HOOMD-blue's triggers): a trigger says whether a
+step is due and which step is due next, so the run loop advances LAMMPS uninterrupted between
+due steps."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..errors import check_int
+
+
+class Trigger:
+    def due(self, step: int) -> bool:
+        raise NotImplementedError
+
+    def next_after(self, step: int) -> int:
+        """The first due step after ``step``."""
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class Periodic(Trigger):
+    """Every ``period`` steps (steps that are multiples of it, step 0 included)."""
+
+    period: int = 1
+
+    def __post_init__(self):
+        check_int("every", self.period, 1)
+
+    def due(self, step):
+        return step % self.period == 0
+
+    def next_after(self, step):
+        return (step // self.period + 1) * self.period

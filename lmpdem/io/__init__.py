@@ -1,0 +1,1 @@
+"""Files in and out: scene files (TOML), deck export for command-line LAMMPS, run plans."""

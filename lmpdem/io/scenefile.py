@@ -1,0 +1,223 @@
+"""Scene files (TOML): every section is one or more domain classes, every key one of their
+declared parameters (``params.param``: type, SI unit, default, allowed range, doc), so a scene
+file and the Python API build the same objects from the same defaults.
+
+``load(path, overrides)`` reads a file, applies ``section.key=value`` overrides and validates all
+of it before anything runs; ``SceneSpec`` builds the domain objects (``uniaxial_test()`` for a
+concrete specimen, ``deck()`` for any scene).  A file with a [pair] or [cluster] section is a
+test scene; any other file describes a specimen.  docs/schema.md is ``schema_markdown()``.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+from .. import params
+from ..engine.deck import Deck, build
+from ..engine.settings import Model
+from ..errors import ParameterError
+from ..model.material import Material
+from ..model.phases import PhaseModel
+from ..params import param
+from ..run.loading import UniaxialLoading
+from ..run.uniaxial import RunOutput
+from ..specimen.builder import SpecimenSpec
+from ..specimen.geometry import Outline, named_outline
+from ..specimen.grading import GradingCurve, Recipe
+from ..specimen.packing import PackingSettings
+from ..specimen.plates import Plates
+from .testscenes import ClusterSpec, PairSpec, drive_program
+
+
+@dataclass(frozen=True)
+class Preset:
+    """Scene-file shorthand for the paper's named outlines (``specimen.geometry.named_outline``)."""
+
+    preset: str = param("", "the paper's named specimens: 'compression' (prism 0.1 x 0.1 (x 0.1) m) "
+                        "or 'tension' (dog-bone D = 0.1 m, h = 0.15 m); sets shape and sizes",
+                        choices=("", "compression", "tension"))
+    scale: float = param(1.0, "preset size factor (geometrically similar specimens: 0.5, 1, 2, 4 "
+                         "give h = 75, 150, 300, 600 mm in tension)", lo=0, lo_open=True)
+
+
+_PHASES = PhaseModel()
+#: section -> (domain classes, their default instances); a section's keys are the declared
+#: parameters of its classes
+SECTIONS = {
+    "specimen": ((Outline, SpecimenSpec, Preset), (Outline(), SpecimenSpec(), Preset())),
+    "plates": ((Plates,), (Plates(),)),
+    "grading": ((GradingCurve, Recipe), (GradingCurve(), Recipe())),
+    "packing": ((PackingSettings,), (PackingSettings(),)),
+    "phases": ((PhaseModel,), (_PHASES,)),
+    "material": ((Material,), (_PHASES.concrete,)),
+    "aggregate": ((Material,), (_PHASES.aggregate,)),
+    "cement": ((Material,), (_PHASES.cement,)),
+    "itz": ((Material,), (_PHASES.itz,)),
+    "model": ((Model,), (Model(),)),
+    "loading": ((UniaxialLoading,), (UniaxialLoading(),)),
+    "output": ((RunOutput,), (RunOutput(),)),
+    "pair": ((PairSpec,), (PairSpec(),)),
+    "cluster": ((ClusterSpec,), (ClusterSpec(),)),
+}
+TEST_SCENES = ("pair", "cluster")
+
+
+def _own(values: dict, cls) -> dict:
+    """Those of ``values`` that are fields of ``cls``."""
+    names = {f.name for f in dataclasses.fields(cls)}
+    return {k: v for k, v in values.items() if k in names}
+
+
+@dataclass
+class SceneSpec:
+    """A validated scene file: the keys given per section, and the domain objects they make."""
+
+    values: dict            # section -> {key: value} of the keys the file gives
+    source: str = ""
+
+    def _get(self, section: str, cls, **parts):
+        """A ``cls`` from the section's keys (and ``parts``: nested domain objects)."""
+        return cls(**_own(self.values.get(section, {}), cls), **parts)
+
+    @property
+    def test_scene(self) -> str | None:
+        """'pair' or 'cluster' for a test scene, None for a specimen."""
+        present = [s for s in TEST_SCENES if s in self.values]
+        if len(present) > 1:
+            raise ParameterError("a scene file has either a [pair] or a [cluster] section, not both")
+        return present[0] if present else None
+
+    @property
+    def is_specimen(self) -> bool:
+        return self.test_scene is None
+
+    def outline(self) -> Outline:
+        given = self.values.get("specimen", {})
+        pre = self._get("specimen", Preset)
+        if pre.preset:
+            clash = {"shape", "width", "height", "depth"} & set(given)
+            if clash:
+                raise ParameterError(f"specimen.{sorted(clash)[0]} cannot be given with "
+                                     f"specimen.preset = {pre.preset!r} (use specimen.scale)")
+            return named_outline(pre.preset, self._get("specimen", Outline).dimension, pre.scale)
+        return self._get("specimen", Outline)
+
+    def material(self, section: str) -> Material:
+        """The section's material: its keys over the phase model's default of that phase."""
+        default = SECTIONS[section][1][0]
+        return dataclasses.replace(default, **_own(self.values.get(section, {}), Material))
+
+    def phases(self) -> PhaseModel:
+        return self._get("phases", PhaseModel, concrete=self.material("material"),
+                         aggregate=self.material("aggregate"), cement=self.material("cement"),
+                         itz=self.material("itz"))
+
+    def specimen_spec(self) -> SpecimenSpec:
+        return self._get("specimen", SpecimenSpec, outline=self.outline(),
+                         grading=self._get("grading", GradingCurve),
+                         recipe=self._get("grading", Recipe), phases=self.phases(),
+                         packing=self._get("packing", PackingSettings),
+                         plates=self._get("plates", Plates))
+
+    def model(self) -> Model:
+        return self._get("model", Model)
+
+    def loading(self) -> UniaxialLoading:
+        return self._get("loading", UniaxialLoading)
+
+    def output(self) -> RunOutput:
+        return self._get("output", RunOutput)
+
+    def test_spec(self):
+        """The PairSpec or ClusterSpec of a test scene."""
+        return self._get(self.test_scene, SECTIONS[self.test_scene][0][0])
+
+    def validate(self) -> "SceneSpec":
+        """Build every domain object once (cross-field checks), before anything runs."""
+        self.model(), self.loading(), self.output()
+        if self.is_specimen:
+            spec = self.specimen_spec()
+            spec.plates.check_mode(self.loading().mode)
+        else:
+            self.test_spec()
+        return self
+
+    def uniaxial_test(self, progress=None):
+        """The UniaxialTest of this scene file (packs the specimen, or takes it from the cache)."""
+        from ..run.uniaxial import UniaxialTest
+        from ..specimen.builder import build_specimen
+
+        if not self.is_specimen:
+            raise ParameterError(f"[{self.test_scene}] is a test scene: `run` needs a concrete "
+                                 "specimen (specimen.shape prism or dogbone, or specimen.preset)")
+        spec = self.specimen_spec()
+        spec.plates.check_mode(self.loading().mode)  # before anything is packed
+        specimen = build_specimen(spec, progress=progress)
+        return UniaxialTest(specimen, self.loading(), self.model(), self.output(),
+                            attrs={"scene": self.to_json(), "scene_source": self.source})
+
+    def program(self):
+        """(scene, model, stages, outputs) of a test scene."""
+        scene, stages, outputs = drive_program(
+            self.test_spec(), self.material("material"), self._get("specimen", Outline).dimension,
+            self.loading().mode, self.output().dump_every)
+        return scene, self.model(), stages, outputs
+
+    def deck(self) -> Deck:
+        """The deck of this scene: a specimen's uniaxial test, or the program of a test scene."""
+        if self.is_specimen:
+            return self.uniaxial_test().deck()
+        return build(*self.program())
+
+    def full(self) -> dict:
+        """Every key of every section with its value (given or default)."""
+        out = {}
+        for name, (classes, defaults) in SECTIONS.items():
+            given = self.values.get(name, {})
+            row = {}
+            for cls, default in zip(classes, defaults):
+                for f in params.declared(cls):
+                    row[f.name] = given.get(f.name, getattr(default, f.name))
+            out[name] = row
+        return out
+
+    def to_json(self) -> str:
+        return json.dumps(self.full(), sort_keys=True)
+
+
+def load(path, overrides=None) -> SceneSpec:
+    """Read and validate a scene file; ``overrides`` are ``section.key=value`` strings."""
+    path = Path(path)
+    if not path.is_file():
+        raise ParameterError(f"scene file {str(path)!r} does not exist")
+    try:
+        doc = tomllib.loads(path.read_text())
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise ParameterError(f"{path}: not a valid TOML scene file: {exc}") from None
+    return from_dict(params.apply_overrides(doc, overrides), source=str(path))
+
+
+def from_dict(doc: dict, source: str = "") -> SceneSpec:
+    for key in doc:
+        if key not in SECTIONS:
+            raise ParameterError(f"unknown section [{key}]; known sections: {', '.join(SECTIONS)}")
+    values = {name: params.parse_values(SECTIONS[name][0], name, table) for name, table in doc.items()}
+    return SceneSpec(values, source).validate()
+
+
+def schema_markdown() -> str:
+    """The scene-file reference (docs/schema.md is this text)."""
+    lines = ["# Scene file reference", "",
+             "Scene files are TOML; every key is optional (defaults below), SI units.  Unknown keys,",
+             "wrong types and values outside the allowed range are refused before anything runs.",
+             "`lmpdem run/export SCENE --set section.key=value` overrides any field.  A file with a",
+             "[pair] or [cluster] section is a test scene (a bonded pair or a cubic cluster driven",
+             "at constant speed); any other file describes a concrete specimen.",
+             "Generated by `lmpdem schema` from the parameter declarations of the domain classes."]
+    for name, (classes, defaults) in SECTIONS.items():
+        lines += ["", f"## [{name}]", "", "| key | type | unit | default | allowed | meaning |",
+                  "|---|---|---|---|---|---|"] + params.describe(name, classes, defaults)
+    return "\n".join(lines) + "\n"

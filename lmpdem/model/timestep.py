@@ -1,0 +1,164 @@
+"""Critical time step of velocity-Verlet integration for a bonded / contacting particle set.
+
+The linearised system M q'' = -K q (translations and rotations of every particle; normal springs
+K_n along the contact normal, tangential springs K_s acting at the contact points) is stable under
+velocity Verlet for dt < 2 / omega_max, omega_max^2 the largest eigenvalue of M^-1 K.
+``omega_max`` is computed exactly (dense or Lanczos) up to ``EXACT_LIMIT`` degrees of freedom and
+bounded from above by Gershgorin's theorem beyond that (a safe, smaller time step).  SI units.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..errors import StabilityError, check_range
+
+EXACT_LIMIT = 200_000  # degrees of freedom solved with Lanczos; larger systems use the bound
+DEFAULT_SAFETY = 0.2   # dt = safety * 2/omega_max, i.e. omega_max*dt = 0.4
+
+
+@dataclass(frozen=True)
+class StabilityLimit:
+    omega_max: float  # rad/s
+    exact: bool       # False: omega_max is a Gershgorin upper bound
+
+    @property
+    def dt_limit(self) -> float:
+        return 2.0 / self.omega_max
+
+
+def _cross_matrices(n):
+    """[n]_x for each row of n: [n]_x w = n x w."""
+    z = np.zeros(len(n))
+    return np.stack([
+        np.stack([z, -n[:, 2], n[:, 1]], axis=1),
+        np.stack([n[:, 2], z, -n[:, 0]], axis=1),
+        np.stack([-n[:, 1], n[:, 0], z], axis=1),
+    ], axis=1)
+
+
+def stiffness_matrix(positions, radii, pairs, kn, ks, dimension=3, ground=None):
+    """Sparse linear stiffness K (6 dof per particle: x y z, rx ry rz) of the given pairs.
+
+    For pair (a, b) with normal n (a to b): normal energy K_n (n.(u_b-u_a))^2 / 2, tangential
+    energy K_s |P(u_b-u_a) + R_a [n]x th_a + R_b [n]x th_b|^2 / 2 (contact point at the radii).
+    ground: (particle indices, stiffnesses, axis) of springs to a fixed wall along one axis."""
+    x = np.asarray(positions, dtype=float)
+    r = np.asarray(radii, dtype=float)
+    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+    a, b = pairs[:, 0], pairs[:, 1]
+    d = x[b] - x[a]
+    n = d / np.linalg.norm(d, axis=1)[:, None]
+    m = len(pairs)
+    eye = np.broadcast_to(np.eye(3), (m, 3, 3))
+    P = eye - n[:, :, None] * n[:, None, :]
+    C = _cross_matrices(n)
+    # G maps (u_a, th_a, u_b, th_b) to the 3-vector of relative tangential displacement
+    G = np.concatenate([-P, r[a][:, None, None] * C, P, r[b][:, None, None] * C], axis=2)
+    gn = np.concatenate([-n, np.zeros((m, 3)), n, np.zeros((m, 3))], axis=1)
+    kn = np.broadcast_to(np.asarray(kn, dtype=float), (m,))
+    ks = np.broadcast_to(np.asarray(ks, dtype=float), (m,))
+    Kc = kn[:, None, None] * gn[:, :, None] * gn[:, None, :] + \
+        ks[:, None, None] * np.einsum("cki,ckj->cij", G, G)
+    dof = np.concatenate([6 * a[:, None] + np.arange(6), 6 * b[:, None] + np.arange(6)], axis=1)
+    rows = np.repeat(dof, 12, axis=1).ravel()
+    cols = np.tile(dof, (1, 12)).ravel()
+    N = 6 * len(r)
+    K = sp.csr_matrix((Kc.ravel(), (rows, cols)), shape=(N, N))
+    if ground is not None:
+        idx, kg, axis = ground
+        dof_g = 6 * np.asarray(idx, dtype=np.int64) + axis
+        K = K + sp.csr_matrix((np.broadcast_to(np.asarray(kg, float), dof_g.shape), (dof_g, dof_g)),
+                              shape=(N, N))
+    if dimension == 2:
+        keep = np.flatnonzero(np.tile(np.array([1, 1, 0, 0, 0, 1], bool), len(r)))
+        K = K[keep][:, keep]
+    return K
+
+
+def mass_vector(masses, radii, inertia_factor, dimension=3):
+    m = np.asarray(masses, dtype=float)
+    inertia = inertia_factor * m * np.asarray(radii, dtype=float) ** 2
+    per = np.stack([m, m, m, inertia, inertia, inertia], axis=1)
+    if dimension == 2:
+        per = per[:, [0, 1, 5]]
+    return per.ravel()
+
+
+def stability_limit(positions, radii, masses, pairs, kn, ks, inertia_factor=0.4,
+                    dimension=3, exact_limit=EXACT_LIMIT, ground=None) -> StabilityLimit:
+    """omega_max of the linearised pair network (see module docstring), with optional springs
+    to the ground (``stiffness_matrix``)."""
+    if len(np.asarray(pairs).reshape(-1, 2)) == 0 and ground is None:
+        return StabilityLimit(omega_max=0.0, exact=True)
+    K = stiffness_matrix(positions, radii, pairs, kn, ks, dimension, ground)
+    s = 1.0 / np.sqrt(mass_vector(masses, radii, inertia_factor, dimension))
+    A = sp.diags(s) @ K @ sp.diags(s)
+    n = A.shape[0]
+    if n <= 600:
+        lam = float(np.linalg.eigvalsh(A.toarray())[-1])
+        return StabilityLimit(np.sqrt(max(lam, 0.0)), True)
+    if n <= exact_limit:
+        from scipy.sparse.linalg import eigsh
+
+        try:
+            # a fixed start vector: ARPACK's random one makes omega_max (and dt) vary between runs
+            v0 = np.linspace(1.0, 2.0, n)
+            lam = float(eigsh(A.tocsc(), k=1, which="LA", tol=1e-6, v0=v0,
+                              return_eigenvectors=False)[0])
+            return StabilityLimit(np.sqrt(max(lam, 0.0)) * (1 + 1e-5), True)
+        except Exception:  # no convergence: fall back to the bound
+            pass
+    lam = float(abs(A).sum(axis=1).max())
+    return StabilityLimit(np.sqrt(lam), False)
+
+
+def round_down(dt: float, digits: int = 4) -> float:
+    """dt rounded down to ``digits`` significant digits: a reproducible number in every deck, never
+    above the value it comes from."""
+    mant, exp = f"{dt:.{digits - 1}e}".split("e")
+    m = int(mant.replace(".", ""))
+    e = int(exp) - digits + 1
+    out = float(f"{m}e{e}")  # the double nearest to the decimal: prints as written
+    return out if out <= dt else float(f"{m - 1}e{e}")
+
+
+def choose_timestep(limit: StabilityLimit, timestep: float | None = None,
+                    safety: float = DEFAULT_SAFETY) -> float:
+    """The time step to use: ``timestep`` if given (refused above the limit), else safety*limit."""
+    check_range("timestep_safety", safety, 0.0, 1.0, lo_open=True, hi_open=True)
+    if limit.omega_max == 0.0:
+        if timestep is None:
+            raise StabilityError("no bonds or contacts to derive a time step from: give timestep")
+        return check_range("timestep", timestep, 0.0, lo_open=True, unit="s")
+    if timestep is None:
+        return round_down(safety * limit.dt_limit)
+    dt = check_range("timestep", timestep, 0.0, lo_open=True, unit="s")
+    if dt >= limit.dt_limit:
+        kind = "stability limit" if limit.exact else "stability bound (Gershgorin)"
+        raise StabilityError(
+            f"timestep = {dt:.4g} s is above the {kind} 2/omega_max = {limit.dt_limit:.4g} s of "
+            f"this scene; allowed range (0, {limit.dt_limit:.4g}) s")
+    return dt
+
+
+def network_limit(scene, ground=None) -> StabilityLimit:
+    """Stability limit of a scene's initial network: bonds plus touching unbonded pairs, and
+    ``ground`` springs (particle indices, stiffnesses [N/m], axis) to walls."""
+    from .scene import inertia_factor, touching_pairs
+
+    pairs = touching_pairs(scene.positions, scene.radii)
+    if scene.n_bonds:
+        pairs = np.unique(np.concatenate([pairs, np.sort(scene.bonds, axis=1)]), axis=0)
+    if len(pairs) == 0 and ground is None:
+        return StabilityLimit(0.0, True)
+    ra, rb = scene.radii[pairs[:, 0]], scene.radii[pairs[:, 1]]
+    inter = [scene.interactions(int(scene.phase[i]), int(scene.phase[j])) for i, j in pairs]
+    kn = np.array([it.E_c for it in inter]) * 2 * ra * rb / (ra + rb)
+    ks = np.array([it.nu_c for it in inter]) * kn
+    return stability_limit(scene.positions, scene.radii, scene.masses(), pairs, kn, ks,
+                           inertia_factor(scene.dimension, scene.mass_2d), scene.dimension,
+                           ground=ground)
+

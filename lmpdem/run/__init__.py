@@ -1,0 +1,1 @@
+"""A uniaxial test composed of parts: plate loading, observables, reporters, the results file and its summary."""

@@ -1,0 +1,79 @@
+"""Energy bookkeeping: every term of W = E_e + E_k + D_friction + D_damping + D_broken.
+
+W        external work of the plates on the specimen (fix lmpdem/work or lmpdem/platen,
+         trapezoid rule)
+E_e      elastic energy stored in bonds and contacts, normal and tangential parts, and in the
+         grains' contacts with platens (plates.model "wall")
+E_k      kinetic energy, translational and rotational (I = 2/5 m r^2; 2D discs 1/2 m r^2),
+         counted from its value at the start (the top plate moves from step 0)
+D_*      cumulative dissipation: frictional sliding (sliding bonds and contacts), Cundall
+         damping (fix lmpdem/damping/tally), and energy released by broken bonds
+The relative balance error is |W - (E_e + dE_k + D)| / max(|W|, E_e + dE_k + D).
+Each term comes from the law objects (``engine.laws``): with granular contacts the frictional
+dissipation of contacts is not tallied (NaN); with bond_law "bpm-python" the bond terms come
+from the Python-side criterion.  SI units (J).
+"""
+from __future__ import annotations
+
+import math
+
+from ..model.scene import inertia_factor
+from .loading import PLATE_DAMP_TALLIES, PLATE_FIXES
+
+KE_COMPUTE = "lmpdem_ke"
+EROT_COMPUTE = "lmpdem_erot"
+DAMP_TALLY = "lmpdem_damp_tally"
+TERMS = ("W", "E_n_bond", "E_s_bond", "E_n_contact", "E_s_contact", "E_wall", "E_kin_trans",
+         "E_kin_rot", "D_friction", "D_damping", "D_broken")
+
+
+def energy_commands(dimension: int, mass_2d: str) -> list[str]:
+    """Computes the bookkeeping reads (kinetic energies); the plates' work comes from the
+    plate fixes (``plates.plate_commands``)."""
+    f = inertia_factor(dimension, mass_2d)
+    w = f"c_{EROT_COMPUTE}_w"
+    return [f"compute {KE_COMPUTE} all ke",
+            f"compute {EROT_COMPUTE}_w all property/atom omegax omegay omegaz",
+            f"variable {EROT_COMPUTE}_a atom {f!r}*mass*radius^2*({w}[1]^2+{w}[2]^2+{w}[3]^2)/2",
+            f"compute {EROT_COMPUTE} all reduce sum v_{EROT_COMPUTE}_a"]
+
+
+class EnergyMeter:
+    """Reads every term from a running Simulation (collective under MPI).
+
+    plates: None (no plate fixes: W = 0), or the specimen.plates.Plates of a uniaxial test."""
+
+    def __init__(self, sim, plates=None):
+        self.sim = sim
+        self.plates = plates
+        self.ke0 = None
+
+    def read(self) -> dict:
+        sim, eng = self.sim, self.sim.engine
+        b = sim.bond_state()
+        e = dict.fromkeys(TERMS, 0.0)
+        e["E_n_bond"], e["E_s_bond"], e["D_broken"] = b.E_n, b.E_s, b.D_broken
+        e["E_n_contact"], e["E_s_contact"], slip = sim.laws.contact.energies(sim)
+        e["D_friction"] = b.D_friction + slip   # NaN where the contact law tallies no slip
+        e["E_kin_trans"] = eng.global_scalar(KE_COMPUTE)
+        e["E_kin_rot"] = eng.global_scalar(EROT_COMPUTE)
+        if sim.model.damping > 0 or sim.model.alpha_angular > 0:
+            e["D_damping"] = eng.fix_scalar(DAMP_TALLY)
+        if self.plates is not None:
+            e["W"] = sum(eng.fix_scalar(fid) for fid in PLATE_FIXES.values())
+            if self.plates.model == "grains" and sim.model.damping > 0:
+                e["D_damping"] += sum(eng.fix_scalar(fid) for fid in PLATE_DAMP_TALLIES)
+            if not self.plates.has_grains:
+                e["E_wall"] = sum(float(eng.fix_vector(fid, 5)[4]) for fid in PLATE_FIXES.values())
+        ke = e["E_kin_trans"] + e["E_kin_rot"]
+        if self.ke0 is None:
+            self.ke0 = ke
+        e["dE_kin"] = ke - self.ke0
+        stored = e["E_n_bond"] + e["E_s_bond"] + e["E_n_contact"] + e["E_s_contact"] + e["E_wall"]
+        internal = stored + e["dE_kin"] + e["D_damping"] + e["D_broken"] + \
+            (0.0 if math.isnan(e["D_friction"]) else e["D_friction"])
+        e["E_elastic"] = stored
+        e["E_internal"] = internal
+        scale = max(abs(e["W"]), abs(internal))
+        e["balance_error"] = abs(e["W"] - internal) / scale if scale > 0 else 0.0
+        return e

@@ -1,0 +1,144 @@
+"""Observables of a run: each brings the LAMMPS commands it needs (groups, computes; they go
+into the deck, so an exported deck defines them too) and reads named quantities back at an
+output step.  ``read(sim, row)`` gets the quantities read so far at this step (observables are
+read in order) and returns its own.  A user adds one to a test with
+``UniaxialTest.add_observable``.  SI units.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .energy import EnergyMeter, energy_commands
+from .loading import PLATE_FIXES
+
+EDGE_GROUPS = ("lmpdem_edge_lo", "lmpdem_edge_hi")
+
+
+class Observable:
+    def commands(self) -> list[str]:
+        return []
+
+    def read(self, sim, row: dict) -> dict:
+        raise NotImplementedError
+
+
+class PlateGauge(Observable):
+    """Time, strain, stress, the plates' axial reactions and their relative displacement (from the
+    plate fixes, whose vector is (work, force, velocity, displacement)); see ``run.loading``."""
+
+    def __init__(self, gauge):
+        self.gauge = gauge
+
+    def read(self, sim, row):
+        eng = sim.engine
+        top = eng.fix_vector(PLATE_FIXES["top"], 4)
+        bot = eng.fix_vector(PLATE_FIXES["bottom"], 4)
+        disp = float(top[3]) - float(bot[3])
+        f_top, f_bot = float(top[1]), float(bot[1])
+        return {"step": eng.step, "time": eng.time, "strain": disp / self.gauge.length,
+                "stress": 0.5 * (-f_top + f_bot) / self.gauge.area,
+                "force_top": f_top, "force_bottom": f_bot, "displacement": disp}
+
+
+def _id_list(ids) -> str:
+    return " ".join(str(int(i)) for i in ids)
+
+
+class LateralStrain(Observable):
+    """Mean lateral position of the specimen grains along both sides of the middle half of the
+    height (a band of ``band`` from each side): lateral strain = change of the distance of the
+    two means over its start; volumetric strain = axial + (dimension - 1) x lateral."""
+
+    def __init__(self, scene, outline, band: float):
+        x, h = scene.positions[:, 0], scene.positions[:, outline.axis]
+        mid = (np.abs(h - 0.5 * outline.height) < 0.25 * outline.height) & (scene.role == 0)
+        half = 0.5 * outline.width_at(h)
+        centre = 0.5 * outline.width
+        self.sides = (mid & (x < centre - half + band), mid & (x > centre + half - band))
+        self.width0 = float(x[self.sides[1]].mean() - x[self.sides[0]].mean())
+        self.dimension = scene.dimension
+
+    def commands(self):
+        cmds = []
+        for name, sel in zip(EDGE_GROUPS, self.sides):
+            cmds += [f"group {name} id {_id_list(np.flatnonzero(sel) + 1)}",
+                     f"compute {name} {name} reduce ave x"]
+        return cmds
+
+    def read(self, sim, row):
+        width = sim.engine.global_scalar(EDGE_GROUPS[1]) - sim.engine.global_scalar(EDGE_GROUPS[0])
+        lateral = (width - self.width0) / self.width0
+        return {"lateral_strain": lateral,
+                "volumetric_strain": row["strain"] + (self.dimension - 1) * lateral}
+
+
+class Interactions(Observable):
+    """Unbonded contacts, intact and sliding bonds, broken bonds by mode, and the coordination
+    number 2 x (bonds + contacts) / particles."""
+
+    def read(self, sim, row):
+        b = sim.bond_state()
+        n_contacts = sim.laws.contact.count(sim.engine)
+        interactions = b.intact + b.sliding + n_contacts
+        return {"n_contacts": n_contacts, "n_bonds_intact": b.intact, "n_sliding": b.sliding,
+                "n_broken_tension": b.n_tension, "n_broken_shear": b.n_shear,
+                "coordination": 2.0 * interactions / sim.scene.n_particles}
+
+
+class Energies(Observable):
+    """Every term of the energy balance (``energy``) and its relative error."""
+
+    TERMS = ("W", "E_n_bond", "E_s_bond", "E_n_contact", "E_s_contact", "E_wall", "E_kin_trans",
+             "E_kin_rot", "dE_kin", "D_friction", "D_damping", "D_broken", "E_elastic",
+             "E_internal", "balance_error")
+
+    def __init__(self, scene, plates, laws):
+        self.scene = scene
+        self.plates = plates
+        self.laws = laws
+        self.meter = None
+
+    def commands(self):
+        return energy_commands(self.scene.dimension, self.scene.mass_2d) + self.laws.contact.energy_commands()
+
+    def read(self, sim, row):
+        if self.meter is None:
+            self.meter = EnergyMeter(sim, self.plates)
+        e = self.meter.read()
+        return {k: e[k] for k in self.TERMS}
+
+
+class QuasiStatic(Observable):
+    """Indicators of a quasi-static run: the inertial number I = rate x d50 x sqrt(rho / p), p the
+    mean stress (NaN below 1 kPa), and the ratio of the kinetic energy gained to the elastic
+    energy stored."""
+
+    def __init__(self, scene, strain_rate: float, d50: float):
+        self.rho = float(np.mean(scene.masses() / (4 / 3 * np.pi * scene.radii**3)))
+        self.strain_rate = strain_rate
+        self.d50 = d50
+        self.dimension = scene.dimension
+
+    def read(self, sim, row):
+        p = abs(row["stress"]) / self.dimension
+        inertial = self.strain_rate * self.d50 * math.sqrt(self.rho / p) if p > 1e3 else math.nan
+        ratio = row["dE_kin"] / row["E_elastic"] if row["E_elastic"] > 0 else math.nan
+        return {"inertial_number": inertial, "kinetic_elastic_ratio": ratio}
+
+
+class Snapshot:
+    """Full state at one step: per-atom arrays (ids, positions, velocities, spins, radii, types,
+    roles) and the bond and contact lists with their forces, as the laws supply them."""
+
+    def commands(self, laws) -> list[str]:
+        return laws.bond.snapshot_commands() + laws.contact.snapshot_commands()
+
+    def arrays(self, sim) -> dict:
+        a = sim.engine.snapshot("x", "v", "omega", "radius", "type", "molecule")
+        out = {"id": a["id"], "x": a["x"], "v": a["v"], "omega": a["omega"], "radius": a["radius"],
+               "type": a["type"], "role": a["molecule"]}
+        out.update(sim.laws.bond.snapshot(sim.engine))
+        out.update(sim.laws.contact.snapshot(sim.engine))
+        return out

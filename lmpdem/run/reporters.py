@@ -1,0 +1,164 @@
+"""Reporters of a run (OpenMM style): each has its own trigger and is handed the output row of a
+due step; what LAMMPS can carry itself (its log, dumps, the stop rule) a reporter also brings as
+deck commands, so an exported deck does the same.
+
+A reporter: ``commands(run)`` (deck lines), ``trigger`` (None: deck lines only), ``start(run)``,
+``report(run, row)`` (True ends the stage: a stop rule) and ``finish(run)``.  A user adds one
+with ``UniaxialTest.add_reporter``; ``run`` is the running test (``uniaxial.Run``: the
+simulation, the results file, the row of the current step).
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+from ..engine.triggers import Periodic
+from .loading import PLATE_FIXES
+
+HALT_FIX = "lmpdem_halt"
+STOP_FIX = "lmpdem_stop"
+
+
+class Reporter:
+    trigger = None
+
+    def commands(self, run) -> list[str]:
+        return []
+
+    def start(self, run) -> None:
+        pass
+
+    def report(self, run, row: dict) -> bool | None:
+        return None
+
+    def finish(self, run) -> None:
+        pass
+
+
+class SeriesWriter(Reporter):
+    """Every ``every`` steps: the output row and the breaks since the last one, into the file."""
+
+    def __init__(self, every: int):
+        self.trigger = Periodic(every)
+        self.n_breaks = 0
+
+    def report(self, run, row):
+        events = run.sim.break_events()
+        run.file.record(row, events[self.n_breaks:])
+        self.n_breaks = len(events)
+
+
+class SnapshotWriter(Reporter):
+    """A full snapshot (``observables.Snapshot``) at the first output at or past each strain
+    magnitude in ``strains``."""
+
+    def __init__(self, every: int, strains):
+        self.trigger = Periodic(every)
+        self.todo = sorted(abs(float(s)) for s in strains)
+
+    def report(self, run, row):
+        while self.todo and abs(row["strain"]) >= self.todo[0]:
+            self.todo.pop(0)
+            run.file.snapshot({k: row[k] for k in ("step", "time", "strain", "stress")},
+                              run.snapshot.arrays(run.sim))
+
+
+class ProgressBar(Reporter):
+    """One line, rewritten in place on a terminal (else a line per 5 % of the run): strain,
+    stress, broken bonds, steps/s and the time left.  Rank 0 only."""
+
+    def __init__(self, every: int, total_steps: int, stream=None):
+        self.trigger = Periodic(every)
+        self.total = max(int(total_steps), 1)
+        self.stream = stream or sys.stderr
+        self.tty = self.stream.isatty()
+        self.step0 = None
+        self.last_pct = -5
+
+    def start(self, run):
+        self.t0 = time.perf_counter()
+
+    def report(self, run, row):
+        if run.rank != 0:
+            return
+        if self.step0 is None:
+            self.step0 = row["step"]
+        done = row["step"] - self.step0
+        elapsed = time.perf_counter() - self.t0
+        rate = done / elapsed if elapsed > 0 and done > 0 else 0.0
+        left = (self.total - done) / rate if rate > 0 else float("nan")
+        pct = 100.0 * done / self.total
+        width = 24
+        fill = int(width * min(pct, 100) / 100)
+        broken = row["n_broken_tension"] + row["n_broken_shear"]
+        line = (f"[{'#' * fill}{'.' * (width - fill)}] {pct:5.1f}%  strain {row['strain'] * 100:+.4f}%  "
+                f"stress {row['stress'] / 1e6:+8.3f} MPa  broken {int(broken):6d}  {rate:8.0f} steps/s  "
+                f"left {left:6.0f} s")
+        if self.tty:
+            self.stream.write("\r" + line)
+            self.stream.flush()
+        elif pct - self.last_pct >= 5 or done >= self.total:
+            self.stream.write(line + "\n")
+            self.stream.flush()
+            self.last_pct = pct
+
+    def finish(self, run):
+        if run.rank == 0 and self.tty:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+class ThermoLog(Reporter):
+    """The plates' work, reactions and displacements and the bond tallies in LAMMPS' own log
+    every ``every`` steps, for decks run by ``lmp`` (API runs write no log)."""
+
+    def __init__(self, every: int):
+        self.every = every
+
+    def commands(self, run):
+        thermo = ["step", "time"] + [f"f_{fid}[{k}]" for fid in PLATE_FIXES.values() for k in (1, 2, 4)]
+        thermo += run.laws.bond.thermo()
+        return [f"thermo_style custom {' '.join(thermo)}", "thermo_modify format float %.15g",
+                f"thermo {self.every}"]
+
+
+class DumpWriter(Reporter):
+    """A LAMMPS dump (``dump.lammpstrj``: MDAnalysis, OVITO) every ``every`` steps."""
+
+    def __init__(self, every: int, name: str = "dump.lammpstrj"):
+        self.every = every
+        self.name = name
+
+    def commands(self, run):
+        return [f"dump lmpdem_dump all custom {self.every} {self.name} "
+                "id type mol x y z radius vx vy vz fx fy fz",
+                "dump_modify lmpdem_dump sort id"]
+
+
+class StopBelowPeak(Reporter):
+    """The stop rule: end the test at the first output (every ``every`` steps) where |stress|
+    has fallen below ``fraction`` x its largest value so far.
+
+    LAMMPS itself evaluates it (plugin fix ``lmpdem/peakstop``; ``fix halt`` ends a deck run by
+    ``lmp``), and the API run stops on the same fix at the same step."""
+
+    def __init__(self, every: int, fraction: float, area: float):
+        self.trigger = Periodic(every)
+        self.every = every
+        self.fraction = fraction
+        self.area = area
+        self.reason = ""
+
+    def commands(self, run):
+        top, bot = PLATE_FIXES["top"], PLATE_FIXES["bottom"]
+        n = self.every
+        return [f"variable lmpdem_stress equal 0.5*(-f_{top}[2]+f_{bot}[2])/{self.area!r}",
+                f"fix {STOP_FIX} all lmpdem/peakstop {n} v_lmpdem_stress {self.fraction!r}",
+                f"variable {STOP_FIX} equal f_{STOP_FIX}",
+                f"fix {HALT_FIX} all halt {n} v_{STOP_FIX} > 0.5 error continue message no"]
+
+    def report(self, run, row):
+        if run.sim.engine.fix_scalar(STOP_FIX) > 0.5:
+            self.reason = f"stress below {self.fraction:g} x peak"
+            return True
+        return None

@@ -1,0 +1,143 @@
+"""What a results file says in numbers (``lmpdem summary``).
+
+Young's modulus is the slope of a least-squares line through the stress-strain points whose
+stress magnitude lies between 10 % and 40 % of the first peak, before it (the linear elastic
+start; the window is returned with the value).  Stresses are positive in tension; peak_stress
+is a magnitude.  The first peak is the running maximum of |stress| at the first output where
+|stress| has fallen FIRST_PEAK_DROP below it, counting only outputs after the running maximum
+has reached FIRST_PEAK_FLOOR of the global peak (start-up transients of the plate are no peak):
+the first softening, which differs from the global peak when a cracked specimen re-hardens
+between the plates.  SI units.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .results import MODE_CODE, read
+
+E_WINDOW = (0.10, 0.40)  # fractions of the first peak used for Young's modulus
+FIRST_PEAK_DROP = 0.05   # relative fall below the running maximum that marks the first peak
+FIRST_PEAK_FLOOR = 0.25  # fraction of the global peak the running maximum must have reached
+FIRST_DROP = 0.10        # post-peak shape: the first fall of 10 % below the running maximum ...
+SOFTENED = 0.80          # ... and the first stress below 80 % of the peak after the peak
+
+
+def young_modulus(strain, stress, window=E_WINDOW) -> tuple[float, tuple[float, float]]:
+    """Slope [Pa] through points with |stress| in window x first peak before it; the strain range."""
+    s = np.abs(stress)
+    if len(s) < 3 or s.max() <= 0:
+        return math.nan, (math.nan, math.nan)
+    ip = first_peak(s)
+    sel = np.zeros(len(s), bool)
+    sel[: ip + 1] = (s[: ip + 1] >= window[0] * s[ip]) & (s[: ip + 1] <= window[1] * s[ip])
+    if sel.sum() < 2:
+        sel[: ip + 1] = True
+    slope = np.polyfit(strain[sel], stress[sel], 1)[0] if sel.sum() >= 2 else math.nan
+    return float(slope), (float(strain[sel].min()), float(strain[sel].max()))
+
+
+def first_peak(stress, drop=FIRST_PEAK_DROP, floor=FIRST_PEAK_FLOOR) -> int:
+    """Index of the first peak of |stress| (the global peak when it never falls by ``drop``)."""
+    s = np.abs(np.asarray(stress, float))
+    if len(s) == 0:
+        raise ValueError("stress: empty series")
+    if not 0.0 < drop < 1.0:
+        raise ValueError(f"drop must be in (0, 1), got {drop}")
+    running = np.maximum.accumulate(s)
+    fallen = np.nonzero((s < (1.0 - drop) * running) & (running >= floor * s.max()))[0]
+    if len(fallen) == 0:
+        return int(np.argmax(s))
+    return int(np.argmax(s[: fallen[0]]))
+
+
+def post_peak_shape(strain, stress) -> dict:
+    """How the curve behaves after its peak (magnitudes; NaN where a point is not reached).
+
+    stress_before_first_drop: the running maximum of |stress| where it first falls FIRST_DROP
+      below it (counted once the running maximum has reached FIRST_PEAK_FLOOR of the peak);
+    rehardening: peak / stress_before_first_drop (1: the first drop comes at the peak);
+    strain_softened: |strain| where |stress| first falls below SOFTENED x peak after the peak;
+    softened_over_peak_strain: strain_softened / |strain at peak| (brittleness: near 1 is a
+      sudden drop, large values a slow decline)."""
+    s = np.abs(np.asarray(stress, float))
+    e = np.abs(np.asarray(strain, float))
+    ip = int(np.argmax(s))
+    running = np.maximum.accumulate(s)
+    drops = np.nonzero((s < (1.0 - FIRST_DROP) * running) & (running >= FIRST_PEAK_FLOOR * s[ip]))[0]
+    before = float(running[drops[0]]) if len(drops) else math.nan
+    after = np.nonzero(s[ip:] < SOFTENED * s[ip])[0]
+    soft = float(e[ip + after[0]]) if len(after) else math.nan
+    return {"stress_before_first_drop": before,
+            "strain_at_first_drop": float(e[drops[0]]) if len(drops) else math.nan,
+            "rehardening": float(s[ip] / before) if len(drops) else math.nan,
+            "strain_softened": soft,
+            "softened_over_peak_strain": soft / float(e[ip]) if e[ip] > 0 else math.nan}
+
+
+def summary(path) -> dict:
+    r = read(path)
+    s = r.series
+    out = {"file": str(path)}
+    if not s or len(s.get("strain", [])) == 0:
+        out["error"] = "no outputs recorded"
+        return out
+    strain, stress = s["strain"], s["stress"]
+    E, win = young_modulus(strain, stress)
+    ip = int(np.argmax(np.abs(stress)))
+    i1 = first_peak(stress)
+    modes = r.breaks["mode"] if len(r.breaks) else np.zeros(0)
+    err = s.get("balance_error", np.array([np.nan]))
+    out.update({
+        "young_modulus": E,
+        "young_modulus_strain_window": list(win),
+        "peak_stress": float(abs(stress[ip])),
+        "strain_at_peak": float(strain[ip]),
+        "first_peak_stress": float(abs(stress[i1])),
+        "strain_at_first_peak": float(strain[i1]),
+        "n_particles": int(r.attrs.get("n_particles", 0)),
+        "n_bonds": int(r.attrs.get("n_bonds", 0)),
+        "n_bonds_broken": int(len(r.breaks)),
+        "n_broken_tension": int(np.sum(modes == MODE_CODE["tension"])),
+        "n_broken_shear": int(np.sum(modes == MODE_CODE["shear"])),
+        "steps": int(r.attrs.get("steps", s["step"][-1])),
+        "wall_time_s": float(r.attrs.get("wall_time_s", s.get("wall_time", [np.nan])[-1])),
+        "energy_balance_error": float(np.nanmax(err)) if np.any(np.isfinite(err)) else math.nan,
+        "mode": r.attrs.get("mode", ""),
+        "bond_law": r.attrs.get("bond_law", ""),
+        "timestep": float(r.attrs.get("timestep", math.nan)),
+        "density_scaling": float(r.attrs.get("density_scaling", 1.0)),
+        "strain_rate": float(r.attrs.get("strain_rate", math.nan)),
+        "final_strain": float(strain[-1]),
+        "stop_reason": r.attrs.get("stop_reason", "incomplete (no final record)"),
+        "complete": bool(r.attrs.get("complete", 0)),
+    })
+    steps = out["steps"]
+    if out["wall_time_s"] > 0:
+        out["particle_steps_per_s"] = out["n_particles"] * steps / out["wall_time_s"]
+    out["post_peak"] = post_peak_shape(strain, stress)
+    ie = s.get("inertial_number")
+    if ie is not None and np.any(np.isfinite(ie[: ip + 1])):
+        out["inertial_number_max_prepeak"] = float(np.nanmax(ie[: ip + 1]))
+    kr = s.get("kinetic_elastic_ratio")
+    if kr is not None and np.any(np.isfinite(kr[: ip + 1])):
+        out["kinetic_elastic_ratio_at_peak"] = float(kr[ip])
+    if "W" in s and s["W"][ip] != 0:
+        W = s["W"][ip]
+        out["energy_shares_at_peak"] = {
+            "elastic": float(s["E_elastic"][ip] / W), "kinetic": float(s["dE_kin"][ip] / W),
+            "friction": float(s["D_friction"][ip] / W), "damping": float(s["D_damping"][ip] / W),
+            "broken": float(s["D_broken"][ip] / W)}
+    return out
+
+
+def format_summary(d: dict) -> str:
+    lines = []
+    for k, v in d.items():
+        if isinstance(v, float):
+            v = f"{v:.6g}"
+        elif isinstance(v, dict):
+            v = ", ".join(f"{a} {b:.3g}" for a, b in v.items())
+        lines.append(f"{k:>30}: {v}")
+    return "\n".join(lines)

@@ -1,0 +1,1 @@
+"""Concrete specimens: outlines, grading curves and the filling recipe, packing, plate layers, bonding into a scene."""

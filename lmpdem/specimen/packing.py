@@ -1,0 +1,212 @@
+"""Random packing of a specimen: placement, frictionless settling in LAMMPS, then bonding.
+
+1. Placement: diameters (largest first) shrunk by s0 so that their measure ratio is
+   ``placement_ratio`` are placed at random inside the outline by random sequential addition
+   (no overlap where possible within ``max_tries``).
+2. Settling (LAMMPS, friction 0, no gravity, inside frictionless walls on the outline): the
+   diameters grow back to full size in stages, then the assembly relaxes under Cundall damping
+   until the unbalanced force ratio (mean |resultant force| over mean |contact force|) falls
+   below ``unbalanced_tol`` (default 1e-3, stricter than YADE's customary 1e-2) or the kinetic
+   energy is below ``ke_tol`` of its peak.  Masses during settling are scaled to m ~ d (every
+   particle then has the same contact frequency; only the static end state is used).
+3. The result is cached on disk by a hash of every input: same inputs and seed, same packing,
+   bit for bit.  Bonding touching pairs and removing contact forces is done by ``specimen``.
+SI units.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..engine.deck import Model
+from ..params import check, param
+from .geometry import Outline
+from ..engine.operations import Grow, Stage
+from ..model.material import Material
+from ..model.scene import Scene
+
+PACKING_VERSION = 1  # bump when the algorithm changes: invalidates caches
+
+
+@dataclass(frozen=True)
+class PackingSettings:
+    """How a specimen is packed and settled (see the module docstring); SI units."""
+
+    seed: int = param(1, "random seed (same seed, same packing, bit for bit)", lo=0)
+    placement_ratio: float | None = param(None, "measure ratio of the shrunk random placement; "
+                                          "default 0.45 (2D) / 0.30 (3D)", lo=0.05, hi=0.8)
+    max_tries: int = param(40, "random spots tried per particle before the least overlapping one",
+                           lo=1)
+    growth_per_stage: float = param(1.06, "diameter factor per growth stage", lo=1, hi=1.5,
+                                    lo_open=True)
+    steps_per_stage: int = param(400, "time steps per growth stage", lo=1)
+    damping: float = param(0.5, "Cundall damping while settling", lo=0, hi=1, hi_open=True)
+    unbalanced_tol: float = param(1e-3, "settled when mean |resultant| / mean |contact force| is "
+                                  "below this", lo=0, hi=1, lo_open=True)
+    ke_tol: float = param(1e-8, "or when the kinetic energy is below this fraction of its peak",
+                          lo=0, hi=1)
+    max_relax_steps: int = param(40000, "upper bound of the relaxation steps", lo=1)
+    check_every: int = param(200, "steps between two checks of the settling criteria", lo=1)
+    cache: bool = param(True, "reuse a packing cached under the same inputs ($LMPDEM_CACHE or "
+                        "~/.cache/lmpdem); not part of the cache key")
+
+    def __post_init__(self):
+        check(self, "packing")
+
+
+@dataclass
+class Packing:
+    positions: np.ndarray
+    radii: np.ndarray
+    unbalanced: float    # final unbalanced force ratio
+    steps: int
+    cached: bool = False
+
+
+def cache_dir() -> Path:
+    d = Path(os.environ.get("LMPDEM_CACHE", Path.home() / ".cache" / "lmpdem")) / "packings"
+    d.mkdir(parents=True, exist_ok=True)
+    return d
+
+
+def _key(outline: Outline, diameters: np.ndarray, material: Material, settings: PackingSettings) -> str:
+    h = hashlib.sha256()
+    recipe = {k: v for k, v in asdict(settings).items() if k != "cache"}
+    h.update(json.dumps({"v": PACKING_VERSION, "outline": asdict(outline), "material": asdict(material),
+                         "settings": recipe}, sort_keys=True).encode())
+    h.update(np.ascontiguousarray(diameters, dtype=np.float64).tobytes())
+    return h.hexdigest()[:24]
+
+
+def place(outline: Outline, radii: np.ndarray, rng: np.random.Generator, max_tries: int) -> np.ndarray:
+    """Random sequential addition, largest first: each particle takes the first of ``max_tries``
+    random spots free of overlap, else the spot of smallest overlap (settling resolves it)."""
+    from scipy.spatial import cKDTree
+
+    order = np.argsort(-radii, kind="stable")
+    pos = np.zeros((len(radii), 3))
+    done: list[int] = []          # placed, in the tree
+    recent: list[int] = []        # placed since the tree was built
+    tree = None
+    rmax = float(radii.max())
+    for i in order:
+        r = radii[i]
+        for tries in (4, max_tries):  # most particles find a free spot among a few tries
+            cand = outline.random_points(tries, r, rng)
+            worst = _overlaps(cand, r, pos, radii, done, recent, tree, rmax)
+            free = np.flatnonzero(worst <= 0.0)
+            if free.size:
+                break
+        pos[i] = cand[free[0]] if free.size else cand[int(np.argmin(worst))]
+        recent.append(int(i))
+        if len(recent) >= 256:
+            done += recent
+            recent = []
+            tree = cKDTree(pos[done])
+    return pos
+
+
+def _overlaps(cand, r, pos, radii, done, recent, tree, rmax) -> np.ndarray:
+    """Deepest overlap of each candidate spot with placed particles, relative to the smaller radius."""
+    worst = np.zeros(len(cand))
+    if tree is not None:
+        for t, nb in enumerate(tree.query_ball_point(cand, r + rmax)):
+            if nb:
+                jj = np.asarray(done)[nb]
+                gap = np.linalg.norm(pos[jj] - cand[t], axis=1) - (r + radii[jj])
+                worst[t] = max(0.0, float(np.max(-gap / np.minimum(r, radii[jj]))))
+    if recent:
+        jj = np.asarray(recent)
+        gap = np.linalg.norm(pos[jj][None, :, :] - cand[:, None, :], axis=2) - (r + radii[jj])[None, :]
+        worst = np.maximum(worst, np.max(-gap / np.minimum(r, radii[jj])[None, :], axis=1))
+    return worst
+
+
+def _settle_timestep(radii, material: Material, dimension: int, masses) -> float:
+    """0.2 x 2/omega with omega^2 = 2 z K_n(r, r)/m per particle (z = 6 in 2D, 12 in 3D)."""
+    z = 6 if dimension == 2 else 12
+    kn = material.E_c * radii
+    omega = np.sqrt(2 * z * kn / masses).max()
+    return float(0.2 * 2.0 / omega)
+
+
+def pack(outline: Outline, diameters: np.ndarray, material: Material,
+         settings: PackingSettings = PackingSettings(),
+         workdir=None, progress=None) -> Packing:
+    """Pack ``diameters`` [m] into ``outline`` (see module docstring)."""
+    diameters = np.asarray(diameters, dtype=float)
+    key = _key(outline, diameters, material, settings)
+    path = cache_dir() / f"{key}.npz"
+    if settings.cache and path.is_file():
+        z = np.load(path)
+        return Packing(z["positions"], z["radii"], float(z["unbalanced"]), int(z["steps"]), cached=True)
+
+    dim = outline.dimension
+    rng = np.random.default_rng(settings.seed)
+    radii = 0.5 * diameters
+    phi0 = settings.placement_ratio or (0.45 if dim == 2 else 0.30)
+    from .grading import measure_coeff
+
+    c, p = measure_coeff(dim)
+    vi = float(np.sum(c * diameters**p)) / outline.measure()
+    s0 = min(1.0, (phi0 / vi) ** (1.0 / dim))
+    pos = place(outline, s0 * radii, rng, settings.max_tries)
+
+    n_grow = 0 if s0 >= 1.0 else int(math.ceil(math.log(1.0 / s0) / math.log(settings.growth_per_stage)))
+    g = (1.0 / s0) ** (1.0 / n_grow) if n_grow else 1.0
+    # settling masses: m ~ d (uniform contact frequency); physical masses return for loading
+    m_ref = 4.0 / 3.0 * math.pi * radii.max() ** 3 * material.density
+    masses = m_ref * radii / radii.max()
+    scene = Scene(pos, s0 * radii, (Material(material.E_c, 0.0, 0.0, 0.0, 0.0, material.density),),
+                  dimension=dim, mass=masses)
+    dt = _settle_timestep(radii, material, dim, masses)
+    model = Model(bond_law="bpm-python", contact_law="granular", damping=settings.damping,
+                  timestep=dt, contact_classes=24, dynamic_radius=True, skin=0.4 * float(radii.max()) * (g - 1) + 0.2 * float(radii.min()))
+    stages = [Stage(settings.steps_per_stage, {"grow": Grow("specimen", g, settings.steps_per_stage)},
+                    remove=("grow",) if k else (), name=f"grow{k}") for k in range(n_grow)]
+    stages.append(Stage(settings.max_relax_steps, remove=("grow",) if n_grow else (), name="relax"))
+    # wall stiffness of the smallest particle's contact: stable for every particle at this dt
+    walls = outline.region_commands("lmpdem_outline") + [
+        f"fix lmpdem_walls all wall/gran/region granular hooke {2 * material.E_c * float(radii.min())!r} 0 "
+        "tangential linear_nohistory 0 0 damping mass_velocity region lmpdem_outline",
+        # weak viscous drag stops rattlers, on which Cundall damping (force-proportional) cannot act
+        f"fix lmpdem_drag all viscous {float(masses.min()) / (200 * dt)!r}",
+        "compute lmpdem_pairs all pair/local force",
+        "compute lmpdem_ke all ke"]
+    from ..engine.simulation import Simulation
+
+    state = {"ke_max": 0.0, "unbalanced": math.inf}
+
+    def monitor(sim):
+        if sim.stage_index < n_grow:
+            return False
+        eng = sim.engine
+        ke = eng.global_scalar("lmpdem_ke")
+        state["ke_max"] = max(state["ke_max"], ke)
+        f = np.linalg.norm(eng.atoms("f"), axis=1)
+        fc = eng.local_array("lmpdem_pairs")
+        mean_contact = float(np.mean(np.abs(fc[:, 0]))) if len(fc) else 0.0
+        state["unbalanced"] = float(np.mean(f)) / mean_contact if mean_contact > 0 else 0.0
+        if progress:
+            progress(sim.step, state["unbalanced"], ke)
+        return state["unbalanced"] < settings.unbalanced_tol or \
+            (state["ke_max"] > 0 and ke < settings.ke_tol * state["ke_max"])
+
+    with Simulation(scene, model, stages, workdir=workdir, outputs=walls) as sim:
+        sim.observe(monitor, every=settings.check_every)
+        sim.run()
+        out = sim.engine.snapshot("x", "radius")
+        steps = sim.step
+    result = Packing(out["x"], out["radius"], state["unbalanced"], steps)
+    if dim == 2:
+        result.positions[:, 2] = 0.0
+    if settings.cache:
+        np.savez(path, positions=result.positions, radii=result.radii,
+                 unbalanced=result.unbalanced, steps=result.steps)
+    return result

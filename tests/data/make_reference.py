@@ -1,0 +1,44 @@
+"""Writes tests/data/renovation_reference.npz: the stress-strain curves (and energies, lateral
+strain) and break logs of a small 2D and a small 3D compression, the reference that
+tests/run/test_reference_runs.py holds every later version to, bit for bit.  The file in the
+repository was written by the code before the architecture renovation (issue 10); rerun this
+only when a change of the dynamics is intended, and say so in the commit.
+
+    .venv/bin/python tests/data/make_reference.py
+"""
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+os.environ["LMPDEM_CACHE"] = tempfile.mkdtemp()
+
+from helpers import small_spec  # noqa: E402
+from lmpdem import Model, RunOutput, UniaxialLoading, UniaxialTest, build_specimen, read_results  # noqa: E402
+
+CASES = {"c2d": (2, 0.012), "c3d": (3, 0.004)}
+KEYS = ("step", "strain", "stress", "W", "E_elastic", "D_damping", "balance_error", "lateral_strain")
+
+
+def run_case(name, workdir):
+    dim, strain = CASES[name]
+    sp = build_specimen(small_spec("compression", dimension=dim))
+    test = UniaxialTest(sp, UniaxialLoading("compression", 1.0, strain, 0.5), Model(damping=0.08),
+                        RunOutput(progress=False, every=200))
+    path = Path(workdir) / f"{name}.h5"
+    test.run(path)
+    return read_results(path)
+
+
+if __name__ == "__main__":
+    out = {}
+    with tempfile.TemporaryDirectory() as wd:
+        for name in CASES:
+            r = run_case(name, wd)
+            out.update({f"{name}_{k}": r.series[k] for k in KEYS})
+            out[f"{name}_breaks"] = r.breaks
+    np.savez_compressed(HERE / "renovation_reference.npz", **out)

@@ -1,0 +1,51 @@
+"""The run loop: observers on their triggers, early stop, stage boundaries, LAMMPS errors that
+name the deck line."""
+import pytest
+
+from lmpdem import Hold, Model, Move, Periodic, Simulation, Stage
+from lmpdem.engine.instance import LammpsError
+from lmpdem.verify.two_spheres import pair_scene
+
+MODEL = Model(damping=0.0, timestep=1e-8)
+
+
+def program():
+    return [Stage(20, {"hold": Hold("a"), "pull": Move("b", (0.01, 0, 0))}, name="pull"),
+            Stage(10, remove=("pull",), name="rest")]
+
+
+def test_observers_are_called_on_their_schedule_across_stages():
+    seen = {"every 7": [], "every 5": [], "stage": []}
+    with Simulation(pair_scene(), MODEL, program()) as sim:
+        sim.observe(lambda s: seen["every 7"].append(s.step), every=7)
+        sim.observe(lambda s: (seen["every 5"].append(s.step), seen["stage"].append(s.stage_index)) and None,
+                    trigger=Periodic(5))
+        sim.run()
+        assert sim.step == 30
+    # an observer sees its due steps once, also where one stage ends and the next begins
+    # (step 20 ends stage 0 and starts stage 1)
+    assert seen["every 7"] == [0, 7, 14, 21, 28]
+    assert seen["every 5"] == [0, 5, 10, 15, 20, 25, 30]
+    assert seen["stage"] == [0, 0, 0, 0, 0, 1, 1]
+
+
+def test_an_observer_returning_true_ends_the_stage_not_the_program():
+    with Simulation(pair_scene(), MODEL, program()) as sim:
+        sim.observe(lambda s: s.stage_index == 0 and s.step >= 8, every=4)
+        sim.run()
+        # stage 0 stopped at step 8; stage 1 ran its 10 steps from there
+        assert sim.step == 18
+
+
+def test_periodic_trigger():
+    t = Periodic(5)
+    assert t.due(0) and t.due(10) and not t.due(3)
+    assert t.next_after(0) == 5 and t.next_after(7) == 10
+
+
+def test_lammps_error_names_the_command_and_its_deck_line():
+    with Simulation(pair_scene(), MODEL, [Stage(5)], outputs=["fix bad all nosuchstyle"]) as sim:
+        with pytest.raises(LammpsError) as err:
+            sim.run()
+    line = sim.deck.commands.index("fix bad all nosuchstyle") + 1
+    assert f"deck line {line}" in str(err.value) and "`fix bad all nosuchstyle`" in str(err.value)

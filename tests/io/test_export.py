@@ -1,0 +1,74 @@
+"""Exported decks run by the wheel's real `lmp` binary reproduce the Python API run.
+
+bpm-python keeps the exact criterion in Python: the pure-lmp deck equals the API run up to the
+first break (it breaks nothing unless -var lmpdem_bpm_builtin 1), and run_exact.py, which needs
+only the lammps module, reproduces the API run exactly (forces and break log, bit for bit)."""
+import subprocess
+import sys
+
+import pytest
+from helpers import ROOT
+
+from lmpdem import Simulation
+from lmpdem.engine import runtime
+
+from lmpdem.io import scenefile
+from lmpdem.io.export import export_deck
+from lmpdem.engine.laws import BREAK_LOG
+
+
+
+def frames(path):
+    out = {}
+    for fr in path.read_text().split("ITEM: TIMESTEP\n")[1:]:
+        out[int(fr.split("\n", 1)[0])] = fr
+    return out
+
+
+def api_and_exports(tmp_path, scene_file, overrides):
+    spec = scenefile.load(scene_file, overrides)
+    scene, model, stages, outputs = spec.program()
+    with Simulation(scene, model, stages, workdir=tmp_path / "api", outputs=outputs) as sim:
+        sim.run()
+        events = sim.break_events()
+        deck = sim.deck
+    names = ("lmp", "exact") if model.bond_law == "bpm-python" else ("lmp",)
+    for name in names:
+        export_deck(deck, tmp_path / name)
+    lmp = runtime.lmp_executable()
+    subprocess.run([str(lmp), "-in", "in.lmpdem", "-log", "none", "-screen", "none"],
+                   cwd=tmp_path / "lmp", check=True)
+    if "exact" in names:
+        subprocess.run([sys.executable, "run_exact.py"], cwd=tmp_path / "exact", check=True)
+    return events
+
+
+CASES = [("two_spheres_tension.toml", []),
+         ("cluster_tension.toml", ["cluster.steps=2500", "output.dump_every=25"])]
+
+
+@pytest.mark.parametrize("scene_file, overrides", CASES)
+def test_plugin_deck_run_by_lmp_equals_api(tmp_path, scene_file, overrides):
+    """With the plugin the exact law runs inside LAMMPS: `lmp -in` gives the API run bit for bit."""
+    events = api_and_exports(tmp_path, ROOT / "inputs" / scene_file, overrides + ["model.bond_law=plugin"])
+    assert events, "the loading must break bonds"
+    assert frames(tmp_path / "api" / "forces.dump") == frames(tmp_path / "lmp" / "forces.dump")
+    assert (tmp_path / "api" / BREAK_LOG).read_text() == (tmp_path / "lmp" / BREAK_LOG).read_text()
+
+
+@pytest.mark.parametrize("scene_file, overrides", CASES)
+def test_bpm_python_deck_reproduces_api(tmp_path, scene_file, overrides):
+    events = api_and_exports(tmp_path, ROOT / "inputs" / scene_file, overrides + ["model.bond_law=bpm-python"])
+    assert events, "the loading must break bonds"
+    first = min(e.step for e in events)
+    api = frames(tmp_path / "api" / "forces.dump")
+    lmp = frames(tmp_path / "lmp" / "forces.dump")
+    exact = frames(tmp_path / "exact" / "forces.dump")
+    assert api == exact
+    assert (tmp_path / "api" / BREAK_LOG).read_text() == (tmp_path / "exact" / BREAK_LOG).read_text()
+    # the Python check breaks a failing bond through BPM one step later (first + 1)
+    before = [s for s in api if s <= first]
+    after = [s for s in api if s > first]
+    assert before and after
+    assert all(api[s] == lmp[s] for s in before)
+    assert any(api[s] != lmp[s] for s in after)

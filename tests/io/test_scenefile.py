@@ -1,0 +1,61 @@
+"""Scene files: unknown keys, wrong types and out-of-range values are refused, naming the key."""
+import pytest
+from helpers import ROOT
+
+from lmpdem import ParameterError
+from lmpdem.io import scenefile
+
+
+def test_unknown_key_wrong_type_out_of_range(tmp_path):
+    with pytest.raises(ParameterError, match="unknown key 'material.youngs'"):
+        scenefile.from_dict({"material": {"youngs": 1.0}})
+    with pytest.raises(ParameterError, match="unknown section \\[materail\\]"):
+        scenefile.from_dict({"materail": {}})
+    with pytest.raises(ParameterError, match="model.damping must be of type float"):
+        scenefile.from_dict({"model": {"damping": "high"}})
+    with pytest.raises(ParameterError, match=r"model.damping = 1.5 is outside the allowed range \[0, 1\)"):
+        scenefile.from_dict({"model": {"damping": 1.5}})
+    with pytest.raises(ParameterError, match="material.friction_deg"):
+        scenefile.from_dict({"material": {"friction_deg": 95.0}})
+
+
+def test_overrides(tmp_path):
+    p = tmp_path / "s.toml"
+    p.write_text('[pair]\nsteps = 10\n')
+    spec = scenefile.load(p, ["pair.steps=20", "model.bond_law=bpm-python", "pair.radius_b=3e-3"])
+    assert spec.test_spec().steps == 20 and spec.test_spec().radius_b == 3e-3
+    assert spec.model().bond_law == "bpm-python" and spec.model().contact_law == "granular"
+    with pytest.raises(ParameterError, match="unknown key 'pair.stpes'"):
+        scenefile.load(p, ["pair.stpes=20"])
+
+
+def test_docs_schema_is_current():
+    doc = ROOT / "docs" / "schema.md"
+    assert doc.read_text() == scenefile.schema_markdown(), "regenerate: lmpdem schema > docs/schema.md"
+
+
+def test_a_scene_file_and_the_python_api_build_the_same_deck(tmp_path):
+    """One definition per parameter: the same case written both ways, defaults left out on
+    both sides, gives the same deck and data file."""
+    from lmpdem import (GradingCurve, Model, Outline, Plates, RunOutput, SpecimenSpec, UniaxialLoading,
+                        UniaxialTest, build_specimen)
+
+    p = tmp_path / "s.toml"
+    p.write_text('[specimen]\nwidth = 0.03\nheight = 0.03\n[grading]\nd_max = 4e-3\n'
+                 '[loading]\nstrain_rate = 1.0\nfinal_strain = 0.001\n[output]\nprogress = false\n')
+    from_file = scenefile.load(p).uniaxial_test()
+    spec = SpecimenSpec(outline=Outline(width=0.03, height=0.03), grading=GradingCurve(d_max=4e-3))
+    api = UniaxialTest(build_specimen(spec), UniaxialLoading(strain_rate=1.0, final_strain=0.001),
+                       Model(), RunOutput(progress=False))
+    assert from_file.specimen.spec == spec and from_file.specimen.spec.plates == Plates()
+    a, b = from_file.deck(), api.deck()
+    assert a.commands == b.commands and a.data == b.data
+
+
+def test_no_scene_key_is_declared_twice():
+    """Every scene-file key is a parameter of exactly one domain class of its section."""
+    from lmpdem import params
+
+    for name, (classes, _) in scenefile.SECTIONS.items():
+        keys = [f.name for cls in classes for f in params.declared(cls)]
+        assert len(keys) == len(set(keys)), name
