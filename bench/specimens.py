@@ -14,6 +14,8 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
+import compact_json  # noqa: E402
+
 from lmpdem import GradingCurve, PackingSettings, Plates, Recipe, SpecimenSpec, build_specimen, named_outline  # noqa: E402
 
 PAPER = {  # section 3 of the paper: sphere count and coordination number
@@ -55,7 +57,7 @@ def main():
         rows.append(case(preset, 3, 1e-3, pack=False))
     if "--3d" in sys.argv:
         rows.append(case("compression", 3, 1e-3, scale=0.3, d_max=8e-3))
-    (HERE / "specimens.json").write_text(json.dumps(rows, indent=1))
+    (HERE / "specimens.json").write_text(compact_json.dumps(rows))
 
 
 if __name__ == "__main__":

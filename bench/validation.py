@@ -24,6 +24,8 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 
+import compact_json  # noqa: E402
+
 from lmpdem.run.summary import first_peak  # noqa: E402
 from lmpdem.run.summary import summary  # noqa: E402
 from lmpdem.run.results import read  # noqa: E402
@@ -290,7 +292,7 @@ def main():
         with ThreadPoolExecutor(max_workers=a.jobs) as pool:
             list(pool.map(run, todo))
     rows = collect(list(ALL))
-    (HERE / "validation.json").write_text(json.dumps({"paper": PAPER, "runs": rows}, indent=1))
+    (HERE / "validation.json").write_text(compact_json.dumps({"paper": PAPER, "runs": rows}))
     figures(rows)
     if a.markdown:
         print(markdown(rows, list(RUNS)), "", ratio_table(rows), "", lambda_table(rows), sep="\n")

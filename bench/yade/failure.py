@@ -27,6 +27,9 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(HERE.parent))
+
+import compact_json  # noqa: E402
 
 import run_bench  # noqa: E402  (specimen, export, one-core environment)
 
@@ -160,7 +163,7 @@ def main(argv=None):
                 "max_rel_force_difference_before_first_yade_break": float(rel[pre].max()) if pre.any() else None,
                 "peak_force_ratio": cv["peak_force_N"] / y["peak_force_N"],
                 "displacement_at_peak_ratio": cv["displacement_at_peak_m"] / y["displacement_at_peak_m"]}
-    results.write_text(json.dumps(out, indent=1))
+    results.write_text(compact_json.dumps(out))
 
     import matplotlib
 

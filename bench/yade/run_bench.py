@@ -38,6 +38,9 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
+sys.path.insert(0, str(HERE.parent))
+import compact_json  # noqa: E402
+
 OUT = HERE / "out"
 RESULTS = HERE / "results.json"
 SPEED_MD = ROOT / "bench" / "speed.md"
@@ -294,7 +297,7 @@ def main(argv=None):
         "yade": yade_version(), "params": params, "cases": {c: CASES[c]["label"] for c in cases},
         "summary": summary, "ratios": ratios, "goals": goals(ratios), "runs": runs,
     }
-    RESULTS.write_text(json.dumps(results, indent=1))
+    RESULTS.write_text(compact_json.dumps(results))
     print(json.dumps({"summary": {c: {k: v for k, v in s.items() if k in ("best", "median", "spread_pct")}
                                   for c, s in summary.items()}, "ratios": ratios}, indent=1))
     if not a.no_md:
