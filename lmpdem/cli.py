@@ -3,10 +3,50 @@
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import sys
+import warnings
 from pathlib import Path
 
-from .errors import LmpdemError
+from .errors import Interrupted, LmpdemError, ParameterError
+from .run.summary import format_summary
+
+EXIT_INTERNAL, EXIT_USER, EXIT_INCOMPLETE, EXIT_INTERRUPTED = 1, 2, 3, 130
+
+
+def rank() -> int:
+    """This process's MPI rank (launchers say it in the environment; 0 without MPI)."""
+    for var in ("PMI_RANK", "OMPI_COMM_WORLD_RANK", "PMIX_RANK"):
+        if var in os.environ:
+            return int(os.environ[var])
+    return 0
+
+
+def world_size() -> int:
+    for var in ("PMI_SIZE", "OMPI_COMM_WORLD_SIZE"):
+        if var in os.environ:
+            return int(os.environ[var])
+    return 1
+
+
+def _say(line: str) -> None:
+    """One line on stderr, from rank 0 only."""
+    if rank() == 0:
+        print(line, file=sys.stderr, flush=True)
+
+
+def _packing_progress(what: str) -> None:
+    _say(f"lmpdem: {what}")
+
+
+def _strains(text: str | None) -> list[float] | None:
+    if not text:
+        return None
+    try:
+        return [float(x) for x in text.split(",")]
+    except ValueError:
+        raise ParameterError(f"--strains expects comma-separated numbers (e.g. 0.0015,0.002), got {text!r}") from None
 
 
 def _verify(args) -> int:
@@ -34,35 +74,44 @@ def _export(args) -> int:
 
 
 def _run(args) -> int:
-    import json
-
     from .io import scenefile
-    from .run.summary import format_summary
+    from .io.outputs import check_output
+    from .run.summary import json_safe
 
-    spec = scenefile.load(args.scene, args.set)
-    test = spec.uniaxial_test()
-    out = args.output or str(Path(args.scene).with_suffix(".h5").name)
-    print(f"lmpdem run: {test.scene.n_particles} particles, {test.scene.n_bonds} bonds, "
-          f"dt = {test.model.timestep:.4g} s, {test.total_steps} steps -> {out}", file=sys.stderr)
-    summary = test.run(out)
-    print(json.dumps(summary, indent=2) if args.json else format_summary(summary))
-    return 0
+    if args.resume:
+        out = check_output(args.scene, resume=True)
+        spec = scenefile.from_results(out, args.set)
+    else:
+        spec = scenefile.load(args.scene, args.set)
+        out = check_output(args.output or Path(args.scene).with_suffix(".h5").name,
+                           inputs=[args.scene, *spec.input_files()], overwrite=args.overwrite)
+    spec.check_ranks(world_size())
+    test = spec.uniaxial_test(progress=_packing_progress)
+    for w in test.warnings():
+        if args.strict:
+            raise LmpdemError(f"{w} (--strict)")
+        _say(f"lmpdem: warning: {w}")
+    _say(f"lmpdem run: {test.scene.n_particles} particles, {test.scene.n_bonds} bonds, "
+         f"dt = {test.model.timestep:.4g} s, {test.total_steps} steps -> {out}"
+         + (" (resumed)" if args.resume else ""))
+    summary = test.run(out, resume=args.resume)
+    if rank() == 0:
+        print(json.dumps(json_safe(summary), indent=2) if args.json else format_summary(summary))
+    return 0 if summary["complete"] else EXIT_INCOMPLETE
 
 
 def _summary(args) -> int:
-    import json
-
-    from .run.summary import format_summary, summary
+    from .run.summary import json_safe, summary
 
     d = summary(args.results)
-    print(json.dumps(d, indent=2) if args.json else format_summary(d))
-    return 0
+    print(json.dumps(json_safe(d), indent=2) if args.json else format_summary(d))
+    return 0 if d["complete"] and "error" not in d else EXIT_INCOMPLETE
 
 
 def _plot(args) -> int:
     from .analysis.plots import plot_all
 
-    strains = [float(x) for x in args.strains.split(",")] if args.strains else None
+    strains = _strains(args.strains)
     for f in plot_all(args.results, args.output, strains):
         print(f)
     return 0
@@ -99,6 +148,7 @@ def _schema(args) -> int:
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="lmpdem", description=__doc__)
+    p.add_argument("--debug", action="store_true", help="show the traceback of an internal error")
     sub = p.add_subparsers(dest="cmd", required=True)
 
     v = sub.add_parser("verify", help="run the two-sphere verification cases")
@@ -116,10 +166,14 @@ def main(argv=None) -> int:
     e.set_defaults(fn=_export)
 
     r = sub.add_parser("run", help="run a scene (uniaxial test of a specimen) into an HDF5 file")
-    r.add_argument("scene", help="scene file (TOML)")
+    r.add_argument("scene", help="scene file (TOML); with --resume the results file of the run")
     r.add_argument("-o", "--output", help="results file (default: SCENE name with .h5)")
     r.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override a field")
     r.add_argument("--json", action="store_true", help="print the summary as JSON")
+    r.add_argument("--overwrite", action="store_true", help="replace an existing results file")
+    r.add_argument("--resume", action="store_true", help="continue the run of results file SCENE "
+                   "from its last checkpoint")
+    r.add_argument("--strict", action="store_true", help="refuse to run on any warning")
     r.set_defaults(fn=_run)
 
     sm = sub.add_parser("summary", help="summarise a results file")
@@ -148,11 +202,22 @@ def main(argv=None) -> int:
     s.set_defaults(fn=_schema)
 
     args = p.parse_args(argv)
+    debug = args.debug or bool(os.environ.get("LMPDEM_DEBUG"))
+    warnings.showwarning = lambda message, *a, **k: _say(f"lmpdem: warning: {message}")
     try:
         return args.fn(args)
     except LmpdemError as exc:
-        print(f"lmpdem: error: {exc}", file=sys.stderr)
-        return 2
+        _say(f"lmpdem: error: {exc}")
+        return EXIT_USER
+    except (KeyboardInterrupt, Interrupted) as exc:
+        _say(f"lmpdem: interrupted ({exc or 'SIGINT'}); a results file says so and keeps what was written")
+        return EXIT_INTERRUPTED
+    except Exception as exc:
+        if debug:
+            raise
+        _say(f"lmpdem: internal error: {type(exc).__name__}: {exc} (rerun with --debug, or "
+             "LMPDEM_DEBUG=1, for the traceback; please report it)")
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":

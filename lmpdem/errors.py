@@ -19,6 +19,16 @@ class StabilityError(LmpdemError):
     """A time step above the stability limit of the scene."""
 
 
+class Interrupted(BaseException):
+    """SIGTERM (or another handled signal) arrived during a run; like KeyboardInterrupt it is no
+    ``Exception``, so nothing on the way mistakes it for an error of the run."""
+
+
+class LmpdemWarning(UserWarning):
+    """Something a user should know before trusting a run (the CLI prints it as one line;
+    ``lmpdem run --strict`` refuses to run)."""
+
+
 def _finite(name: str, value) -> float:
     try:
         v = float(value)

@@ -37,6 +37,35 @@ class Run:
 
 
 @dataclass(frozen=True)
+class Resume:
+    """Where a run restarted from a LAMMPS restart file picks up: the file (relative to the run
+    folder), the stage it was written in and the steps of that stage already done."""
+
+    restart: str
+    stage: int
+    done: int
+
+
+#: what a restart file holds, so a resumed deck does not say it again (LAMMPS refuses or
+#: warns otherwise): the system definition and the special-bond weights
+_RESTORED = ("units ", "dimension ", "boundary ", "atom_style ", "newton ", "special_bonds ",
+             "read_data ")
+
+
+def resumed_header(entries: list[str], restart: str) -> list[str]:
+    """The deck's setup for a resumed run: ``read_restart`` in place of the system definition
+    and the data file, after ``plugin load`` (the restart names lmpdem's styles); the bond
+    style re-opens its break log for appending."""
+    out = []
+    for line in entries:
+        if line.startswith("read_data "):
+            out.append(f"read_restart {restart}")
+        elif not line.startswith(_RESTORED):
+            out.append(line.replace(" log ", " log/append ", 1) if line.startswith("bond_style ") else line)
+    return out
+
+
+@dataclass(frozen=True)
 class DeckMeta:
     """What the run loop needs to know about a deck (not told to LAMMPS)."""
 
@@ -94,12 +123,14 @@ def _data_file(scene: Scene, types: AtomTypes, bond_types: np.ndarray, box_lo, b
 
 
 def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | None = None,
-          box_margin: float | None = None, timestep: Timestep | None = None) -> Deck:
+          box_margin: float | None = None, timestep: Timestep | None = None,
+          resume: Resume | None = None) -> Deck:
     """Turn scene + model + stages into the Deck (see module docstring).
 
     outputs: extra LAMMPS commands (computes, walls, thermo, dumps) placed after the setup,
     before the integrator and damping fixes.  timestep: the run's time step if already chosen
-    (``settings.resolve_timestep``), else chosen here."""
+    (``settings.resolve_timestep``), else chosen here.  resume: the deck of the same run
+    continued from a restart file (``resumed_header``; the stages from ``resume.stage``)."""
     dim = scene.dimension
     timestep = resolve_timestep(scene, model) if timestep is None else timestep
     laws = pick(scene, model)
@@ -158,33 +189,48 @@ def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | 
         a, b = _g(model.damping), _g(model.alpha_angular)
         e += [f"fix lmpdem_damp lmpdem_mobile damping/cundall {a} {b}",
               f"fix lmpdem_damp_tally lmpdem_mobile lmpdem/damping/tally {a} {b}" + (" disc" if disc else "")]
-    steps = _program(e, scene, stages)
+    if resume is not None:
+        e = resumed_header(e, resume.restart)
+    steps = _program(e, scene, stages, resume)
     return Deck(e, data, files, DeckMeta(timestep, types, laws, steps, scene.n_particles, scene.n_bonds))
 
 
-def _program(e: list, scene: Scene, stages: list[Stage]) -> int:
+def _program(e: list, scene: Scene, stages: list[Stage], resume: Resume | None = None) -> int:
     """Append the stages (operations started and stopped, then a Run each) to ``e``; returns the
-    total number of steps."""
-    active: dict[str, Operation] = {}
+    total number of steps of the program.  Resumed: stages before ``resume.stage`` only keep
+    their books; the operations active in that stage are re-created (``resume_commands``) and
+    it runs the steps it has left."""
+    active: dict[str, tuple[Operation, int]] = {}
     step = 0
+    first = 0 if resume is None else resume.stage
     for s_index, stage in enumerate(stages):
+        quiet = s_index < first
         for name in stage.remove:
             if name not in active:
                 raise ParameterError(f"stage {s_index}: cannot remove operation {name!r}: not active")
-            e += active.pop(name).release(name)
+            released = active.pop(name)[0].release(name)
+            e += [] if quiet else released
         for name, op in stage.add.items():
             if name in active:
                 raise ParameterError(f"stage {s_index}: operation {name!r} is already active")
             for role in op.roles:
                 check_choice(f"stage {s_index} operation {name!r} role", role, scene.roles)
-            e += op.commands(name, step)
+            if s_index > first or resume is None:
+                e += op.commands(name, step)
             if op.release(name):
-                active[name] = op
-        driven = sorted({r for op in active.values() if op.kinematic for r in op.roles})
-        # driven particles leave time integration and damping (fixes keep their group bit)
-        e += ["group lmpdem_mobile clear", "group lmpdem_mobile union all"]
-        if driven:
-            e.append("group lmpdem_mobile subtract lmpdem_mobile " + " ".join(driven))
-        e.append(Run(stage.steps, s_index, stage.name))
+                active[name] = (op, step)
+            elif s_index == first and resume is not None:
+                e += op.resume_commands(name, step)
+        if s_index == first and resume is not None:
+            for name, (op, step0) in active.items():
+                e += op.resume_commands(name, step0)
+        if not quiet:
+            driven = sorted({r for op, _ in active.values() if op.kinematic for r in op.roles})
+            # driven particles leave time integration and damping (fixes keep their group bit)
+            e += ["group lmpdem_mobile clear", "group lmpdem_mobile union all"]
+            if driven:
+                e.append("group lmpdem_mobile subtract lmpdem_mobile " + " ".join(driven))
+            done = resume.done if resume is not None and s_index == first else 0
+            e.append(Run(stage.steps - done, s_index, stage.name))
         step += stage.steps
     return step

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -14,8 +15,35 @@ from . import runtime
 from ..errors import LmpdemError
 
 
+#: (type 0 int / 1 double, values per atom) of the per-atom arrays gathered under MPI
+GATHER = {"x": (1, 3), "v": (1, 3), "f": (1, 3), "omega": (1, 3), "torque": (1, 3), "quat": (1, 4),
+          "radius": (1, 1), "rmass": (1, 1), "type": (0, 1), "molecule": (0, 1)}
+
+
 class LammpsError(LmpdemError):
-    """LAMMPS refused a command of the deck: the message names the command and its place."""
+    """LAMMPS refused a command of the deck: the message names the command and its place, and
+    the setting to change where the cause is known (``HINTS``)."""
+
+
+#: LAMMPS messages whose cause a model setting controls, and what to change
+HINTS = (
+    (re.compile(r"has more than (\d+) contacts"),
+     "raise model.contact_slots (a grain met more unbonded neighbours than it has history slots)"),
+    (re.compile(r"Lost atoms|Out of range atoms|Bond atoms? .*missing|Bond extent|Non-numeric atom coords"),
+     "the run became unstable: lower model.timestep_safety (or model.timestep), or the loading rate"),
+)
+
+
+def lammps_message(exc: Exception) -> str:
+    """LAMMPS' error as one line: without its ERROR prefix, source location and echo of the
+    input line, with the model setting to change where one is known."""
+    text = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+    text = re.sub(r"^ERROR( on proc \d+)?:\s*", "", text)
+    text = re.sub(r"\s*\([^()]*\.(cpp|h):\d+\)\s*$", "", text)
+    for pattern, hint in HINTS:
+        if pattern.search(text):
+            return f"{text}; {hint}"
+    return text
 
 
 @contextlib.contextmanager
@@ -46,9 +74,8 @@ class Engine:
             try:
                 self.lmp.command(line)
             except Exception as exc:  # the lammps module raises plain Exception
-                message = str(exc).strip().removeprefix("ERROR:").strip()
                 at = f" at {where}" if where else ""
-                raise LammpsError(f"LAMMPS stopped{at} `{line}`: {message}") from None
+                raise LammpsError(f"LAMMPS stopped{at} `{line}`: {lammps_message(exc)}") from None
         self.journal.append(line)
         if not line.startswith(("run ", "bond_coeff ")):
             self._setup_done = False  # anything else may need LAMMPS' init/setup again
@@ -66,6 +93,12 @@ class Engine:
         else:
             self.command(f"run {steps} post no", where)
             self._setup_done = True
+
+    def barrier(self) -> None:
+        """Wait until every rank gets here (a collective reduction: a group count)."""
+        if self.nprocs > 1:
+            self.lmp.command("variable lmpdem_barrier equal count(all)")
+            self.lmp.extract_variable("lmpdem_barrier")
 
     def close(self) -> None:
         if self.lmp is not None:
@@ -90,11 +123,14 @@ class Engine:
         return int(self.lmp.extract_setting("world_size"))
 
     def atoms(self, name: str) -> np.ndarray:
-        """Copy of a per-atom array of the local atoms, sorted by atom id."""
+        """Copy of a per-atom array of every atom, sorted by atom id (collective under MPI)."""
         return self.snapshot(name)[name]
 
     def snapshot(self, *names: str) -> dict[str, np.ndarray]:
-        """Copies of several per-atom arrays of the local atoms, sorted by atom id."""
+        """Copies of several per-atom arrays of every atom, sorted by atom id; under MPI
+        gathered from all ranks (collective: every rank must call it)."""
+        if self.nprocs > 1:
+            return self._gathered(names)
         tags = self.lmp.numpy.extract_atom("id")
         order = np.argsort(tags)
         n = len(tags)
@@ -103,14 +139,27 @@ class Engine:
             out[name] = np.array(self.lmp.numpy.extract_atom(name)[:n][order])
         return out
 
+    def _gathered(self, names) -> dict[str, np.ndarray]:
+        n = int(self.lmp.get_natoms())
+        out = {"id": np.arange(1, n + 1)}   # atom ids are 1..N (atom_modify map array)
+        for name in names:
+            dtype, count = GATHER[name]
+            a = np.ctypeslib.as_array(self.lmp.gather_atoms(name, dtype, count))
+            out[name] = a.reshape(n, count) if count > 1 else a.copy()
+        return out
+
     def ids(self) -> np.ndarray:
         return np.sort(np.array(self.lmp.numpy.extract_atom("id")))
 
     def local_array(self, compute_id: str) -> np.ndarray:
-        """Local array (rows: bonds/pairs of this rank) of a compute; empty (0, k) if none."""
+        """Local array (rows: bonds/pairs) of a compute; empty (0, k) if none.  Under MPI the
+        rows of every rank, gathered by LAMMPS through a local dump, on rank 0 (the other ranks
+        get none); collective: every rank must call it."""
         from lammps.constants import LMP_SIZE_COLS, LMP_STYLE_LOCAL, LMP_TYPE_ARRAY, LMP_TYPE_VECTOR
 
         ncols = self.lmp.extract_compute(compute_id, LMP_STYLE_LOCAL, LMP_SIZE_COLS)
+        if self.nprocs > 1:
+            return self._gathered_local(compute_id, ncols)
         if ncols == 0:
             a = self.lmp.numpy.extract_compute(compute_id, LMP_STYLE_LOCAL, LMP_TYPE_VECTOR)
             return np.zeros((0, 1)) if a is None else np.array(a, dtype=float).reshape(-1, 1)
@@ -118,6 +167,16 @@ class Engine:
         if a is None:
             return np.zeros((0, ncols))
         return np.array(a, dtype=float).reshape(-1, ncols)
+
+    def _gathered_local(self, compute_id: str, ncols: int) -> np.ndarray:
+        cols = " ".join(f"c_{compute_id}[{k}]" for k in range(1, ncols + 1)) if ncols else f"c_{compute_id}"
+        name = f"lmpdem_gather_{compute_id}.txt"
+        self.command(f"write_dump all local {name} {cols} modify format float %.17g")
+        if self.rank != 0:
+            return np.zeros((0, max(ncols, 1)))
+        text = (self.workdir / name).read_text().split("ITEM: ENTRIES")[-1].split("\n", 1)[-1]
+        rows = np.array([[float(v) for v in ln.split()] for ln in text.splitlines() if ln.strip()])
+        return rows.reshape(-1, max(ncols, 1))
 
     def global_scalar(self, compute_id: str) -> float:
         from lammps.constants import LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR

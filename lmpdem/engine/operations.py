@@ -10,6 +10,10 @@ from dataclasses import dataclass, field
 from ..errors import ParameterError, check_int, check_positive
 
 
+#: commands that set particle state, which a restart file restores
+STATE_SETTING = ("velocity ", "displace_atoms ")
+
+
 def _num(v) -> str:
     return "NULL" if v is None else repr(float(v))
 
@@ -36,6 +40,12 @@ class Operation:
 
     def release(self, fix_id: str) -> list[str]:
         return [f"unfix {fix_id}"]
+
+    def resume_commands(self, fix_id: str, step0: int) -> list[str]:
+        """The commands that re-create the operation on a run restarted from a restart file:
+        ``commands`` without those that set the state (velocities, displacements), which the
+        restart file holds; fixes of the same id take their state back from it."""
+        return [c for c in self.commands(fix_id, step0) if not c.startswith(STATE_SETTING)]
 
 
 @dataclass(frozen=True)

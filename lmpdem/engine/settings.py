@@ -9,6 +9,11 @@ from ..params import check, param
 from .laws import BOND_LAWS, CONTACT_LAWS, default_contact
 
 
+#: measured on this machine, plugin law, one core (median-like figures): 2D from the paper's prism
+#: and dog-bone runs at 1e-2 /s (bench/validation.json: 4.3-4.6 M), 3D from bench/speed.md (1.8 M)
+PARTICLE_STEPS_PER_S = {2: 4.0e6, 3: 1.8e6}
+
+
 @dataclass(frozen=True)
 class Model:
     """Numerical model of a run (the physics is in the scene's materials).

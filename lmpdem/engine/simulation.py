@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Callable
 
 from . import deck as deckmod
-from .deck import PLUGIN_FILE, Deck, Run
+from .deck import PLUGIN_FILE, Deck, Resume, Run
 from .instance import Engine
 from .laws import BondState, BreakEvent
 from .operations import Stage
@@ -35,11 +35,13 @@ class Simulation:
     """A scene under a model and a program of stages, run through the LAMMPS Python module.
 
     workdir: where the data file, included files and logs go (a temporary folder if None);
-    timestep: the run's time step if already chosen (``settings.resolve_timestep``)."""
+    timestep: the run's time step if already chosen (``settings.resolve_timestep``); resume:
+    continue from a restart file in ``workdir`` (``deck.Resume``): the observers due at the
+    restart's step were called by the run that wrote it and are not called again."""
 
     def __init__(self, scene: Scene, model: Model, stages: list[Stage], workdir=None,
                  outputs: list[str] | None = None, engine_args: list[str] | None = None, comm=None,
-                 timestep: Timestep | None = None):
+                 timestep: Timestep | None = None, resume: Resume | None = None):
         self.scene = scene
         self.model = model
         self.stages = list(stages)
@@ -49,15 +51,36 @@ class Simulation:
             workdir = self._tmp.name
         self.workdir = Path(workdir)
         self.workdir.mkdir(parents=True, exist_ok=True)
-        self.deck: Deck = deckmod.build(scene, model, self.stages, outputs, timestep=timestep)
+        self._outputs, self._args, self._comm = outputs, engine_args, comm
+        self.deck: Deck = deckmod.build(scene, model, self.stages, outputs, timestep=timestep,
+                                        resume=resume)
+        self._resumed = resume is not None
+        self._reload: Resume | None = None
         self.laws = self.deck.meta.laws
         write_files(self.deck, self.workdir)
         self.engine = Engine(self.workdir, engine_args, comm)
         self.observers: list[Observer] = []
         self.stage_index = -1
+        self.stage_start = 0
         self._entry = 0
         self._last_due = None
         self.timestep = self.deck.meta.timestep.dt
+
+    def reload(self, resume: Resume) -> None:
+        """Go on from restart file ``resume`` with a new LAMMPS instance, as a run resumed in
+        another process would (asked for by an observer; done once every observer of this
+        step has run).  A checkpointed run and its resumed copy then take the same path."""
+        self._reload = resume
+
+    def _do_reload(self) -> None:
+        resume, self._reload = self._reload, None
+        self.laws.bond.close()
+        self.engine.close()
+        self.deck = deckmod.build(self.scene, self.model, self.stages, self._outputs,
+                                  timestep=self.deck.meta.timestep, resume=resume)
+        self.laws = self.deck.meta.laws
+        self.engine = Engine(self.workdir, self._args, self._comm)
+        self._entry, self._resumed = 0, True
 
     # -- API --------------------------------------------------------------------------------
     def observe(self, fn: Callable, every: int = 1, trigger: Trigger | None = None) -> None:
@@ -113,6 +136,9 @@ class Simulation:
         for ob in self.observers:
             if ob.trigger.due(step) and ob.fn(self):
                 stop = True
+        if self._reload is not None and not stop:
+            self._do_reload()   # the new deck holds the rest of this stage
+            return True
         return stop
 
     def _run_stage(self, run: Run) -> None:
@@ -121,6 +147,9 @@ class Simulation:
         eng.run(0, where=f"deck line {self._entry} (stage {run.stage} setup)")  # forces of the current state
         self.laws.bond.start(self)
         start = eng.step
+        self.stage_start = start - (self.stages[run.stage].steps - run.steps)  # a resumed stage began earlier
+        if self._resumed:
+            self._last_due, self._resumed = start, False
         end = start + run.steps
         if self._due(start) or run.steps == 0:
             return

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 
 from ..specimen.grading import measure_coeff
+from ..engine.settings import PARTICLE_STEPS_PER_S
 from ..run.loading import Gauge
 from ..model.scene import element_mass, inertia_factor
 
@@ -18,9 +19,6 @@ from ..model.scene import element_mass, inertia_factor
 COORDINATION = {2: 4.0, 3: 6.2}
 #: neighbours of the most crowded small sphere (Gershgorin bound of the time step)
 Z_MAX = {2: 6, 3: 12}
-#: measured on this machine, plugin law, one core (median-like figures): 2D from the paper's prism
-#: and dog-bone runs at 1e-2 /s (bench/validation.json: 4.3-4.6 M), 3D from bench/speed.md (1.8 M)
-PARTICLE_STEPS_PER_S = {2: 4.0e6, 3: 1.8e6}
 #: resident memory per particle and per bond (LAMMPS arrays, neighbour lists, Python copies)
 BYTES_PER_PARTICLE = 2500
 BYTES_PER_BOND = 400

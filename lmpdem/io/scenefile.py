@@ -157,7 +157,18 @@ class SceneSpec:
         spec.plates.check_mode(self.loading().mode)  # before anything is packed
         specimen = build_specimen(spec, progress=progress)
         return UniaxialTest(specimen, self.loading(), self.model(), self.output(),
-                            attrs={"scene": self.to_json(), "scene_source": self.source})
+                            attrs={"scene": self.to_json(), "scene_source": self.source,
+                                   "scene_values": json.dumps(self.values, sort_keys=True)})
+
+    def input_files(self) -> list[Path]:
+        """Files this scene reads besides the scene file (a run must not write over them)."""
+        return []
+
+    def check_ranks(self, nprocs: int) -> None:
+        """Refuse a model that cannot run on ``nprocs`` MPI ranks (before anything runs)."""
+        from ..engine.laws import check_ranks
+
+        check_ranks(self.model(), nprocs)
 
     def program(self):
         """(scene, model, stages, outputs) of a test scene."""
@@ -198,6 +209,19 @@ def load(path, overrides=None) -> SceneSpec:
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise ParameterError(f"{path}: not a valid TOML scene file: {exc}") from None
     return from_dict(params.apply_overrides(doc, overrides), source=str(path))
+
+
+def from_results(path, overrides=None) -> SceneSpec:
+    """The scene of a results file's run (what ``lmpdem run --resume`` continues); overrides
+    must leave it unchanged (the deck is checked)."""
+    from ..run.results import read
+
+    attrs = read(path).attrs
+    if "scene_values" not in attrs:
+        raise ParameterError(f"{path}: written without its scene (not by `lmpdem run`); cannot resume it")
+    doc = attrs["scene_values"]
+    return from_dict(params.apply_overrides(doc if isinstance(doc, dict) else json.loads(doc), overrides),
+                     source=attrs.get("scene_source", ""))
 
 
 def from_dict(doc: dict, source: str = "") -> SceneSpec:

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import ParameterError
 from ..params import check, param
 from ..specimen.geometry import Outline
 from ..specimen.plates import Plates
@@ -38,6 +39,7 @@ MODES = ("compression", "tension")
 #: fix ids of the two plates; each fix's vector is (work [J], axial force on the plate [N],
 #: velocity [m/s], displacement [m]) (lmpdem/work for grain plates, lmpdem/platen for walls)
 PLATE_FIXES = {"bottom": "lmpdem_plate_bottom", "top": "lmpdem_plate_top"}
+MAX_RUN_STEPS = 2**31 - 1   # LAMMPS keeps output intervals in an int
 PLATE_ROLES = {"bottom": "plate_bottom", "top": "plate_top"}
 #: damping tallies of grain plates (their stage operations are named after the roles)
 PLATE_DAMP_TALLIES = tuple(PlateGrains.tally_id(role) for role in PLATE_ROLES.values())
@@ -102,6 +104,11 @@ def uniaxial_stages(loading: UniaxialLoading, plates: Plates, gauge: Gauge, dime
     plates.check_mode(loading.mode)
     v = plate_velocity(loading, gauge)
     steps = max(int(round(loading.strain_limit / (loading.strain_rate * timestep))), 1)
+    if steps > MAX_RUN_STEPS:
+        raise ParameterError(
+            f"the loading needs {steps:.3g} time steps of {timestep:.3g} s, more than LAMMPS runs "
+            f"in one command ({MAX_RUN_STEPS}): raise loading.strain_rate or model.density_scaling, "
+            "lower loading.final_strain, or check material.E_c and material.density")
     if plates.model == "grains":
         ops = {PLATE_ROLES[end]: PlateGrains(PLATE_ROLES[end], vel, gauge.axis, damping)
                for end, vel in (("bottom", 0.0), ("top", v))}

@@ -23,6 +23,13 @@ class Observable:
     def read(self, sim, row: dict) -> dict:
         raise NotImplementedError
 
+    def state(self) -> dict:
+        """What a checkpoint must keep of this observable to resume it (JSON-able)."""
+        return {}
+
+    def restore(self, state: dict) -> None:
+        pass
+
 
 class PlateGauge(Observable):
     """Time, strain, stress, the plates' axial reactions and their relative displacement (from the
@@ -106,8 +113,17 @@ class Energies(Observable):
     def read(self, sim, row):
         if self.meter is None:
             self.meter = EnergyMeter(sim, self.plates)
+            self.meter.ke0 = self.ke0
         e = self.meter.read()
         return {k: e[k] for k in self.TERMS}
+
+    ke0 = None   # kinetic energy at the start of the run (restored on resume)
+
+    def state(self):
+        return {"ke0": self.meter.ke0 if self.meter is not None else self.ke0}
+
+    def restore(self, state):
+        self.ke0 = state["ke0"]
 
 
 class QuasiStatic(Observable):

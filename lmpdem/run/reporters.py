@@ -12,10 +12,12 @@ from __future__ import annotations
 import sys
 import time
 
+from ..engine.deck import Resume
 from ..engine.triggers import Periodic
 from .loading import PLATE_FIXES
 
 HALT_FIX = "lmpdem_halt"
+DUMP_NAME = "dump.lammpstrj"
 STOP_FIX = "lmpdem_stop"
 
 
@@ -34,6 +36,13 @@ class Reporter:
     def finish(self, run) -> None:
         pass
 
+    def state(self) -> dict:
+        """What a checkpoint must keep of this reporter to resume it (JSON-able)."""
+        return {}
+
+    def restore(self, state: dict) -> None:
+        pass
+
 
 class SeriesWriter(Reporter):
     """Every ``every`` steps: the output row and the breaks since the last one, into the file."""
@@ -47,6 +56,12 @@ class SeriesWriter(Reporter):
         run.file.record(row, events[self.n_breaks:])
         self.n_breaks = len(events)
 
+    def state(self):
+        return {"n_breaks": self.n_breaks}
+
+    def restore(self, state):
+        self.n_breaks = state["n_breaks"]
+
 
 class SnapshotWriter(Reporter):
     """A full snapshot (``observables.Snapshot``) at the first output at or past each strain
@@ -55,6 +70,12 @@ class SnapshotWriter(Reporter):
     def __init__(self, every: int, strains):
         self.trigger = Periodic(every)
         self.todo = sorted(abs(float(s)) for s in strains)
+
+    def state(self):
+        return {"todo": self.todo}
+
+    def restore(self, state):
+        self.todo = list(state["todo"])
 
     def report(self, run, row):
         while self.todo and abs(row["strain"]) >= self.todo[0]:
@@ -108,6 +129,42 @@ class ProgressBar(Reporter):
             self.stream.flush()
 
 
+class Checkpoint(Reporter):
+    """Every ``every`` steps (a multiple of the output interval): a LAMMPS restart file of the run
+    in its folder (the last two are kept) and a record in the results file of what it covers and
+    of the Python-side state of every part, so ``lmpdem run --resume OUT.h5`` continues from it.
+
+    After writing one the run goes on from that very file in a new LAMMPS instance
+    (``Simulation.reload``), exactly as a resumed run would: a killed and resumed run repeats
+    the uninterrupted one bit for bit (tests/run/test_resume.py).  (Going on in the same
+    instance is not enough: LAMMPS rebuilds on reading a restart what it otherwise keeps, and
+    the sums of forces then part in the last bit within a few thousand steps.)"""
+
+    NAMES = ("checkpoint.a.restart", "checkpoint.b.restart")
+
+    def __init__(self, every: int):
+        self.trigger = Periodic(every)
+        self.count = 0
+
+    def report(self, run, row):
+        sim = run.sim
+        if row["step"] == sim.stage_start:   # nothing to resume at a stage's first step
+            return
+        name = self.NAMES[self.count % 2]
+        sim.engine.command(f"write_restart {name}")
+        self.count += 1
+        record = {"step": int(row["step"]), "restart": name, "stage": sim.stage_index,
+                  "stage_done": int(row["step"] - sim.stage_start)}
+        run.file.checkpoint({**record, "wall_time": row["wall_time"], "state": run.state()})
+        sim.reload(Resume(name, record["stage"], record["stage_done"]))
+
+    def state(self):
+        return {"count": self.count}
+
+    def restore(self, state):
+        self.count = state["count"]
+
+
 class ThermoLog(Reporter):
     """The plates' work, reactions and displacements and the bond tallies in LAMMPS' own log
     every ``every`` steps, for decks run by ``lmp`` (API runs write no log)."""
@@ -125,14 +182,15 @@ class ThermoLog(Reporter):
 class DumpWriter(Reporter):
     """A LAMMPS dump (``dump.lammpstrj``: MDAnalysis, OVITO) every ``every`` steps."""
 
-    def __init__(self, every: int, name: str = "dump.lammpstrj"):
+    def __init__(self, every: int, name: str = DUMP_NAME):
         self.every = every
         self.name = name
 
     def commands(self, run):
+        # appended: a resumed run goes on writing the dump (cut back to its checkpoint)
         return [f"dump lmpdem_dump all custom {self.every} {self.name} "
                 "id type mol x y z radius vx vy vz fx fy fz",
-                "dump_modify lmpdem_dump sort id"]
+                "dump_modify lmpdem_dump sort id append yes"]
 
 
 class StopBelowPeak(Reporter):

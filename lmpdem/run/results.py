@@ -8,17 +8,28 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
+from ..errors import ParameterError
+
 SERIES_CHUNK = 256
 MODE_CODE = {"tension": 1, "shear": 2}
+#: how a run ended (attribute ``status``); ``complete`` is 1 for the first two only
+STATUSES = ("finished", "stopped", "failed", "interrupted")
+#: attributes written when a run ends (a resumed run removes them until it ends again)
+FINAL_ATTRS = ("status", "complete", "stop_reason", "error_type", "error_message", "error_step",
+               "wall_time_s", "steps", "energy_balance_error_max")
 
 
 class ResultsFile:
-    """Writes one results file (rank 0 only; the other ranks' calls do nothing)."""
+    """Writes one results file (rank 0 only; the other ranks' calls do nothing).
 
-    def __init__(self, path, attrs: dict, rank: int = 0):
+    ``resume``: the checkpoint record of an existing file (``checkpoint_of``) whose run goes on:
+    the file is opened for appending, cut back to what it held at that checkpoint."""
+
+    def __init__(self, path, attrs: dict, rank: int = 0, resume: dict | None = None):
         import h5py
 
         self.rank = rank
@@ -28,6 +39,9 @@ class ResultsFile:
         self.n_breaks = 0
         self.n_snap = 0
         if rank != 0:
+            return
+        if resume is not None:
+            self._reopen(resume)
             return
         # default (earliest) file format: no consistency flags, so a killed run stays readable
         self.f = h5py.File(path, "w")
@@ -77,6 +91,31 @@ class ResultsFile:
         self.n_snap += 1
         self.f.flush()
 
+    def _reopen(self, cp: dict):
+        import h5py
+
+        self.f = h5py.File(self.path, "r+")
+        self.series, self.snapshots, self.breaks = self.f["series"], self.f["snapshots"], self.f["breaks"]
+        self.n, self.n_breaks, self.n_snap = cp["rows"], cp["breaks"], cp["snapshots"]
+        for key in self.series:
+            self.series[key].resize((self.n,))
+        self.breaks.resize((self.n_breaks,))
+        for name in list(self.snapshots):
+            if int(name) >= self.n_snap:
+                del self.snapshots[name]
+        for key in FINAL_ATTRS:
+            self.f.attrs.pop(key, None)
+        self.f.attrs["resumed_from_step"] = cp["step"]
+        self.f.flush()
+
+    def checkpoint(self, record: dict):
+        """Note a checkpoint (its step, restart file, and how much of this file it covers)."""
+        if self.f is None:
+            return
+        self.f.attrs["checkpoint"] = json.dumps({**record, "rows": self.n, "breaks": self.n_breaks,
+                                                 "snapshots": self.n_snap})
+        self.f.flush()
+
     def max_of(self, key: str) -> float:
         """Largest recorded value of a series (NaN if none; rank != 0: NaN)."""
         if self.f is None or key not in self.series or self.n == 0:
@@ -103,12 +142,27 @@ class Results:
         return self.series[key]
 
 
-def read(path) -> Results:
-    """Everything in a results file (also one of a run that was killed: up to its last flush)."""
+def _open(path):
+    """An lmpdem results file, opened for reading; ParameterError naming the file otherwise."""
     import h5py
 
-    # no file lock: the file may be open for writing by a run still going on
-    with h5py.File(path, "r", locking=False) as f:
+    p = Path(path)
+    if not p.is_file():
+        raise ParameterError(f"results file {str(p)!r} does not exist")
+    try:
+        # no file lock: the file may be open for writing by a run still going on
+        f = h5py.File(p, "r", locking=False)
+    except OSError as exc:
+        raise ParameterError(f"{p}: not an HDF5 results file ({str(exc).split(',')[0]})") from None
+    if "lmpdem_version" not in f.attrs:
+        f.close()
+        raise ParameterError(f"{p}: not an lmpdem results file (no lmpdem_version attribute)")
+    return f
+
+
+def read(path) -> Results:
+    """Everything in a results file (also one of a run that was killed: up to its last flush)."""
+    with _open(path) as f:
         attrs = {}
         for k, v in f.attrs.items():
             if isinstance(v, bytes):
@@ -129,3 +183,11 @@ def read(path) -> Results:
                 g = f["snapshots"][name]
                 snaps.append({"attrs": dict(g.attrs), **{k: np.array(g[k]) for k in g}})
     return Results(attrs, series, breaks, snaps)
+
+
+def checkpoint_of(path) -> dict | None:
+    """The last checkpoint record of a results file (None if it has none)."""
+    with _open(path) as f:
+        raw = f.attrs.get("checkpoint")
+    return None if raw is None else json.loads(raw)
+

@@ -76,10 +76,27 @@ def post_peak_shape(strain, stress) -> dict:
             "softened_over_peak_strain": soft / float(e[ip]) if e[ip] > 0 else math.nan}
 
 
+def run_status(attrs: dict, series: dict) -> dict:
+    """How the run of a results file ended: status (finished, stopped, failed, interrupted, or
+    incomplete: no final record, the run was killed or is still going), complete, and one line
+    that says it."""
+    status = attrs.get("status", "incomplete")
+    last = int(series["step"][-1]) if len(series.get("step", [])) else None
+    if status == "incomplete":
+        line = f"incomplete: no final record (killed, or still running); last output at step {last}"
+    elif status in ("failed", "interrupted"):
+        line = f"{status} at step {attrs.get('error_step')}: {attrs.get('error_message', '')}".rstrip(": ")
+    else:
+        line = f"{status}: {attrs.get('stop_reason', '')} at step {attrs.get('steps', last)}"
+    return {"status": status, "complete": bool(attrs.get("complete", 0)), "status_line": line,
+            "stop_reason": attrs.get("stop_reason", "incomplete (no final record)")}
+
+
 def summary(path) -> dict:
+    """The numbers of a results file (see the module docstring), and how its run ended."""
     r = read(path)
     s = r.series
-    out = {"file": str(path)}
+    out = {"file": str(path), **run_status(r.attrs, s)}
     if not s or len(s.get("strain", [])) == 0:
         out["error"] = "no outputs recorded"
         return out
@@ -110,8 +127,6 @@ def summary(path) -> dict:
         "density_scaling": float(r.attrs.get("density_scaling", 1.0)),
         "strain_rate": float(r.attrs.get("strain_rate", math.nan)),
         "final_strain": float(strain[-1]),
-        "stop_reason": r.attrs.get("stop_reason", "incomplete (no final record)"),
-        "complete": bool(r.attrs.get("complete", 0)),
     })
     steps = out["steps"]
     if out["wall_time_s"] > 0:
@@ -133,6 +148,7 @@ def summary(path) -> dict:
 
 
 def format_summary(d: dict) -> str:
+    """The summary as aligned ``key: value`` lines."""
     lines = []
     for k, v in d.items():
         if isinstance(v, float):
@@ -141,3 +157,15 @@ def format_summary(d: dict) -> str:
             v = ", ".join(f"{a} {b:.3g}" for a, b in v.items())
         lines.append(f"{k:>30}: {v}")
     return "\n".join(lines)
+
+
+def json_safe(obj):
+    """The summary with NaN and infinities as None, for standard JSON."""
+    if isinstance(obj, dict):
+        return {k: json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [json_safe(v) for v in obj]
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+

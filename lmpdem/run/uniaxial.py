@@ -11,6 +11,9 @@ package.  ``deck()`` is the deck the run executes (and ``lmpdem export`` writes)
 from __future__ import annotations
 
 import dataclasses
+import hashlib
+import signal
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,17 +21,26 @@ from pathlib import Path
 import numpy as np
 
 from .._version import __version__
-from ..engine.deck import Deck, build
+from ..engine.deck import Deck, Resume, build
+from ..engine.laws import BREAK_LOG
 from ..engine.laws import pick
-from ..engine.settings import Model, resolve_timestep
+from ..engine.settings import PARTICLE_STEPS_PER_S, Model, resolve_timestep
 from ..engine.simulation import Simulation
+from ..errors import Interrupted, ParameterError
 from ..params import check, param
 from ..specimen.builder import Specimen
 from .loading import Gauge, UniaxialLoading, plate_commands, plate_velocity, uniaxial_stages, wall_springs
 from .observables import Energies, Interactions, LateralStrain, PlateGauge, QuasiStatic, Snapshot
-from .reporters import DumpWriter, ProgressBar, SeriesWriter, SnapshotWriter, StopBelowPeak, ThermoLog
+from .reporters import (DUMP_NAME, Checkpoint, DumpWriter, ProgressBar, SeriesWriter, SnapshotWriter,
+                        StopBelowPeak, ThermoLog)
 from .results import ResultsFile
 from .summary import summary
+
+
+LONG_RUN = 1_000_000   # planned steps above which a run writes checkpoints by default
+SAFE_TIMESTEP = 0.7    # dt / stability limit above which the balance error passes 1e-3 (measured:
+                       # docs/reliability.md)
+MANY_STEPS = 50_000_000  # planned steps that earn a warning with the estimated wall time
 
 
 @dataclass(frozen=True)
@@ -40,6 +52,11 @@ class RunOutput:
     dump_every: int = param(0, "also write a LAMMPS dump (dump.lammpstrj for MDAnalysis/OVITO; "
                             "pair/cluster scenes: forces.dump) every N steps (0: none)", lo=0)
     progress: bool = param(True, "progress bar on stderr")
+    checkpoint_every: int | None = param(None, "steps between checkpoints (LAMMPS restart files "
+                                         "for `lmpdem run --resume`; rounded up to a multiple of "
+                                         "output.every); default: a tenth of runs of more than "
+                                         f"{LONG_RUN:.0e} planned steps, none for shorter ones; 0: none",
+                                         lo=0)
     depth_2d: float | None = param(None, "2D stress depth: stress = force / (width x depth_2d); "
                                    "default d50 (docs/conventions.md)", "m", lo=0, lo_open=True)
 
@@ -51,15 +68,26 @@ class Run:
     """A test while it runs: the simulation, the results file and the row of the current step
     (computed once per step, whichever reporter asks first)."""
 
-    def __init__(self, test: "UniaxialTest", sim: Simulation, file: ResultsFile):
+    def __init__(self, test: "UniaxialTest", sim: Simulation, file: ResultsFile, wall0: float = 0.0):
         self.test = test
         self.sim = sim
         self.file = file
         self.laws = sim.laws
         self.rank = sim.engine.rank
         self.snapshot = test.snapshot
-        self.t0 = time.perf_counter()
+        self.t0 = time.perf_counter() - wall0   # a resumed run goes on counting
         self._row = None
+
+    def parts(self) -> list:
+        return self.test.observables + self.test._parts()
+
+    def state(self) -> list:
+        """The Python-side state of every observable and reporter, in order (checkpoints)."""
+        return [p.state() for p in self.parts()]
+
+    def restore(self, states: list) -> None:
+        for p, st in zip(self.parts(), states):
+            p.restore(st)
 
     def row(self) -> dict:
         step = self.sim.step
@@ -114,6 +142,41 @@ class UniaxialTest:
             self.reporters.append(DumpWriter(output.dump_every))
         self.stop = StopBelowPeak(self.every, loading.stop_fraction, self.gauge.area) \
             if loading.stop_fraction > 0 else None
+        cp = output.checkpoint_every
+        if cp is None:
+            cp = self.total_steps // 10 if self.total_steps > LONG_RUN else 0
+        if cp:
+            self.reporters.append(Checkpoint(-(-cp // self.every) * self.every))
+
+    def warnings(self) -> list[str]:
+        """What makes this run untrustworthy or too long, each naming the setting to change
+        (the CLI prints them; ``--strict`` refuses to run).  docs/reliability.md has the cases."""
+        out = []
+        ratio = self.timestep.dt / self.timestep.limit.dt_limit
+        if ratio > SAFE_TIMESTEP:
+            out.append(f"the time step is {ratio:.2f} x the stability limit 2/omega_max (above "
+                       f"{SAFE_TIMESTEP:g} the energy balance degrades): lower model.timestep_safety "
+                       "or model.timestep")
+        if self.total_steps > MANY_STEPS:
+            hours = self.scene.n_particles * self.total_steps / PARTICLE_STEPS_PER_S[self.scene.dimension] / 3600
+            out.append(f"{self.total_steps:.3g} planned steps (more than {MANY_STEPS:.0e}), about "
+                       f"{hours:.3g} h on one core: raise loading.strain_rate or model.density_scaling, "
+                       "or lower loading.final_strain")
+        st, pk = self.specimen.stats, self.specimen.spec.packing
+        if st["unbalanced_force"] > pk.unbalanced_tol:
+            out.append(f"the packing is not settled (unbalanced force ratio {st['unbalanced_force']:.3g} > "
+                       f"packing.unbalanced_tol = {pk.unbalanced_tol:g}): raise packing.max_relax_steps")
+        z = st["coordination_bonds_specimen"]
+        if z < self.scene.dimension + 1:
+            out.append(f"the specimen has {z:.2f} bonds per grain, below {self.scene.dimension + 1} "
+                       "(too few to carry load): raise grading.volume_ratio or specimen.bond_range")
+        beyond = [e for e in self.output.snapshots if abs(e) > self.loading.strain_limit]
+        if beyond:
+            out.append(f"output.snapshots {beyond} lie beyond the final strain "
+                       f"{self.loading.strain_limit:g}: they will not be written")
+        if self.laws.bond.no_resume and any(isinstance(r, Checkpoint) for r in self.reporters):
+            out.append(f"checkpoints are written but cannot be resumed: {self.laws.bond.no_resume}")
+        return out
 
     def add_observable(self, observable) -> None:
         """Record the quantities of ``observable`` at every output (after the built-in ones)."""
@@ -156,29 +219,132 @@ class UniaxialTest:
             "n_bonds": self.scene.n_bonds, "output_every": self.every,
             "specimen_stats": self.specimen.stats, "workdir": str(workdir), **self.attrs}
 
-    def run(self, h5path, workdir=None) -> dict:
+    def run(self, h5path, workdir=None, resume: bool = False) -> dict:
         """Run the test into results file ``h5path`` (its run folder: ``workdir``, default
-        ``h5path`` with suffix .run); returns the summary."""
+        ``h5path`` with suffix .run); returns the summary.  ``resume``: continue the run of that
+        file from its last checkpoint.  However the run ends, the file says how (``status``:
+        finished, stopped by the stop rule, failed with the error and its step, interrupted by
+        SIGINT/SIGTERM); an exception is raised again after the file is closed."""
         h5path = Path(h5path)
         h5path.parent.mkdir(parents=True, exist_ok=True)
         workdir = Path(workdir) if workdir else h5path.with_suffix(".run")
-        sim = Simulation(self.scene, self.model, self.stages, workdir=workdir,
-                         outputs=self.commands(), timestep=self.timestep)
-        run = Run(self, sim, ResultsFile(h5path, self._attrs(sim, workdir), sim.engine.rank))
+        deck_hash = hashlib.sha256(self.deck().text().encode()).hexdigest()
+        cp = self._checkpoint(h5path, workdir, deck_hash) if resume else None
+        if not resume:
+            clear_run_folder(workdir)
+        sim = Simulation(self.scene, self.model, self.stages, workdir=workdir, outputs=self.commands(),
+                         timestep=self.timestep, resume=cp and Resume(cp["restart"], cp["stage"], cp["stage_done"]))
+        attrs = {**self._attrs(sim, workdir), "deck_sha256": deck_hash}
+        run = Run(self, sim, ResultsFile(h5path, attrs, sim.engine.rank, resume=cp),
+                  cp["wall_time"] if cp else 0.0)
+        if cp:
+            run.restore(cp["state"])
         for rep in self._parts():
             if rep.trigger is not None:
                 sim.observe(lambda s, rep=rep: rep.report(run, run.row()), trigger=rep.trigger)
             rep.start(run)
+        end = {"status": "finished", "stop_reason": "final strain"}
+        old = _handle_sigterm()
         try:
             sim.run()
+            if self.stop is not None and self.stop.reason:
+                end = {"status": "stopped", "stop_reason": self.stop.reason}
+        except BaseException as exc:
+            interrupted = isinstance(exc, (KeyboardInterrupt, Interrupted))
+            end = {"status": "interrupted" if interrupted else "failed",
+                   "stop_reason": ("interrupted by " + (str(exc) or "SIGINT")) if interrupted
+                   else f"failed: {type(exc).__name__}",
+                   "error_type": type(exc).__name__, "error_message": str(exc),
+                   "error_step": _step(sim)}
+            raise
         finally:
-            wall = time.perf_counter() - run.t0
-            for rep in self._parts():
-                rep.finish(run)
-            steps = sim.step
-            sim.close()
-            err = run.file.max_of("balance_error")
-            run.file.finish({"wall_time_s": wall, "steps": steps,
-                             "stop_reason": (self.stop and self.stop.reason) or "final strain",
-                             "energy_balance_error_max": err, "complete": 1})
+            _restore_sigterm(old)
+            self._close(run, end)
         return summary(h5path)
+
+    def _close(self, run, end: dict) -> None:
+        wall = time.perf_counter() - run.t0
+        for rep in self._parts():
+            rep.finish(run)
+        steps = _step(run.sim)
+        run.file.finish({**end, "complete": int(end["status"] in ("finished", "stopped")),
+                         "wall_time_s": wall, "steps": steps,
+                         "energy_balance_error_max": run.file.max_of("balance_error")})
+        if end["status"] != "failed":   # after a failure the ranks may not all get here
+            run.sim.engine.barrier()      # every rank reads the file only after rank 0 closed it
+        run.sim.close()
+
+    def _checkpoint(self, h5path, workdir, deck_hash) -> dict:
+        """The checkpoint to resume from, with the run folder's logs cut back to it."""
+        from .results import checkpoint_of, read
+
+        if self.laws.bond.no_resume:
+            raise ParameterError(self.laws.bond.no_resume)
+        cp = checkpoint_of(h5path)
+        if cp is None:
+            raise ParameterError(f"{h5path}: no checkpoint to resume from (output.checkpoint_every "
+                                 "sets how often a run writes them)")
+        attrs = read(h5path).attrs
+        if attrs.get("deck_sha256") != deck_hash:
+            raise ParameterError(f"{h5path}: the scene or lmpdem changed since this run started; "
+                                 "a resumed run must continue the same deck")
+        if attrs.get("complete"):
+            raise ParameterError(f"{h5path}: its run is complete ({attrs.get('stop_reason')}); "
+                                 "nothing to resume")
+        if not (workdir / cp["restart"]).is_file():
+            raise ParameterError(f"{h5path}: its checkpoint {workdir / cp['restart']} is missing")
+        cut_after(workdir / BREAK_LOG, cp["step"], lambda line: int(line.split()[0]))
+        cut_dump(workdir / DUMP_NAME, cp["step"])
+        return cp
+
+
+def _step(sim) -> int | None:
+    try:
+        return sim.step
+    except Exception:   # the engine is gone (closed or never started)
+        return None
+
+
+def _handle_sigterm():
+    """SIGTERM raises Interrupted in the main thread (a run ends cleanly, its file marked)."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def handler(signum, frame):
+        raise Interrupted(signal.Signals(signum).name)
+
+    return signal.signal(signal.SIGTERM, handler)
+
+
+def _restore_sigterm(old) -> None:
+    if old is not None:
+        signal.signal(signal.SIGTERM, old)
+
+
+def cut_after(path: Path, step: int, step_of) -> None:
+    """Drop the lines of a step-ordered log written after ``step`` (a killed run went on past
+    its last checkpoint); comment lines stay."""
+    if not path.is_file():
+        return
+    lines = path.read_text().splitlines(keepends=True)
+    keep = [ln for ln in lines if ln.startswith("#") or not ln.strip() or step_of(ln) <= step]
+    path.write_text("".join(keep))
+
+
+def cut_dump(path: Path, step: int) -> None:
+    """Drop the frames of a LAMMPS text dump written after ``step``."""
+    if not path.is_file():
+        return
+    text = path.read_text()
+    frames = text.split("ITEM: TIMESTEP\n")
+    keep = [f for f in frames[1:] if int(f.split("\n", 1)[0]) <= step]
+    path.write_text(frames[0] + "".join("ITEM: TIMESTEP\n" + f for f in keep))
+
+
+def clear_run_folder(workdir: Path) -> None:
+    """A fresh run starts without the logs, dumps and checkpoints of an earlier run there."""
+    for name in (BREAK_LOG, DUMP_NAME, *Checkpoint.NAMES):
+        for f in [workdir / name, *workdir.glob(name + ".*")]:
+            if f.is_file():
+                f.unlink()
+

@@ -15,16 +15,20 @@ SI units.
 """
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import math
 import os
+import time
+import warnings
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..engine.deck import Model
+from ..errors import LmpdemError, LmpdemWarning
 from ..params import check, param
 from .geometry import Outline
 from ..engine.operations import Grow, Stage
@@ -32,6 +36,7 @@ from ..model.material import Material
 from ..model.scene import Scene
 
 PACKING_VERSION = 1  # bump when the algorithm changes: invalidates caches
+PROGRESS_EVERY_S = 5.0  # seconds between two progress messages of a long packing
 
 
 @dataclass(frozen=True)
@@ -139,26 +144,80 @@ def _settle_timestep(radii, material: Material, dimension: int, masses) -> float
 def pack(outline: Outline, diameters: np.ndarray, material: Material,
          settings: PackingSettings = PackingSettings(),
          workdir=None, progress=None) -> Packing:
-    """Pack ``diameters`` [m] into ``outline`` (see module docstring)."""
+    """Pack ``diameters`` [m] into ``outline`` (see module docstring).  ``progress``: called
+    with a message now and then while a packing is made (not when it comes from the cache)."""
     diameters = np.asarray(diameters, dtype=float)
     key = _key(outline, diameters, material, settings)
     path = cache_dir() / f"{key}.npz"
     if settings.cache and path.is_file():
-        z = np.load(path)
-        return Packing(z["positions"], z["radii"], float(z["unbalanced"]), int(z["steps"]), cached=True)
+        cached = _read_cache(path, len(diameters))
+        if cached is not None:
+            return cached
+    if mpi_world() > 1:
+        return _pack_beside_mpi(outline, diameters, material, settings, path)
+    result = _settle(outline, diameters, material, settings, workdir, progress)
+    if settings.cache:
+        _write_cache(path, result)
+    return result
+
+
+class _Monitor:
+    """Settled when the unbalanced force ratio falls below ``unbalanced_tol`` or the kinetic
+    energy below ``ke_tol`` of its peak (checked after the growth stages)."""
+
+    def __init__(self, settings: PackingSettings, n_grow: int, progress):
+        self.settings, self.n_grow, self.progress = settings, n_grow, progress
+        self.ke_max, self.unbalanced, self.said = 0.0, math.inf, time.perf_counter()
+
+    def __call__(self, sim) -> bool:
+        if sim.stage_index < self.n_grow:
+            return False
+        eng, st = sim.engine, self.settings
+        ke = eng.global_scalar("lmpdem_ke")
+        self.ke_max = max(self.ke_max, ke)
+        mean_contact = eng.global_scalar("lmpdem_fcontact")
+        self.unbalanced = eng.global_scalar("lmpdem_fres") / mean_contact if mean_contact > 0 else 0.0
+        if self.progress and time.perf_counter() - self.said > PROGRESS_EVERY_S:
+            self.said = time.perf_counter()
+            self.progress(f"settling the packing: step {sim.step}, unbalanced force ratio "
+                          f"{self.unbalanced:.2e} (settled below {st.unbalanced_tol:g})")
+        return self.unbalanced < st.unbalanced_tol or (self.ke_max > 0 and ke < st.ke_tol * self.ke_max)
+
+
+def _settle(outline, diameters, material, settings, workdir, progress) -> Packing:
+    """Random placement of the shrunk particles, then growth and frictionless settling."""
+    from ..engine.simulation import Simulation
+    from .grading import measure_coeff
 
     dim = outline.dimension
     rng = np.random.default_rng(settings.seed)
     radii = 0.5 * diameters
     phi0 = settings.placement_ratio or (0.45 if dim == 2 else 0.30)
-    from .grading import measure_coeff
-
     c, p = measure_coeff(dim)
     vi = float(np.sum(c * diameters**p)) / outline.measure()
     s0 = min(1.0, (phi0 / vi) ** (1.0 / dim))
+    if progress:
+        progress(f"placing {len(radii)} particles at random, then settling them (a packing of this "
+                 "size is made once and cached)")
     pos = place(outline, s0 * radii, rng, settings.max_tries)
-
     n_grow = 0 if s0 >= 1.0 else int(math.ceil(math.log(1.0 / s0) / math.log(settings.growth_per_stage)))
+    scene, model, stages, walls = _settling_program(outline, pos, radii, s0, n_grow, material, settings)
+    monitor = _Monitor(settings, n_grow, progress)
+    with Simulation(scene, model, stages, workdir=workdir, outputs=walls) as sim:
+        sim.observe(monitor, every=settings.check_every)
+        sim.run()
+        out = sim.engine.snapshot("x", "radius")
+        steps = sim.step
+    result = Packing(out["x"], out["radius"], monitor.unbalanced, steps)
+    if dim == 2:
+        result.positions[:, 2] = 0.0
+    return result
+
+
+def _settling_program(outline, pos, radii, s0, n_grow, material, settings):
+    """(scene, model, stages, extra commands) of the settling: particles grown from s0 x radii
+    in ``n_grow`` stages, then relaxed inside frictionless walls on the outline."""
+    dim = outline.dimension
     g = (1.0 / s0) ** (1.0 / n_grow) if n_grow else 1.0
     # settling masses: m ~ d (uniform contact frequency); physical masses return for loading
     m_ref = 4.0 / 3.0 * math.pi * radii.max() ** 3 * material.density
@@ -167,7 +226,8 @@ def pack(outline: Outline, diameters: np.ndarray, material: Material,
                   dimension=dim, mass=masses)
     dt = _settle_timestep(radii, material, dim, masses)
     model = Model(bond_law="bpm-python", contact_law="granular", damping=settings.damping,
-                  timestep=dt, contact_classes=24, dynamic_radius=True, skin=0.4 * float(radii.max()) * (g - 1) + 0.2 * float(radii.min()))
+                  timestep=dt, contact_classes=24, dynamic_radius=True,
+                  skin=0.4 * float(radii.max()) * (g - 1) + 0.2 * float(radii.min()))
     stages = [Stage(settings.steps_per_stage, {"grow": Grow("specimen", g, settings.steps_per_stage)},
                     remove=("grow",) if k else (), name=f"grow{k}") for k in range(n_grow)]
     stages.append(Stage(settings.max_relax_steps, remove=("grow",) if n_grow else (), name="relax"))
@@ -177,36 +237,76 @@ def pack(outline: Outline, diameters: np.ndarray, material: Material,
         "tangential linear_nohistory 0 0 damping mass_velocity region lmpdem_outline",
         # weak viscous drag stops rattlers, on which Cundall damping (force-proportional) cannot act
         f"fix lmpdem_drag all viscous {float(masses.min()) / (200 * dt)!r}",
+        # the unbalanced force ratio: mean |resultant| over mean |contact force| (global sums)
+        "variable lmpdem_fres atom sqrt(fx*fx+fy*fy+fz*fz)",
+        "compute lmpdem_fres all reduce ave v_lmpdem_fres",
         "compute lmpdem_pairs all pair/local force",
+        "compute lmpdem_fcontact all reduce aveabs c_lmpdem_pairs inputs local",
         "compute lmpdem_ke all ke"]
-    from ..engine.simulation import Simulation
+    return scene, model, stages, walls
 
-    state = {"ke_max": 0.0, "unbalanced": math.inf}
 
-    def monitor(sim):
-        if sim.stage_index < n_grow:
-            return False
-        eng = sim.engine
-        ke = eng.global_scalar("lmpdem_ke")
-        state["ke_max"] = max(state["ke_max"], ke)
-        f = np.linalg.norm(eng.atoms("f"), axis=1)
-        fc = eng.local_array("lmpdem_pairs")
-        mean_contact = float(np.mean(np.abs(fc[:, 0]))) if len(fc) else 0.0
-        state["unbalanced"] = float(np.mean(f)) / mean_contact if mean_contact > 0 else 0.0
-        if progress:
-            progress(sim.step, state["unbalanced"], ke)
-        return state["unbalanced"] < settings.unbalanced_tol or \
-            (state["ke_max"] > 0 and ke < settings.ke_tol * state["ke_max"])
+def mpi_world() -> int:
+    """The size of the MPI job this process belongs to, from the launcher's environment."""
+    for var in ("PMI_SIZE", "OMPI_COMM_WORLD_SIZE"):
+        if var in os.environ:
+            return int(os.environ[var])
+    return 1
 
-    with Simulation(scene, model, stages, workdir=workdir, outputs=walls) as sim:
-        sim.observe(monitor, every=settings.check_every)
-        sim.run()
-        out = sim.engine.snapshot("x", "radius")
-        steps = sim.step
-    result = Packing(out["x"], out["radius"], state["unbalanced"], steps)
-    if dim == 2:
-        result.positions[:, 2] = 0.0
-    if settings.cache:
-        np.savez(path, positions=result.positions, radii=result.radii,
-                 unbalanced=result.unbalanced, steps=result.steps)
-    return result
+
+def _mpi_rank() -> int:
+    for var in ("PMI_RANK", "OMPI_COMM_WORLD_RANK", "PMIX_RANK"):
+        if var in os.environ:
+            return int(os.environ[var])
+    return 0
+
+
+def _pack_beside_mpi(outline, diameters, material, settings, path: Path) -> Packing:
+    """Under mpiexec the packing is made by one single-rank process that rank 0 starts, and
+    every rank reads it from the cache: LAMMPS' growing-radius atom style fails across ranks
+    (a message-size mismatch in its border exchange, measured with the 2025.7.22 wheel)."""
+    import pickle
+    import subprocess
+    import sys
+
+    # named for this MPI job (its ranks share the launcher's proxy as parent process)
+    job = path.with_suffix(f".{os.getppid()}.job")
+    failed = path.with_suffix(f".{os.getppid()}.failed")
+    if _mpi_rank() == 0:
+        job.write_bytes(pickle.dumps((outline, diameters, material, dataclasses.replace(settings, cache=True))))
+        env = {k: v for k, v in os.environ.items() if not k.startswith(("PMI", "OMPI", "PMIX", "HYDRA", "MPI"))}
+        done = subprocess.run([sys.executable, "-m", "lmpdem.specimen.pack_worker", str(job)], env=env)
+        job.unlink()
+        if done.returncode != 0:
+            failed.write_text(f"exit status {done.returncode}")
+    while not path.is_file() and not failed.is_file():
+        time.sleep(0.2)
+    if failed.is_file():
+        raise LmpdemError(f"packing {path.name} failed in its single-rank process ({failed.read_text()})")
+    p = _read_cache(path, len(diameters))
+    if p is None:
+        raise LmpdemError(f"packing {path} could not be read after it was made")
+    return Packing(p.positions, p.radii, p.unbalanced, p.steps, cached=False)
+
+
+def _read_cache(path: Path, n: int) -> Packing | None:
+    """A cached packing, checked (n particles, finite values); None, with a warning naming
+    the entry, if it is unreadable or wrong (it is then packed again and rewritten)."""
+    try:
+        with np.load(path) as z:
+            p = Packing(z["positions"], z["radii"], float(z["unbalanced"]), int(z["steps"]), cached=True)
+        if p.positions.shape != (n, 3) or p.radii.shape != (n,) or not (
+                np.all(np.isfinite(p.positions)) and np.all(p.radii > 0)):
+            raise ValueError("wrong shape or values")
+        return p
+    except Exception as exc:   # a truncated zip, a foreign file, missing arrays
+        warnings.warn(f"packing cache entry {path} is corrupt ({type(exc).__name__}: {exc}); "
+                      "packing again and replacing it", LmpdemWarning, stacklevel=3)
+        return None
+
+
+def _write_cache(path: Path, p: Packing) -> None:
+    """Written to a temporary file and renamed: a kill never leaves a half-written entry."""
+    tmp = path.with_name(f"{path.stem}.{os.getpid()}.tmp.npz")
+    np.savez(tmp, positions=p.positions, radii=p.radii, unbalanced=p.unbalanced, steps=p.steps)
+    os.replace(tmp, path)

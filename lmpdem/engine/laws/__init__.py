@@ -12,6 +12,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ...errors import LmpdemError
+
 from .bonds import BondLaw, BpmPythonBond, NoBonds, PluginBond, checker_arrays
 from .contacts import AtomTypes, ContactLaw, GranularContact, PluginContact, contact_slots_for
 from .records import (BOND_TALLY, BREAK_LOG, CONTACT_TALLY, SLOTS_MIN, SLOTS_SPARE, BondState,
@@ -34,6 +36,14 @@ class Laws:
 
 def default_contact(bond_law: str) -> str:
     return BOND_LAWS[bond_law].default_contact
+
+
+def check_ranks(model, nprocs: int) -> None:
+    """Refuse, before anything runs, a bond law on more MPI ranks than it can use."""
+    most = BOND_LAWS[model.bond_law].max_ranks
+    if most is not None and nprocs > most:
+        raise LmpdemError(f"model.bond_law = {model.bond_law!r} runs on {most} rank(s), this run has "
+                          f"{nprocs}: run it without mpiexec, or use model.bond_law = 'plugin'")
 
 
 def pick(scene, model) -> Laws:

@@ -22,6 +22,10 @@ class BondLaw:
     #: after a break in shear, the pair's contact measures its overlap from the bond's rest
     #: length (no force jump) rather than from R_A + R_B
     contact_keeps_rest_length = False
+    #: the most MPI ranks the law runs on (None: any number)
+    max_ranks = None
+    #: why a checkpointed run cannot resume with this law ("" if it can)
+    no_resume = ""
 
     def __init__(self, scene, model):
         self.scene = scene
@@ -136,6 +140,9 @@ class BpmPythonBond(BondLaw):
 
     name = "bpm-python"
     default_contact = "granular"
+    max_ranks = 1
+    no_resume = ("bond_law = 'bpm-python' keeps its broken-bond state in Python, which a LAMMPS "
+                 "restart file does not hold; checkpointed runs use bond_law = 'plugin'")
 
     def __init__(self, scene, model):
         super().__init__(scene, model)
