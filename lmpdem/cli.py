@@ -1,4 +1,5 @@
-"""Command line: ``lmpdem run | summary | plot | plan | verify | export | demo | schema``
+"""Command line: ``lmpdem run | summary | plot | plan | verify | export | demo | schema |
+export-packing | export-vtk | export-yade``
 (a thin layer over the Python API)."""
 from __future__ import annotations
 
@@ -84,6 +85,67 @@ def _plan(args) -> int:
     return 0
 
 
+def _export_packing(args) -> int:
+    from .errors import ParameterError
+    from .io import scenefile
+    from .io.packing_files import export_packing
+    from .specimen.builder import build_specimen
+
+    spec = scenefile.load(args.scene, args.set)
+    if not spec.is_specimen:
+        raise ParameterError(f"[{spec.test_scene}] is a test scene: export-packing needs a specimen")
+    specimen = build_specimen(spec.specimen_spec())
+    path = export_packing(specimen, args.output, args.format)
+    print(f"wrote {path} ({specimen.scene.n_particles} spheres)")
+    return 0
+
+
+def _export_vtk(args) -> int:
+    from .io.vtk import export_vtk
+
+    written = export_vtk(args.results, args.output)
+    print(f"wrote {len(written) - 2} snapshots to {args.output}: {written[-2]} (ParaView), "
+          f"{written[-1]} (OVITO, MDAnalysis)")
+    return 0
+
+
+def _export_yade(args) -> int:
+    from .io import scenefile
+    from .io.yade_script import export_yade
+
+    spec = scenefile.load(args.scene, args.set)
+    script, notes = export_yade(spec, args.output)
+    print(f"wrote {script}; run it with: yade -n -x {script.name}  (in {script.parent})")
+    for note in notes:
+        print(f"note: {note}")
+    return 0
+
+
+def _add_export_parsers(sub) -> None:
+    """The subcommands that hand packings and results to other programs (docs/interop.md)."""
+    ep = sub.add_parser("export-packing", help="write the specimen's spheres (text x y z r, or a "
+                        "LAMMPS data file with its bonds)")
+    ep.add_argument("scene", help="scene file (TOML)")
+    ep.add_argument("-o", "--output", required=True, help="packing file (.txt/.csv: text, "
+                    ".data/.lmp: LAMMPS, unless --format)")
+    ep.add_argument("--format", choices=["text", "lammps"], help="default: from the suffix")
+    ep.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override a field")
+    ep.set_defaults(fn=_export_packing)
+
+    ev = sub.add_parser("export-vtk", help="snapshots of a results file as VTK files + .pvd "
+                        "(ParaView) and a LAMMPS dump (OVITO)")
+    ev.add_argument("results", help="results file (HDF5)")
+    ev.add_argument("-o", "--output", required=True, help="output folder")
+    ev.set_defaults(fn=_export_vtk)
+
+    ey = sub.add_parser("export-yade", help="write the equivalent YADE script of a scene")
+    ey.add_argument("scene", help="scene file (TOML)")
+    ey.add_argument("-o", "--output", required=True, help="script file (its packing is written "
+                    "beside it)")
+    ey.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override a field")
+    ey.set_defaults(fn=_export_yade)
+
+
 def _demo(args) -> int:
     from .demo import run_demo
 
@@ -146,6 +208,8 @@ def main(argv=None) -> int:
 
     s = sub.add_parser("schema", help="print the scene-file reference (markdown)")
     s.set_defaults(fn=_schema)
+
+    _add_export_parsers(sub)
 
     args = p.parse_args(argv)
     try:

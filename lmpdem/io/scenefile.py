@@ -26,6 +26,7 @@ from ..run.loading import UniaxialLoading
 from ..run.uniaxial import RunOutput
 from ..specimen.builder import SpecimenSpec
 from ..specimen.geometry import Outline, named_outline
+from ..specimen.imported import PackingSource
 from ..specimen.grading import GradingCurve, Recipe
 from ..specimen.packing import PackingSettings
 from ..specimen.plates import Plates
@@ -51,6 +52,7 @@ SECTIONS = {
     "plates": ((Plates,), (Plates(),)),
     "grading": ((GradingCurve, Recipe), (GradingCurve(), Recipe())),
     "packing": ((PackingSettings,), (PackingSettings(),)),
+    "import": ((PackingSource,), (PackingSource(),)),
     "phases": ((PhaseModel,), (_PHASES,)),
     "material": ((Material,), (_PHASES.concrete,)),
     "aggregate": ((Material,), (_PHASES.aggregate,)),
@@ -115,12 +117,19 @@ class SceneSpec:
                          aggregate=self.material("aggregate"), cement=self.material("cement"),
                          itz=self.material("itz"))
 
+    def packing_source(self) -> PackingSource:
+        """The [import] section; a relative ``file`` is taken from the scene file's folder."""
+        src = self._get("import", PackingSource)
+        if src.file and self.source and not Path(src.file).is_absolute():
+            src = dataclasses.replace(src, file=str(Path(self.source).parent / src.file))
+        return src
+
     def specimen_spec(self) -> SpecimenSpec:
         return self._get("specimen", SpecimenSpec, outline=self.outline(),
                          grading=self._get("grading", GradingCurve),
                          recipe=self._get("grading", Recipe), phases=self.phases(),
                          packing=self._get("packing", PackingSettings),
-                         plates=self._get("plates", Plates))
+                         plates=self._get("plates", Plates), source=self.packing_source())
 
     def model(self) -> Model:
         return self._get("model", Model)
@@ -141,6 +150,8 @@ class SceneSpec:
         if self.is_specimen:
             spec = self.specimen_spec()
             spec.plates.check_mode(self.loading().mode)
+            if spec.source.file and not Path(spec.source.file).is_file():
+                raise ParameterError(f"import.file {spec.source.file!r} does not exist")
         else:
             self.test_spec()
         return self

@@ -130,7 +130,7 @@ class QuasiStatic(Observable):
 
 class Snapshot:
     """Full state at one step: per-atom arrays (ids, positions, velocities, spins, radii, types,
-    roles) and the bond and contact lists with their forces, as the laws supply them."""
+    roles, phases) and the bond and contact lists with their forces, as the laws supply them."""
 
     def commands(self, laws) -> list[str]:
         return laws.bond.snapshot_commands() + laws.contact.snapshot_commands()
@@ -138,7 +138,7 @@ class Snapshot:
     def arrays(self, sim) -> dict:
         a = sim.engine.snapshot("x", "v", "omega", "radius", "type", "molecule")
         out = {"id": a["id"], "x": a["x"], "v": a["v"], "omega": a["omega"], "radius": a["radius"],
-               "type": a["type"], "role": a["molecule"]}
+               "type": a["type"], "role": a["molecule"], "phase": sim.scene.phase[a["id"] - 1]}
         out.update(sim.laws.bond.snapshot(sim.engine))
         out.update(sim.laws.contact.snapshot(sim.engine))
         return out

@@ -17,6 +17,7 @@ from ..errors import ParameterError, check_range
 from ..params import check, param
 from .geometry import Outline
 from .grading import GradingCurve, Recipe, measure_coeff, snap_to_classes
+from .imported import ImportedPacking, PackingSource, check_overlaps, read_packing
 from .packing import Packing, PackingSettings, pack
 from ..model.phases import PhaseModel
 from .plates import Plates
@@ -40,6 +41,7 @@ class SpecimenSpec:
     phases: PhaseModel = field(default_factory=PhaseModel)
     packing: PackingSettings = field(default_factory=PackingSettings)
     plates: Plates = field(default_factory=Plates)
+    source: PackingSource = field(default_factory=PackingSource)
     size_class_ratio: float = param(1.02, "diameters rounded to classes d_k = 1 mm x ratio^k "
                                     "(needed by contact_law granular; 1 = exact)", lo=1, hi=1.5)
     bond_range: float = param(1.0, "lambda: bond every pair with centre distance <= lambda x "
@@ -94,10 +96,16 @@ class Specimen:
 
 
 def build_specimen(spec: SpecimenSpec, progress=None) -> Specimen:
+    """The specimen of ``spec``: its packing generated (or taken from the cache), or read from
+    ``spec.source.file``, then phases, plates and bonds."""
     o = spec.outline
-    d = spec.diameters()
-    pk = pack(o, d, spec.phases.concrete if spec.phases.kind == "one" else spec.phases.aggregate,
-              spec.packing, progress=progress)
+    if spec.source.file:
+        pk = read_packing(spec.source, o)
+        d = 2 * pk.radii
+    else:
+        d = spec.diameters()
+        pk = pack(o, d, spec.phases.concrete if spec.phases.kind == "one" else spec.phases.aggregate,
+                  spec.packing, progress=progress)
     radii = 0.5 * d
     x = pk.positions
     phase = spec.phases.assign(d)
@@ -107,9 +115,11 @@ def build_specimen(spec: SpecimenSpec, progress=None) -> Specimen:
         role[h <= spec.plate_t] = 1
         role[h >= o.height - spec.plate_t] = 2
     phase = np.where(role > 0, spec.phases.plate_phase, phase)
-    bonds = pairs_in_range(x, radii, spec.bond_range)
+    bonds = pairs_in_range(x, radii, spec.bond_range) if pk.bonds is None else pk.bonds
     plate_a, plate_b = role[bonds[:, 0]] > 0, role[bonds[:, 1]] > 0
     bonds = bonds[~(plate_a & plate_b)]
+    if isinstance(pk, ImportedPacking):
+        check_overlaps(pk, radii, bonds, role, spec.source.max_overlap)
     scene = Scene(x, radii, spec.phases.materials, phase, bonds, ROLES, role, o.dimension,
                   interactions=spec.phases.interactions())
     stats = specimen_stats(spec, scene, pk)
@@ -135,4 +145,6 @@ def specimen_stats(spec: SpecimenSpec, scene: Scene, pk: Packing) -> dict:
         "unbalanced_force": float(pk.unbalanced),
         "settle_steps": int(pk.steps),
         "packing_cached": bool(pk.cached),
+        **({"packing_file": pk.path, "packing_file_sha256": pk.sha256}
+           if isinstance(pk, ImportedPacking) else {}),
     }

@@ -67,6 +67,7 @@ class Packing:
     unbalanced: float    # final unbalanced force ratio
     steps: int
     cached: bool = False
+    bonds: np.ndarray | None = None   # (M, 2) bonds the packing brings (an imported file's), or None
 
 
 def cache_dir() -> Path:
