@@ -13,8 +13,9 @@ rules are the same law; bench/yade/failure.py); a scene imports that file with i
 (``[import] use_file_bonds``, ``specimen.bond_range`` = YADE's detection factor);
 ``lmpdem export-yade`` writes the YADE script, ``yade -n -x -j1`` runs it, ``lmpdem run`` runs the
 scene at dt x 0.99, 1, 1.01.  ``--overlap`` keeps the generated radii (bonded pairs overlap) and
-sets lmpdem's ``model.tension_break = "end"``, YADE's rule.  Writes bench/yade/writer_check.json
-(or writer_check_overlap.json) and bench/yade_writer.md.
+sets lmpdem's ``model.tension_break = "end"``, YADE's rule.  ``--strain-rate`` (default 1/s)
+changes the loading rate.  Writes bench/yade/writer_check[_overlap][_rateR].json; the numbers
+are discussed in bench/yade_writer.md.
 """
 from __future__ import annotations
 
@@ -49,7 +50,7 @@ d_max = 4e-3
 
 [loading]
 mode = "compression"
-strain_rate = 1.0
+strain_rate = {rate!r}
 final_strain = 0.006
 stop_fraction = 0.8
 
@@ -97,11 +98,13 @@ def lmpdem_case(results: Path) -> dict:
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--overlap", action="store_true", help="generated radii, tension_break = end")
+    ap.add_argument("--strain-rate", type=float, default=1.0, help="loading strain rate [1/s]")
     a = ap.parse_args(argv)
     from lmpdem.io.yade_script import read_yade_results
 
     OUT.mkdir(parents=True, exist_ok=True)
-    (OUT / "base.toml").write_text(BASE.format(specimen="", model="", more=""))
+    fill = {"rate": a.strain_rate}
+    (OUT / "base.toml").write_text(BASE.format(specimen="", model="", more="", **fill))
     sh(LMPDEM + ["export-packing", "base.toml", "-o", "packing.data"])
     if a.overlap:
         name, scale, specimen, model = "overlap", 1.0, "", 'tension_break = "end"\n'
@@ -112,7 +115,7 @@ def main(argv=None):
         specimen, model = f"bond_range = {1.0 / scale + 0.01!r}\n", ""
     more = f'[import]\nfile = "{packing}"\nuse_file_bonds = true\n'
     scene = OUT / f"{name}.toml"
-    scene.write_text(BASE.format(specimen=specimen, model=model, more=more))
+    scene.write_text(BASE.format(specimen=specimen, model=model, more=more, **fill))
     print(sh(LMPDEM + ["export-yade", scene.name, "-o", f"yade_{name}/case.py"]))
     sh(["yade", "-n", "-x", "-j1", f"yade_{name}/case.py"])
     y = read_yade_results(OUT / f"yade_{name}" / "case.csv")
@@ -127,12 +130,14 @@ def main(argv=None):
     keys = ("young_modulus", "peak_stress", "broken_at_peak")
     spread = {k: [min(r[k] for r in runs.values()), max(r[k] for r in runs.values())] for k in keys}
     ref = runs["1.0"]
-    out = {"command": ".venv/bin/python bench/yade/writer_check.py" + (" --overlap" if a.overlap else ""),
+    tag = ("_overlap" if a.overlap else "") + (f"_rate{a.strain_rate:g}" if a.strain_rate != 1.0 else "")
+    out = {"command": "bench/yade/writer_check.py " + " ".join(argv if argv is not None else sys.argv[1:]),
+           "strain_rate": a.strain_rate,
            "radius_scale": scale, "yade": y, "lmpdem": runs, "lmpdem_range": spread,
            "yade_over_lmpdem": {k: y[k] / ref[k] if ref[k] else None for k in keys},
            "yade_within_lmpdem_range": {k: spread[k][0] <= y[k] <= spread[k][1] for k in keys}}
     print(json.dumps({k: v for k, v in out.items() if k not in ("lmpdem",)}, indent=1))
-    (HERE / f"writer_check{'_overlap' if a.overlap else ''}.json").write_text(json.dumps(out, indent=1))
+    (HERE / f"writer_check{tag}.json").write_text(json.dumps(out, indent=1))
 
 
 if __name__ == "__main__":

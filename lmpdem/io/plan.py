@@ -1,6 +1,7 @@
 """``lmpdem plan``: what a scene will cost, without packing anything heavy.
 
-Counts come from the grading curve and the recipe in closed form (``Recipe.expected_count``);
+Counts come from the grading curve and the recipe in closed form (``Recipe.expected_count``), or
+from the imported packing file;
 bonds from the coordination numbers lmpdem's settled packings show (measured on the paper's 2D
 and 3D presets, docs/specimens.md); the time step from the stiffest contact of the smallest
 spheres (a Gershgorin bound with ``Z_MAX`` neighbours, as lmpdem's exact limit is not known before
@@ -37,7 +38,12 @@ def plan(spec) -> dict:
     model = spec.model()
     o = sp.outline
     g = sp.grading
-    n = sp.expected_count()
+    if sp.source.file:   # an imported packing: its own count
+        from ..specimen.imported import read_packing
+
+        n = float(len(read_packing(sp.source, o).radii))
+    else:
+        n = sp.expected_count()
     dim = o.dimension
     z = COORDINATION[dim]
     n_bonds = 0.5 * z * n

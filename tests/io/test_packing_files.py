@@ -110,3 +110,11 @@ def test_cli_malformed_packing_exits_2_naming_file_and_line(tmp_path, command):
     (line,) = out.stderr.strip().splitlines()
     assert line == ("lmpdem: error: bad.txt:4: 3 values, expected 4 "
                     "(import.columns = 'x y z r')")
+
+
+def test_plan_counts_the_imported_spheres(specimen, tmp_path):
+    from lmpdem.io.plan import plan
+
+    export_packing(specimen, tmp_path / "p.txt")
+    (tmp_path / "s.toml").write_text(SCENE + '[import]\nfile = "p.txt"\n')
+    assert plan(scenefile.load(tmp_path / "s.toml"))["expected_particles"] == specimen.scene.n_particles
