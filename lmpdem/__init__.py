@@ -23,13 +23,14 @@ from .run.summary import summary
 from .run.uniaxial import RunOutput, UniaxialTest
 from .specimen.builder import Specimen, SpecimenSpec, build_specimen
 from .specimen.geometry import Outline, named_outline
+from .specimen.imported import PackingSource
 from .specimen.grading import GradingCurve, Recipe
 from .specimen.packing import PackingSettings
 from .specimen.plates import Plates
 
 __all__ = ["BondState", "BreakEvent", "CONCRETE", "Displace", "Force", "GradingCurve", "Hold",
            "LmpdemError", "Material", "Model", "Move", "Observable", "Orbit", "Outline",
-           "PackingSettings", "ParameterError", "Periodic", "PhaseModel", "Plates", "Recipe",
+           "PackingSettings", "PackingSource", "ParameterError", "Periodic", "PhaseModel", "Plates", "Recipe",
            "Reporter", "RunOutput", "Scene", "Simulation", "Specimen", "SpecimenSpec",
            "StabilityError", "Stage", "Trigger", "UniaxialLoading", "UniaxialTest", "__version__",
            "build_specimen", "named_outline", "read_results", "summary"]

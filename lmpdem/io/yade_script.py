@@ -17,7 +17,9 @@ Masses and rotational inertias are lmpdem's (2D cylinders, density scaling).  Ne
 damping = Cundall alpha, no gravity.  Plates "grains": the plate grains with blockedDOFs along
 the axis (and their rotations) and a prescribed velocity, free across it; grains of one plate do
 not interact (groupMask + avoidSelfInteractionMask).  Plates "wall": two frictionless boxes, the
-top one moving.  Plates "rigid" has no counterpart here and is refused.  2D: every body keeps
+top one moving; a grain crossing a platen at the start gets unp = its overlap (lmpdem's delta_0;
+made cohesive without strength and not fragile, so that YADE keeps it: unp follows a grain that
+leaves the platen, lmpdem's delta_0 does not).  Plates "rigid" has no counterpart here and is refused.  2D: every body keeps
 z = 0 and turns about z only.  SI units.
 """
 from __future__ import annotations
@@ -114,6 +116,17 @@ for a, b, kn, ks, tan_mu, fn_max, fs_max in rows(P["bonds"]):
     i.phys.cohesionBroken = False
     i.phys.fragile = True
     i.phys.unp = i.geom.penetrationDepth   # stress-free at the initial distance (lmpdem's r0)
+if P["plates"] == "wall":   # a grain crossing a platen starts stress-free too (lmpdem's delta_0)
+    for b in list(O.bodies):
+        if isinstance(b.shape, Sphere):
+            h, r = b.state.pos[AXIS], b.shape.radius
+            for role in [role for role, cross in ((1, h - r < 0), (2, h + r > P["height"])) if cross]:
+                i = utils.createInteraction(plate_ids[role][0], b.id)
+                # "cohesive" without strength and not fragile: kept (plastic) when it separates,
+                # not recreated at the full overlap
+                i.phys.cohesionBroken, i.phys.fragile = False, False
+                i.phys.normalAdhesion = i.phys.shearAdhesion = 0.0
+                i.phys.unp = i.geom.penetrationDepth
 
 
 def plate(role):
@@ -123,7 +136,7 @@ def plate(role):
 
 
 def intact():
-    return sum(1 for i in O.interactions if i.isReal and not i.phys.cohesionBroken)
+    return sum(1 for i in O.interactions if i.isReal and not i.phys.cohesionBroken and i.phys.fragile)
 
 
 start = {role: plate(role)[0] for role in (1, 2)}
@@ -195,7 +208,7 @@ def _params(test, stem: str) -> dict:
                        "friction": math.atan(mat.tan_mu), "density": float(mat.density)}
                       for k, mat in enumerate(sc.phases)],
         "platen_young": PLATEN_STIFFNESS_FACTOR * max(float(mat.E_c) for mat in sc.phases),
-        "platen_bottom": bottom, "platen_top": top, "platen_extents": extents,
+        "platen_bottom": bottom, "platen_top": top, "platen_extents": extents, "height": float(o.height),
     }
 
 

@@ -1,5 +1,8 @@
 """Concrete specimens: grading -> packing -> phases -> plates -> bonds -> Scene.
 
+The packing is generated (``packing.pack``) or read from a file (``SpecimenSpec.source``,
+``imported``: then used as the settled positions, bonded by the same rule or by the file's bonds).
+
 After settling every touching (or overlapping) pair gets a bond whose rest length is its current
 distance, so the specimen starts stress-free ("all contact forces between spheres were deleted");
 the friction angle then takes its final value through the phase materials.  The grains whose

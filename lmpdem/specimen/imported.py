@@ -90,7 +90,7 @@ class ImportedPacking(Packing):
     sha256: str = ""
 
 
-def file_format(source: PackingSource, path: Path, text: str) -> str:
+def file_format(source: PackingSource, text: str) -> str:
     """'text' or 'lammps' (auto: a LAMMPS data file has a header line 'N atoms')."""
     if source.format != "auto":
         return source.format
@@ -108,7 +108,7 @@ def read_packing(source: PackingSource, outline: Outline) -> ImportedPacking:
         text = raw.decode()
     except UnicodeDecodeError:
         raise ParameterError(f"{path}: not a text file") from None
-    fmt = file_format(source, path, text)
+    fmt = file_format(source, text)
     if fmt == "text":
         if source.use_file_bonds:
             raise ParameterError(f"{path}: import.use_file_bonds needs a LAMMPS data file with a "
