@@ -4,6 +4,7 @@
 #include "bond_lmpdem_cohfrict.h"
 #include "compute_lmpdem_tally.h"
 #include "fix_lmpdem_energy.h"
+#include "fix_lmpdem_adaptive.h"
 #include "fix_lmpdem_peakstop.h"
 #include "fix_lmpdem_platen.h"
 #include "pair_lmpdem_contact.h"
@@ -47,6 +48,8 @@ const Style STYLES[] = {
      &make2<FixLmpdemPlaten>},
     {"fix", "lmpdem/peakstop", "stop rule: a variable below a fraction of its peak", nullptr,
      &make2<FixLmpdemPeakStop>},
+    {"fix", "lmpdem/adaptive", "plate speed that follows a quasi-static indicator", nullptr,
+     &make2<FixLmpdemAdaptive>},
 };
 }    // namespace
 

@@ -1,0 +1,185 @@
+"""Speed against error: every cost knob of a run against a converged reference of the paper's
+2D cases, with the run-to-run scatter (bench/report.md, section "Speed against error").
+
+Cases (plates: the paper's free plate grains): the 2D one-phase compression prism and tension
+dog-bone, area convention (inputs/compression_2d.toml, inputs/tension_2d.toml), and the same at
+the paper's counts (layer convention) for the wall-time goals.  Each run is a scene file plus
+`--set` overrides, run by the `lmpdem` CLI into out/speed_error/NAME.h5.  For each run: E, peak
+stress, strain at peak, the energy dissipated up to the first output after the peak where the
+stress is below half the peak, and the wall time; errors relative to the case's reference (the
+slowest rate, half the default time step); the scatter is the spread of runs whose time step
+differs by 1 %.
+
+    .venv/bin/python bench/speed_error.py --run [--jobs 2] [--quick]
+    .venv/bin/python bench/speed_error.py            # collect, write bench/results/speed_error.json
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(ROOT))
+
+import compact_json  # noqa: E402
+from lmpdem import read_results  # noqa: E402
+from lmpdem.run.summary import summary  # noqa: E402
+
+OUT = ROOT / "out" / "speed_error"
+RESULTS = HERE / "results"
+LAYER = ["specimen.measure_2d=layer", "specimen.layer_depth=0.0032", "output.depth_2d=0.0032"]
+SCENES = {"c": "inputs/compression_2d.toml", "t": "inputs/tension_2d.toml"}
+# per case: the reference rate (converged) and the rates of the rate knob [1/s]
+REF_RATE = {"c": 0.01, "t": 0.001}
+RATES = {"c": (1.0, 0.3, 0.1, 0.03, 0.01), "t": (0.1, 0.03, 0.01, 0.003)}
+BASE_RATE = {"c": 0.03, "t": 0.01}   # the rate the other knobs are varied at
+
+
+def _runs(quick: bool) -> dict:
+    """name -> (case, scene, overrides, {knob: value})."""
+    runs = {}
+
+    def add(name, case, sets, **knob):
+        runs[name] = (case, SCENES[case[0]], sets, knob)
+
+    for c in ("c", "t"):
+        ref = REF_RATE[c]
+        for f in (1.0, 0.99, 1.01):   # the reference and its scatter (time step +-1 %)
+            add(f"{c}_ref_dt{f}", c, [f"loading.strain_rate={ref}", f"model.timestep_safety={0.1 * f!r}"],
+                kind="reference", dt_factor=f)
+        for rate in RATES[c]:
+            add(f"{c}_rate{rate}", c, [f"loading.strain_rate={rate}"], kind="rate", value=rate)
+        base = [f"loading.strain_rate={BASE_RATE[c]}"]
+        for f in (0.99, 1.01):        # scatter at the base setting
+            add(f"{c}_base_dt{f}", c, base + [f"model.timestep_safety={0.2 * f!r}"], kind="scatter", dt_factor=f)
+        for s in (0.1, 0.4, 0.7):
+            add(f"{c}_safety{s}", c, base + [f"model.timestep_safety={s}"], kind="timestep_safety", value=s)
+        for a in (0.05, 0.12):
+            add(f"{c}_damping{a}", c, base + [f"model.damping={a}"], kind="damping", value=a)
+        for every in (20, 2000):
+            add(f"{c}_every{every}", c, base + [f"output.every={every}"], kind="output_every", value=every)
+        for plates in ("rigid",) + (("wall",) if c == "c" else ()):
+            add(f"{c}_plates_{plates}", c, base + [f"plates.model={plates}"], kind="plates", value=plates)
+        add(f"{c}_dmin0.5", c, base + ["grading.d_min=0.0005"], kind="d_min", value=0.5e-3)
+        add(f"{c}_ranks2", c, base + ["__ranks=2"], kind="ranks", value=2)
+        # the paper's counts (layer convention): reference and fast settings for the goals
+        for rate in (REF_RATE[c], 0.1 if c == "c" else 0.01, 0.3 if c == "c" else 0.03):
+            for ranks in ((1,) if rate == REF_RATE[c] else (1, 2)):
+                add(f"{c}L_rate{rate}_ranks{ranks}", c + "L", [f"loading.strain_rate={rate}", *LAYER]
+                    + ([f"__ranks={ranks}"] if ranks > 1 else []), kind="goal", value=rate, ranks=ranks)
+    if quick:
+        runs = {k: v for k, v in runs.items() if k.endswith(("rate1.0", "rate0.1", "dt1.0")) and "L_" not in k
+                and not k.startswith("t_ref")}
+    return runs
+
+
+def command(name, spec):
+    case, scene, sets, knob = spec
+    ranks = next((int(s.split("=")[1]) for s in sets if s.startswith("__ranks=")), 1)
+    cmd = [str(ROOT / ".venv" / "bin" / "lmpdem"), "run", scene, "-o", str(OUT / f"{name}.h5"),
+           "--overwrite", "--json", "--set", "output.progress=false"]
+    for s in sets:
+        if not s.startswith("__"):
+            cmd += ["--set", s]
+    if ranks > 1:
+        cmd = [str(ROOT / ".venv" / "bin" / "mpiexec"), "-n", str(ranks)] + cmd
+    return cmd
+
+
+def run(item):
+    name, spec = item
+    OUT.mkdir(parents=True, exist_ok=True)
+    env = dict(os.environ, LMPDEM_CACHE=str(ROOT / "out" / "cache"), OMP_NUM_THREADS="1")
+    print("running", name, flush=True)
+    with open(OUT / f"{name}.json", "w") as fo, open(OUT / f"{name}.log", "w") as fe:
+        subprocess.run(command(name, spec), cwd=ROOT, env=env, stdout=fo, stderr=fe)
+
+
+def dissipated_to_half_peak(series) -> float:
+    """Energy dissipated (damping + friction + broken bonds) up to the first output after the
+    peak with |stress| below half the peak (NaN if the run never got there)."""
+    s = np.abs(series["stress"])
+    ip = int(np.argmax(s))
+    after = np.flatnonzero(s[ip:] < 0.5 * s[ip])
+    if not len(after):
+        return float("nan")
+    i = ip + int(after[0])
+    return float(series["D_damping"][i] + series["D_friction"][i] + series["D_broken"][i])
+
+
+def measure(name) -> dict | None:
+    path = OUT / f"{name}.h5"
+    if not path.exists():
+        return None
+    d = summary(path)
+    if not d.get("complete"):
+        return None
+    r = read_results(path)
+    return {"E": d["young_modulus"], "peak": d["peak_stress"], "strain_at_peak": abs(d["strain_at_peak"]),
+            "dissipated": dissipated_to_half_peak(r.series), "wall_s": d["wall_time_s"],
+            "steps": d["steps"], "n_particles": d["n_particles"]}
+
+
+QUANTITIES = ("E", "peak", "strain_at_peak", "dissipated")
+
+
+def collect(runs) -> dict:
+    rows = {n: {"case": s[0], **s[3], "command": " ".join(["lmpdem"] + command(n, s)[1:]).replace(str(ROOT) + "/", ""),
+                **(measure(n) or {})} for n, s in runs.items()}
+    out = {"runs": rows, "references": {}, "scatter": {}}
+    for case in ("c", "t", "cL", "tL"):
+        refs = [r for r in rows.values() if r["case"] == case and r.get("kind") in ("reference", "goal")
+                and "E" in r and (r.get("kind") == "reference" or r.get("value") == REF_RATE[case[0]])]
+        if not refs:
+            continue
+        ref = {q: float(np.nanmean([r[q] for r in refs])) for q in QUANTITIES}
+        out["references"][case] = ref
+        spread = {q: float(np.nanmax([r[q] for r in refs]) - np.nanmin([r[q] for r in refs])) / abs(ref[q])
+                  if len(refs) > 1 else float("nan") for q in QUANTITIES}
+        base = [r for r in rows.values() if r["case"] == case and r.get("kind") == "scatter" and "E" in r]
+        base_spread = {q: float(np.nanmax([r[q] for r in base]) - np.nanmin([r[q] for r in base])) / abs(ref[q])
+                       if len(base) > 1 else float("nan") for q in QUANTITIES}
+        out["scatter"][case] = {"reference": spread, "base": base_spread}
+        for r in rows.values():
+            if r["case"] == case and "E" in r:
+                r["error"] = {q: (r[q] - ref[q]) / abs(ref[q]) for q in QUANTITIES}
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--run", action="store_true")
+    ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--quick", action="store_true", help="a few runs only (minutes)")
+    ap.add_argument("--only", nargs="*", help="run names or prefixes")
+    a = ap.parse_args()
+    runs = _runs(a.quick)
+    if a.run:
+        todo = [(n, s) for n, s in runs.items() if (not a.only or any(n.startswith(p) for p in a.only))
+                and measure(n) is None]
+        # MPI runs alone, the rest a job per core
+        solo = [t for t in todo if "__ranks=2" in t[1][2]]
+        with ThreadPoolExecutor(max_workers=a.jobs) as pool:
+            list(pool.map(run, [t for t in todo if t not in solo]))
+        for t in solo:
+            run(t)
+    RESULTS.mkdir(exist_ok=True)
+    data = collect(runs)
+    (RESULTS / "speed_error.json").write_text(compact_json.dumps(data))
+    for name, r in data["runs"].items():
+        if "E" in r:
+            err = r.get("error", {})
+            print(f"{name:28s} E {r['E'] / 1e9:6.2f} peak {r['peak'] / 1e6:6.2f} at {r['strain_at_peak'] * 100:.4f} % "
+                  f"dissipated {r['dissipated']:.3g} J  wall {r['wall_s']:7.1f} s  errors "
+                  + " ".join(f"{q} {v * 100:+.1f}%" for q, v in err.items()))
+    print(json.dumps(data["scatter"], indent=1))
+
+
+if __name__ == "__main__":
+    main()
