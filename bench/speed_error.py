@@ -7,8 +7,8 @@ the paper's counts (layer convention) for the wall-time goals.  Each run is a sc
 `--set` overrides, run by the `lmpdem` CLI into out/speed_error/NAME.h5.  For each run: E, peak
 stress, strain at peak, the energy dissipated up to the first output after the peak where the
 stress is below half the peak, and the wall time; errors relative to the case's reference (the
-slowest rate, half the default time step); the scatter is the spread of runs whose time step
-differs by 1 %.
+mean of the slowest rate at the default time step and at +-1 %); the scatter is the spread of
+runs whose time step differs by 1 %, at the reference and at the base setting.
 
     .venv/bin/python bench/speed_error.py --run [--jobs 2] [--quick]
     .venv/bin/python bench/speed_error.py            # collect, write bench/results/speed_error.json
@@ -29,16 +29,20 @@ sys.path.insert(0, str(ROOT))
 
 import compact_json  # noqa: E402
 from lmpdem import read_results  # noqa: E402
+from lmpdem.model.timestep import DEFAULT_SAFETY  # noqa: E402
 from lmpdem.run.summary import summary  # noqa: E402
 
 OUT = ROOT / "out" / "speed_error"
 RESULTS = HERE / "results"
 LAYER = ["specimen.measure_2d=layer", "specimen.layer_depth=0.0032", "output.depth_2d=0.0032"]
 SCENES = {"c": "inputs/compression_2d.toml", "t": "inputs/tension_2d.toml"}
-# per case: the reference rate (converged) and the rates of the rate knob [1/s]
-REF_RATE = {"c": 0.01, "t": 0.001}
-RATES = {"c": (1.0, 0.3, 0.1, 0.03, 0.01), "t": (0.1, 0.03, 0.01, 0.003)}
+# per case: the reference rate (the slowest; converged where the next faster rate agrees with
+# it within the scatter) and the rates of the rate knob [1/s]
+REF_RATE = {"c": 0.01, "t": 0.003}
+RATES = {"c": (1.0, 0.3, 0.1, 0.03), "t": (0.1, 0.03, 0.01)}
 BASE_RATE = {"c": 0.03, "t": 0.01}   # the rate the other knobs are varied at
+# adaptive loading: the fast rate and the slow rates it falls back to [1/s]
+ADAPTIVE = {"c": (1.0, (0.1, 0.03, 0.01)), "t": (0.1, (0.01, 0.003))}
 
 
 def _runs(quick: bool) -> dict:
@@ -51,13 +55,25 @@ def _runs(quick: bool) -> dict:
     for c in ("c", "t"):
         ref = REF_RATE[c]
         for f in (1.0, 0.99, 1.01):   # the reference and its scatter (time step +-1 %)
-            add(f"{c}_ref_dt{f}", c, [f"loading.strain_rate={ref}", f"model.timestep_safety={0.1 * f!r}"],
+            add(f"{c}_ref_dt{f}", c, [f"loading.strain_rate={ref}"]
+                + ([f"model.timestep_safety={DEFAULT_SAFETY * f!r}"] if f != 1.0 else []),
                 kind="reference", dt_factor=f)
         for rate in RATES[c]:
             add(f"{c}_rate{rate}", c, [f"loading.strain_rate={rate}"], kind="rate", value=rate)
+        fast, slows = ADAPTIVE[c]
+        for slow in slows:
+            add(f"{c}_adaptive{fast}-{slow}", c, [f"loading.strain_rate={slow}", f"loading.adaptive_rate={fast}"],
+                kind="adaptive", value=slow, fast=fast)
+        slow = slows[-1]              # the controller's own knobs: a stricter target, a lower ceiling
+        add(f"{c}_adaptive{fast}-{slow}_target1e-4", c, [f"loading.strain_rate={slow}",
+            f"loading.adaptive_rate={fast}", "loading.adaptive_target=1e-4"], kind="adaptive", value=slow,
+            fast=fast, target=1e-4)
+        add(f"{c}_adaptive{fast / 3:.3g}-{slow}", c, [f"loading.strain_rate={slow}",
+            f"loading.adaptive_rate={fast / 3:.3g}"], kind="adaptive", value=slow, fast=float(f"{fast / 3:.3g}"))
         base = [f"loading.strain_rate={BASE_RATE[c]}"]
         for f in (0.99, 1.01):        # scatter at the base setting
-            add(f"{c}_base_dt{f}", c, base + [f"model.timestep_safety={0.2 * f!r}"], kind="scatter", dt_factor=f)
+            add(f"{c}_base_dt{f}", c, base + [f"model.timestep_safety={DEFAULT_SAFETY * f!r}"],
+                kind="scatter", dt_factor=f)
         for s in (0.1, 0.4, 0.7):
             add(f"{c}_safety{s}", c, base + [f"model.timestep_safety={s}"], kind="timestep_safety", value=s)
         for a in (0.05, 0.12):
@@ -69,13 +85,18 @@ def _runs(quick: bool) -> dict:
         add(f"{c}_dmin0.5", c, base + ["grading.d_min=0.0005"], kind="d_min", value=0.5e-3)
         add(f"{c}_ranks2", c, base + ["__ranks=2"], kind="ranks", value=2)
         # the paper's counts (layer convention): reference and fast settings for the goals
-        for rate in (REF_RATE[c], 0.1 if c == "c" else 0.01, 0.3 if c == "c" else 0.03):
-            for ranks in ((1,) if rate == REF_RATE[c] else (1, 2)):
-                add(f"{c}L_rate{rate}_ranks{ranks}", c + "L", [f"loading.strain_rate={rate}", *LAYER]
-                    + ([f"__ranks={ranks}"] if ranks > 1 else []), kind="goal", value=rate, ranks=ranks)
+        cl = c + "L"
+        add(f"{cl}_ref", cl, [f"loading.strain_rate={ref}", *LAYER], kind="reference")
+        for rate in RATES[c][:3]:
+            add(f"{cl}_rate{rate}", cl, [f"loading.strain_rate={rate}", *LAYER], kind="rate", value=rate)
+        for f in (0.99, 1.01):        # the scatter where the goals are met
+            add(f"{cl}_base_dt{f}", cl, [f"loading.strain_rate={RATES[c][2]}", *LAYER,
+                f"model.timestep_safety={DEFAULT_SAFETY * f!r}"], kind="scatter", dt_factor=f)
+        for slow in slows[:2]:
+            add(f"{cl}_adaptive{fast}-{slow}", cl, [f"loading.strain_rate={slow}",
+                f"loading.adaptive_rate={fast}", *LAYER], kind="adaptive", value=slow, fast=fast)
     if quick:
-        runs = {k: v for k, v in runs.items() if k.endswith(("rate1.0", "rate0.1", "dt1.0")) and "L_" not in k
-                and not k.startswith("t_ref")}
+        runs = {k: v for k, v in runs.items() if k in ("c_rate1.0", "c_rate0.1", "c_adaptive1.0-0.1", "t_rate0.1")}
     return runs
 
 
@@ -134,8 +155,7 @@ def collect(runs) -> dict:
                 **(measure(n) or {})} for n, s in runs.items()}
     out = {"runs": rows, "references": {}, "scatter": {}}
     for case in ("c", "t", "cL", "tL"):
-        refs = [r for r in rows.values() if r["case"] == case and r.get("kind") in ("reference", "goal")
-                and "E" in r and (r.get("kind") == "reference" or r.get("value") == REF_RATE[case[0]])]
+        refs = [r for r in rows.values() if r["case"] == case and r.get("kind") == "reference" and "E" in r]
         if not refs:
             continue
         ref = {q: float(np.nanmean([r[q] for r in refs])) for q in QUANTITIES}
@@ -149,7 +169,21 @@ def collect(runs) -> dict:
         for r in rows.values():
             if r["case"] == case and "E" in r:
                 r["error"] = {q: (r[q] - ref[q]) / abs(ref[q]) for q in QUANTITIES}
+        out.setdefault("pareto", {})[case] = pareto([(n, r) for n, r in rows.items()
+                                                     if r["case"] == case and "error" in r])
     return out
+
+
+def pareto(named_rows) -> list[str]:
+    """Runs no other run beats in both wall time and error (the larger of |E| and |peak|
+    error), fastest first."""
+    pts = sorted(((r["wall_s"], max(abs(r["error"]["E"]), abs(r["error"]["peak"])), n) for n, r in named_rows))
+    front, best = [], float("inf")
+    for _, err, name in pts:
+        if err < best:
+            front.append(name)
+            best = err
+    return front
 
 
 def main():

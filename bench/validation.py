@@ -37,7 +37,8 @@ FIGS = ROOT / "docs" / "figures"
 LAYER = ["specimen.measure_2d=layer", "specimen.layer_depth=0.0032", "output.depth_2d=0.0032"]
 TENSION_3D = ["loading.mode=tension", "loading.final_strain=0.002", "model.damping=0.1"]
 PLATES = ("grains", "rigid", "wall")
-LAMBDAS = (1.0, 1.1, 1.2, 1.3, 1.4, 1.5)
+# 2D reaches the paper's bond coordination z = 5-6 by lambda 1.1, 3D its z = 11 near 1.4
+LAMBDAS = {"2dL": (1.0, 1.1, 1.2, 1.3), "3d": (1.0, 1.1, 1.2, 1.3, 1.4)}
 
 
 def _runs() -> dict:
@@ -66,12 +67,14 @@ def _runs() -> dict:
 def _lambda_runs() -> dict:
     """Bond range lambda (specimen.bond_range) on the paper's 2D counts and on the 3D cube."""
     runs = {}
-    for lam in LAMBDAS:
+    for lam in LAMBDAS["2dL"]:
         b = [f"specimen.bond_range={lam}"]
         runs[f"lambda{lam:.1f}_compression_2dL"] = ("inputs/compression_2d.toml",
                                                     ["loading.strain_rate=0.1"] + LAYER + b)
         runs[f"lambda{lam:.1f}_tension_2dL"] = ("inputs/tension_2d.toml",
                                                 ["loading.strain_rate=0.01"] + LAYER + b)
+    for lam in LAMBDAS["3d"]:
+        b = [f"specimen.bond_range={lam}"]
         runs[f"lambda{lam:.1f}_compression_3d"] = ("inputs/cube_3d_30mm.toml", b)
         runs[f"lambda{lam:.1f}_tension_3d"] = ("inputs/cube_3d_30mm.toml", TENSION_3D + b)
     return runs
@@ -198,7 +201,7 @@ def crack_figure(rows, plt):
 def lambda_figure(rows, plt):
     fig, axes = plt.subplots(1, 4, figsize=(15, 3.8))
     for ax, case in zip(axes, ("compression_2dL", "tension_2dL", "compression_3d", "tension_3d")):
-        for lam in LAMBDAS:
+        for lam in LAMBDAS[case.split("_")[1]]:
             name = f"lambda{lam:.1f}_{case}"
             if name in rows:
                 e, s = _curve(name)
@@ -267,7 +270,7 @@ def lambda_table(rows):
     out = ["| lambda | case | grains | bonds/grain z (specimen) | E [GPa] | E over t = d_min [GPa] | peak [MPa] | at [%] | "
            "re-hardening / softened at | wall [s] |", "|---|---|---|---|---|---|---|---|---|---|"]
     for case in ("compression_2dL", "tension_2dL", "compression_3d", "tension_3d"):
-        for lam in LAMBDAS:
+        for lam in LAMBDAS[case.split("_")[1]]:
             d = rows.get(f"lambda{lam:.1f}_{case}")
             if d is None:
                 continue

@@ -223,6 +223,7 @@ class PlateGrains(Operation):
     velocity: float = 0.0
     axis: int = 2
     damping: float = 0.0
+    velocity_variable: str = ""   # the axial speed follows this equal-style variable (from ``velocity``)
     kinematic = True
     separates = True
 
@@ -235,8 +236,14 @@ class PlateGrains(Operation):
         v[self.axis] = repr(float(self.velocity))
         v = " ".join(v)
         cmds = [f"neigh_modify exclude molecule/intra {self.role}",
-                f"velocity {self.role} set {v} units box",
-                f"fix {fix_id} {self.role} move linear {v} units box"]
+                f"velocity {self.role} set {v} units box"]
+        if self.velocity_variable:
+            # displacement NULL, velocity given: fix move integrates x += v dt on that axis
+            speed = ["NULL", "NULL", "NULL"]
+            speed[self.axis] = f"v_{self.velocity_variable}"
+            cmds.append(f"fix {fix_id} {self.role} move variable NULL NULL NULL {' '.join(speed)}")
+        else:
+            cmds.append(f"fix {fix_id} {self.role} move linear {v} units box")
         if self.damping > 0:
             a = repr(float(self.damping))
             cmds += [f"fix {fix_id}_damp {self.role} damping/cundall {a} 0.0",

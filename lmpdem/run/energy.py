@@ -5,7 +5,9 @@ W        external work of the plates on the specimen (fix lmpdem/work or lmpdem/
 E_e      elastic energy stored in bonds and contacts, normal and tangential parts, and in the
          grains' contacts with platens (plates.model "wall")
 E_k      kinetic energy, translational and rotational (I = 2/5 m r^2; 2D discs 1/2 m r^2),
-         counted from its value at the start (the top plate moves from step 0)
+         counted from its value at the start (the top plate moves from step 0); the axial
+         kinetic energy of driven plate grains is left out where their speed changes
+         (adaptive loading): the drive sets it, no force of the specimen does work for it
 D_*      cumulative dissipation: frictional sliding (sliding bonds and contacts), Cundall
          damping (fix lmpdem/damping/tally), and energy released by broken bonds
 The relative balance error is |W - (E_e + dE_k + D)| / max(|W|, E_e + dE_k + D).
@@ -47,6 +49,10 @@ class EnergyMeter:
         self.sim = sim
         self.plates = plates
         self.ke0 = None
+        self.v0 = None   # top plate speed at the start [m/s]
+        self.m_top = 0.0
+        if plates is not None and plates.model == "grains":
+            self.m_top = float(sim.scene.masses()[sim.scene.indices("plate_top")].sum())
 
     def read(self) -> dict:
         sim, eng = self.sim, self.sim.engine
@@ -66,9 +72,11 @@ class EnergyMeter:
             if not self.plates.has_grains:
                 e["E_wall"] = sum(float(eng.fix_vector(fid, 5)[4]) for fid in PLATE_FIXES.values())
         ke = e["E_kin_trans"] + e["E_kin_rot"]
+        v = float(eng.fix_vector(PLATE_FIXES["top"], 4)[2]) if self.m_top else 0.0
         if self.ke0 is None:
-            self.ke0 = ke
-        e["dE_kin"] = ke - self.ke0
+            self.ke0, self.v0 = ke, v
+        # zero at constant rate: the driven plate's kinetic energy is no state of the specimen
+        e["dE_kin"] = ke - self.ke0 - 0.5 * self.m_top * (v * v - self.v0 * self.v0)
         stored = e["E_n_bond"] + e["E_s_bond"] + e["E_n_contact"] + e["E_s_contact"] + e["E_wall"]
         internal = stored + e["dE_kin"] + e["D_damping"] + e["D_broken"] + \
             (0.0 if math.isnan(e["D_friction"]) else e["D_friction"])

@@ -40,6 +40,7 @@ MODES = ("compression", "tension")
 #: velocity [m/s], displacement [m]) (lmpdem/work for grain plates, lmpdem/platen for walls)
 PLATE_FIXES = {"bottom": "lmpdem_plate_bottom", "top": "lmpdem_plate_top"}
 MAX_RUN_STEPS = 2**31 - 1   # LAMMPS keeps output intervals in an int
+ADAPTIVE_VELOCITY = "lmpdem_vtop"   # variable with the top plate's speed under adaptive loading
 PLATE_ROLES = {"bottom": "plate_bottom", "top": "plate_top"}
 #: damping tallies of grain plates (their stage operations are named after the roles)
 PLATE_DAMP_TALLIES = tuple(PlateGrains.tally_id(role) for role in PLATE_ROLES.values())
@@ -57,9 +58,21 @@ class UniaxialLoading:
                                        "(compression), 0.06 % (tension)", lo=0, hi=0.5, lo_open=True)
     stop_fraction: float = param(0.0, "stop when |stress| falls below this fraction of the peak "
                                  "after the peak (0: never)", lo=0, hi=1, hi_open=True)
+    adaptive_rate: float | None = param(None, "adaptive loading (plates.model grains): the strain "
+                                        "rate while the specimen stays quasi-static; the plate "
+                                        "slows down to loading.strain_rate when the kinetic energy "
+                                        "of the specimen passes adaptive_target x its elastic "
+                                        "energy (None: constant rate)", "1/s", lo=0, hi=10,
+                                        lo_open=True)
+    adaptive_target: float = param(1e-3, "adaptive loading: the kinetic/elastic energy ratio of "
+                                   "the specimen above which the plate slows down", lo=0, hi=1,
+                                   lo_open=True)
 
     def __post_init__(self):
         check(self, "loading")
+        if self.adaptive_rate is not None and self.adaptive_rate < self.strain_rate:
+            raise ParameterError(f"loading.adaptive_rate = {self.adaptive_rate:g} /s must be at least "
+                                 f"loading.strain_rate = {self.strain_rate:g} /s (the slowest rate)")
 
     @property
     def sign(self) -> int:
@@ -91,9 +104,10 @@ class Gauge:
         return cls(length, width * depth, outline.axis)
 
 
-def plate_velocity(loading: UniaxialLoading, gauge: Gauge) -> float:
-    """Top plate velocity [m/s] along the loading axis (positive: away from the bottom plate)."""
-    return loading.sign * loading.strain_rate * gauge.length
+def plate_velocity(loading: UniaxialLoading, gauge: Gauge, rate: float | None = None) -> float:
+    """Top plate velocity [m/s] along the loading axis at ``rate`` (default the strain rate)
+    (positive: away from the bottom plate)."""
+    return loading.sign * (loading.strain_rate if rate is None else rate) * gauge.length
 
 
 def uniaxial_stages(loading: UniaxialLoading, plates: Plates, gauge: Gauge, dimension: int,
@@ -109,9 +123,16 @@ def uniaxial_stages(loading: UniaxialLoading, plates: Plates, gauge: Gauge, dime
             f"the loading needs {steps:.3g} time steps of {timestep:.3g} s, more than LAMMPS runs "
             f"in one command ({MAX_RUN_STEPS}): raise loading.strain_rate or model.density_scaling, "
             "lower loading.final_strain, or check material.E_c and material.density")
+    if loading.adaptive_rate is not None and plates.model != "grains":
+        raise ParameterError(f"loading.adaptive_rate needs plates.model = 'grains' (got {plates.model!r})")
     if plates.model == "grains":
-        ops = {PLATE_ROLES[end]: PlateGrains(PLATE_ROLES[end], vel, gauge.axis, damping)
-               for end, vel in (("bottom", 0.0), ("top", v))}
+        top = {}
+        if loading.adaptive_rate is not None:   # the speed follows fix lmpdem/adaptive (reporters)
+            top = {"velocity": plate_velocity(loading, gauge, loading.adaptive_rate),
+                   "velocity_variable": ADAPTIVE_VELOCITY}
+        ops = {PLATE_ROLES["bottom"]: PlateGrains(PLATE_ROLES["bottom"], 0.0, gauge.axis, damping),
+               PLATE_ROLES["top"]: PlateGrains(PLATE_ROLES["top"], top.pop("velocity", v), gauge.axis,
+                                               damping, **top)}
     elif plates.model == "rigid":
         ops = {"plates": RigidPlates(PLATE_ROLES["bottom"], (PLATE_ROLES["top"],), (0.0, v),
                                      gauge.axis, dimension)}

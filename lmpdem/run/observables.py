@@ -46,7 +46,8 @@ class PlateGauge(Observable):
         f_top, f_bot = float(top[1]), float(bot[1])
         return {"step": eng.step, "time": eng.time, "strain": disp / self.gauge.length,
                 "stress": 0.5 * (-f_top + f_bot) / self.gauge.area,
-                "force_top": f_top, "force_bottom": f_bot, "displacement": disp}
+                "force_top": f_top, "force_bottom": f_bot, "displacement": disp,
+                "velocity_top": float(top[2])}
 
 
 def _id_list(ids) -> str:
@@ -113,17 +114,18 @@ class Energies(Observable):
     def read(self, sim, row):
         if self.meter is None:
             self.meter = EnergyMeter(sim, self.plates)
-            self.meter.ke0 = self.ke0
+            self.meter.ke0, self.meter.v0 = self.ke0, self.v0
         e = self.meter.read()
         return {k: e[k] for k in self.TERMS}
 
-    ke0 = None   # kinetic energy at the start of the run (restored on resume)
+    ke0 = v0 = None   # kinetic energy and top plate speed at the start (restored on resume)
 
     def state(self):
-        return {"ke0": self.meter.ke0 if self.meter is not None else self.ke0}
+        m = self.meter if self.meter is not None else self
+        return {"ke0": m.ke0, "v0": m.v0}
 
     def restore(self, state):
-        self.ke0 = state["ke0"]
+        self.ke0, self.v0 = state["ke0"], state["v0"]
 
 
 class QuasiStatic(Observable):

@@ -14,7 +14,10 @@ import time
 
 from ..engine.deck import Resume
 from ..engine.triggers import Periodic
-from .loading import PLATE_FIXES
+from ..errors import ParameterError
+from ..model.scene import inertia_factor
+from .energy import EROT_COMPUTE
+from .loading import ADAPTIVE_VELOCITY, PLATE_FIXES
 
 HALT_FIX = "lmpdem_halt"
 DUMP_NAME = "dump.lammpstrj"
@@ -198,7 +201,9 @@ class StopBelowPeak(Reporter):
     has fallen below ``fraction`` x its largest value so far.
 
     LAMMPS itself evaluates it (plugin fix ``lmpdem/peakstop``; ``fix halt`` ends a deck run by
-    ``lmp``), and the API run stops on the same fix at the same step."""
+    ``lmp``), and the API run stops on the same fix at the same step.  Where the bond law counts
+    its breaks in LAMMPS, the rule waits for the first break: before it, a drop is the elastic
+    wave the plate's start sends through the specimen at fast rates, not failure."""
 
     def __init__(self, every: int, fraction: float, area: float):
         self.trigger = Periodic(every)
@@ -210,7 +215,9 @@ class StopBelowPeak(Reporter):
     def commands(self, run):
         top, bot = PLATE_FIXES["top"], PLATE_FIXES["bottom"]
         n = self.every
-        return [f"variable lmpdem_stress equal 0.5*(-f_{top}[2]+f_{bot}[2])/{self.area!r}",
+        broken = run.laws.bond.broken_expression()
+        armed = f"*(({broken})>0)" if broken else ""
+        return [f"variable lmpdem_stress equal 0.5*(-f_{top}[2]+f_{bot}[2])/{self.area!r}{armed}",
                 f"fix {STOP_FIX} all lmpdem/peakstop {n} v_lmpdem_stress {self.fraction!r}",
                 f"variable {STOP_FIX} equal f_{STOP_FIX}",
                 f"fix {HALT_FIX} all halt {n} v_{STOP_FIX} > 0.5 error continue message no"]
@@ -220,3 +227,54 @@ class StopBelowPeak(Reporter):
             self.reason = f"stress below {self.fraction:g} x peak"
             return True
         return None
+
+
+class AdaptiveRate(Reporter):
+    """Adaptive quasi-static loading (``loading.adaptive_rate``).  The indicator is the kinetic
+    energy of the specimen grains about the affine velocity field (axial speed growing linearly
+    from the bottom plate to the top plate), rotation included, over the elastic energy stored in bonds and
+    contacts.  The top plate starts at the fast rate; every ``every`` steps plugin fix
+    ``lmpdem/adaptive`` halves its speed (down to ``loading.strain_rate``) while the indicator
+    exceeds ``loading.adaptive_target`` and raises it by 10 % (up to the fast rate) while it stays
+    below a quarter of that.  LAMMPS carries the rule, so an exported deck loads the same way;
+    the speed is recorded (``velocity_top``)."""
+
+    def __init__(self, every: int, target: float, fast: float, slow: float):
+        self.every, self.target, self.fast, self.slow = every, target, fast, slow
+
+    def commands(self, run):
+        bond, contact = run.laws.bond.elastic_energy_expression(), run.laws.contact.elastic_energy_expression()
+        if bond is None or contact is None:
+            raise ParameterError("loading.adaptive_rate needs the plugin laws (model.bond_law and "
+                                 "model.contact_law 'plugin'): the others keep their energies in Python")
+        sc, ax = run.scene, run.gauge.axis
+        z0, z1 = (float(sc.positions[sc.indices(r), ax].mean()) for r in ("plate_bottom", "plate_top"))
+        names = ("x", "y", "z")[:sc.dimension]
+        parts = [f"(v{a}-v_{ADAPTIVE_VELOCITY}*({a}-{z0!r})/{z1 - z0!r})^2" if i == ax else f"v{a}^2"
+                 for i, a in enumerate(names)]
+        parts.append(f"{inertia_factor(sc.dimension, sc.mass_2d)!r}*radius^2*("
+                     + "+".join(f"c_{EROT_COMPUTE}_w[{k}]^2" for k in (1, 2, 3)) + ")")
+        return [f"variable lmpdem_ke_nonaffine atom mass*({'+'.join(parts)})/2",
+                "compute lmpdem_ke_specimen specimen reduce sum v_lmpdem_ke_nonaffine",
+                f"variable lmpdem_kinetic_ratio equal c_lmpdem_ke_specimen/({bond}+{contact}+1e-300)",
+                f"fix lmpdem_adapt all lmpdem/adaptive {self.every} v_lmpdem_kinetic_ratio "
+                f"{self.target!r} {self.fast!r} {self.slow!r}",
+                f"variable {ADAPTIVE_VELOCITY} equal f_lmpdem_adapt"]
+
+
+class StopAtStrain(Reporter):
+    """End the test at the first output where |strain| reaches ``final`` (adaptive loading: the
+    number of steps is not known in advance); LAMMPS carries it (``fix halt``)."""
+
+    def __init__(self, every: int, final: float, length: float):
+        self.trigger = Periodic(every)
+        self.every, self.final, self.length = every, final, length
+
+    def commands(self, run):
+        top, bot = PLATE_FIXES["top"], PLATE_FIXES["bottom"]
+        return [f"variable lmpdem_strain_reached equal abs(f_{top}[4]-f_{bot}[4])/{self.length!r}>={self.final!r}",
+                f"fix lmpdem_final_strain all halt {self.every} v_lmpdem_strain_reached > 0.5 error continue message no"]
+
+    def report(self, run, row):
+        return run.sim.lmp.extract_variable("lmpdem_strain_reached") > 0.5
+

@@ -7,6 +7,7 @@ rank 0 writes.  ``read`` returns everything in a file.  SI units.
 from __future__ import annotations
 
 import json
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -15,6 +16,7 @@ import numpy as np
 from ..errors import ParameterError
 
 SERIES_CHUNK = 256
+FLUSH_S = 1.0   # seconds of outputs a killed run may lose at most
 MODE_CODE = {"tension": 1, "shear": 2}
 #: how a run ended (attribute ``status``); ``complete`` is 1 for the first two only
 STATUSES = ("finished", "stopped", "failed", "interrupted")
@@ -24,7 +26,9 @@ FINAL_ATTRS = ("status", "complete", "stop_reason", "error_type", "error_message
 
 
 class ResultsFile:
-    """Writes one results file (rank 0 only; the other ranks' calls do nothing).
+    """Writes one results file (rank 0 only; the other ranks' calls do nothing).  Rows are held
+    back and written in blocks (at least every FLUSH_S seconds): one row at a time, HDF5's
+    per-dataset bookkeeping cost 70 ms per output.
 
     ``resume``: the checkpoint record of an existing file (``checkpoint_of``) whose run goes on:
     the file is opened for appending, cut back to what it held at that checkpoint."""
@@ -35,9 +39,11 @@ class ResultsFile:
         self.rank = rank
         self.path = path
         self.f = None
-        self.n = 0
+        self.n = 0            # rows recorded (written or held back)
         self.n_breaks = 0
         self.n_snap = 0
+        self._rows, self._new_breaks, self._ds = [], [], {}
+        self._written = time.monotonic()
         if rank != 0:
             return
         if resume is not None:
@@ -58,31 +64,49 @@ class ResultsFile:
         self.f.flush()
 
     def record(self, row: dict, new_breaks=()):
+        """One output row and the breaks since the last one; written with the rows before it
+        at least every FLUSH_S seconds (and before a snapshot, a checkpoint and the end)."""
         if self.f is None:
             return
-        for key, value in row.items():
-            if key not in self.series:
-                self.series.create_dataset(key, shape=(self.n,), maxshape=(None,),
-                                           chunks=(SERIES_CHUNK,), dtype="f8",
-                                           fillvalue=np.nan)
-            ds = self.series[key]
-            ds.resize((self.n + 1,))
-            ds[self.n] = value
+        self._rows.append(row)
+        self._new_breaks.extend(new_breaks)
         self.n += 1
-        for key in self.series:
-            if self.series[key].shape[0] < self.n:
-                self.series[key].resize((self.n,))
-        if new_breaks:
-            arr = np.array([(e.step, e.time, e.id_a, e.id_b, MODE_CODE[e.mode], e.x, e.y, e.z, e.F_n,
-                             e.F_s, e.energy) for e in new_breaks], dtype=self.breaks.dtype)
+        if time.monotonic() - self._written >= FLUSH_S:
+            self.write()
+
+    def write(self):
+        """Write the rows and breaks held back and flush the file (a killed run's file holds
+        everything up to here)."""
+        if self.f is None:
+            return
+        n0 = self.n - len(self._rows)
+        keys = list(dict.fromkeys(k for row in self._rows for k in row))
+        for key in keys:
+            ds = self._ds.get(key)
+            if ds is None:
+                ds = self._ds[key] = self.series.create_dataset(
+                    key, shape=(n0,), maxshape=(None,), chunks=(SERIES_CHUNK,), dtype="f8",
+                    fillvalue=np.nan)
+            ds.resize((self.n,))
+            ds[n0:self.n] = [row.get(key, np.nan) for row in self._rows]
+        for key, ds in self._ds.items():
+            if key not in keys and ds.shape[0] < self.n:
+                ds.resize((self.n,))
+        if self._new_breaks:
+            e = self._new_breaks
+            arr = np.array([(b.step, b.time, b.id_a, b.id_b, MODE_CODE[b.mode], b.x, b.y, b.z, b.F_n,
+                             b.F_s, b.energy) for b in e], dtype=self.breaks.dtype)
             self.breaks.resize((self.n_breaks + len(arr),))
             self.breaks[self.n_breaks:] = arr
             self.n_breaks += len(arr)
+        self._rows, self._new_breaks = [], []
         self.f.flush()
+        self._written = time.monotonic()
 
     def snapshot(self, attrs: dict, arrays: dict):
         if self.f is None:
             return
+        self.write()
         g = self.snapshots.create_group(f"{self.n_snap:05d}")
         for k, v in attrs.items():
             g.attrs[k] = v
@@ -96,6 +120,7 @@ class ResultsFile:
 
         self.f = h5py.File(self.path, "r+")
         self.series, self.snapshots, self.breaks = self.f["series"], self.f["snapshots"], self.f["breaks"]
+        self._ds = {key: self.series[key] for key in self.series}
         self.n, self.n_breaks, self.n_snap = cp["rows"], cp["breaks"], cp["snapshots"]
         for key in self.series:
             self.series[key].resize((self.n,))
@@ -112,19 +137,24 @@ class ResultsFile:
         """Note a checkpoint (its step, restart file, and how much of this file it covers)."""
         if self.f is None:
             return
+        self.write()
         self.f.attrs["checkpoint"] = json.dumps({**record, "rows": self.n, "breaks": self.n_breaks,
                                                  "snapshots": self.n_snap})
         self.f.flush()
 
     def max_of(self, key: str) -> float:
         """Largest recorded value of a series (NaN if none; rank != 0: NaN)."""
-        if self.f is None or key not in self.series or self.n == 0:
+        if self.f is None:
+            return float("nan")
+        self.write()
+        if key not in self.series or self.n == 0:
             return float("nan")
         return float(np.nanmax(self.series[key][: self.n]))
 
     def finish(self, attrs: dict):
         if self.f is None:
             return
+        self.write()
         for k, v in attrs.items():
             self.f.attrs[k] = v if isinstance(v, (int, float, str)) else json.dumps(v)
         self.f.close()

@@ -31,7 +31,7 @@ from ..params import check, param
 from ..specimen.builder import Specimen
 from .loading import Gauge, UniaxialLoading, plate_commands, plate_velocity, uniaxial_stages, wall_springs
 from .observables import Energies, Interactions, LateralStrain, PlateGauge, QuasiStatic, Snapshot
-from .reporters import (DUMP_NAME, Checkpoint, DumpWriter, ProgressBar, SeriesWriter, SnapshotWriter,
+from .reporters import (DUMP_NAME, AdaptiveRate, Checkpoint, DumpWriter, StopAtStrain, ProgressBar, SeriesWriter, SnapshotWriter,
                         StopBelowPeak, ThermoLog)
 from .results import ResultsFile
 from .summary import summary
@@ -41,6 +41,7 @@ LONG_RUN = 1_000_000   # planned steps above which a run writes checkpoints by d
 SAFE_TIMESTEP = 0.7    # dt / stability limit above which the balance error passes 1e-3 (measured:
                        # docs/reliability.md)
 MANY_STEPS = 50_000_000  # planned steps that earn a warning with the estimated wall time
+ADAPTIVE_EVERY = 100     # steps between two decisions of the adaptive loading
 
 
 @dataclass(frozen=True)
@@ -128,7 +129,9 @@ class UniaxialTest:
         self.stages = uniaxial_stages(loading, self.plates, self.gauge, o.dimension,
                                       self.timestep.dt, self.model.damping)
         self.total_steps = sum(s.steps for s in self.stages)
-        self.every = output.every or max(1, self.total_steps // 400)
+        # adaptive loading: about 400 outputs at the fast rate, more where it slows down
+        fast = loading.strain_rate / (loading.adaptive_rate or loading.strain_rate)
+        self.every = output.every or max(1, int(self.total_steps * fast) // 400)
         self.attrs = dict(attrs or {})
         self.observables = [PlateGauge(self.gauge), LateralStrain(scene, o, spec.grading.d_max),
                             Interactions(), Energies(scene, self.plates, self.laws),
@@ -142,6 +145,10 @@ class UniaxialTest:
             self.reporters.append(DumpWriter(output.dump_every))
         self.stop = StopBelowPeak(self.every, loading.stop_fraction, self.gauge.area) \
             if loading.stop_fraction > 0 else None
+        if loading.adaptive_rate is not None:
+            speed = [plate_velocity(loading, self.gauge, r) for r in (loading.adaptive_rate, loading.strain_rate)]
+            self.reporters += [AdaptiveRate(min(self.every, ADAPTIVE_EVERY), loading.adaptive_target, *speed),
+                               StopAtStrain(self.every, loading.strain_limit, self.gauge.length)]
         cp = output.checkpoint_every
         if cp is None:
             cp = self.total_steps // 10 if self.total_steps > LONG_RUN else 0

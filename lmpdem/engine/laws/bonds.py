@@ -10,7 +10,7 @@ import numpy as np
 
 from ...errors import LmpdemError
 from .records import (BOND_TALLY, BREAK_LOG, BUILTIN_COEFFS_NAME, HUGE, SNAP_BONDS, BondState,
-                      BreakEvent, _g, read_break_log)
+                      BreakEvent, BreakLog, _g)
 
 
 # -- bond laws -----------------------------------------------------------------------------------
@@ -68,6 +68,14 @@ class BondLaw:
     def thermo(self) -> list[str]:
         return []
 
+    def elastic_energy_expression(self) -> str | None:
+        """The bonds' stored elastic energy as a LAMMPS formula (None: not known to LAMMPS)."""
+        return None
+
+    def broken_expression(self) -> str | None:
+        """The number of broken bonds as a LAMMPS formula (None: not known to LAMMPS)."""
+        return None
+
     def export(self, directory: Path) -> str:
         """Write what an exported deck needs besides in.lmpdem; returns a note for the user."""
         return ""
@@ -77,6 +85,9 @@ class BondLaw:
 
 
 class NoBonds(BondLaw):
+    def elastic_energy_expression(self):
+        return "0"
+
     def types_and_coeffs(self):
         return np.zeros(0, int), [], {}
 
@@ -94,6 +105,7 @@ class PluginBond(BondLaw):
     name = "plugin"
     default_contact = "plugin"
     contact_keeps_rest_length = True
+    log = None   # the break log, read incrementally
 
     def types_and_coeffs(self):
         sc = self.scene
@@ -118,7 +130,9 @@ class PluginBond(BondLaw):
         return BondState(*(float(x) for x in v[:4]), *(int(x) for x in v[4:8]))
 
     def breaks(self, sim):
-        return read_break_log(sim.workdir / BREAK_LOG)
+        if self.log is None:
+            self.log = BreakLog(sim.workdir / BREAK_LOG)
+        return self.log.read()
 
     def snapshot_commands(self):
         # F_n, |F_s|, state, id_A, id_B of every bond still in the list (intact or sliding)
@@ -132,6 +146,12 @@ class PluginBond(BondLaw):
 
     def thermo(self):
         return [f"c_{BOND_TALLY}[{k}]" for k in (1, 2, 3, 5, 7, 8)]
+
+    def elastic_energy_expression(self):
+        return f"c_{BOND_TALLY}[1]+c_{BOND_TALLY}[2]"
+
+    def broken_expression(self):
+        return f"c_{BOND_TALLY}[7]+c_{BOND_TALLY}[8]"
 
 
 class BpmPythonBond(BondLaw):

@@ -50,6 +50,10 @@ class ContactLaw:
         """What ``energies`` reads besides the deck's own computes."""
         return []
 
+    def elastic_energy_expression(self) -> str | None:
+        """The contacts' stored elastic energy as a LAMMPS formula (None: not known to LAMMPS)."""
+        return None
+
     def energies(self, sim) -> tuple[float, float, float]:
         """(normal, tangential) elastic energy of the contacts [J] and their cumulative slip
         dissipation [J] (NaN where the law tallies none)."""
@@ -84,6 +88,9 @@ class PluginContact(ContactLaw):
 
     def after_coeffs(self):
         return [f"compute {CONTACT_TALLY} all lmpdem/contact"]
+
+    def elastic_energy_expression(self):
+        return f"c_{CONTACT_TALLY}[1]+c_{CONTACT_TALLY}[2]"
 
     def energies(self, sim):
         c = sim.engine.global_vector(CONTACT_TALLY)

@@ -62,21 +62,38 @@ class BondState:
     n_shear: int = 0
 
 
+class BreakLog:
+    """Break records of a log (and of its per-rank files FILE.<rank>), read incrementally:
+    ``step time id_A id_B mode x y z F_n F_s energy_released`` per line; ``read()`` returns
+    every record so far in step order, parsing only what was added since the last call (a
+    line cut by a killed run waits for its end)."""
+
+    def __init__(self, path: Path):
+        self.path = Path(path)
+        self.offsets: dict[Path, int] = {}
+        self.events: list[BreakEvent] = []
+
+    def read(self) -> list[BreakEvent]:
+        new = []
+        for f in [self.path] + sorted(self.path.parent.glob(self.path.name + ".*")):
+            if not f.is_file():
+                continue
+            with open(f, "rb") as fh:
+                fh.seek(self.offsets.get(f, 0))
+                data = fh.read()
+            end = data.rfind(b"\n") + 1
+            self.offsets[f] = self.offsets.get(f, 0) + end
+            for line in data[:end].decode().splitlines():
+                p = line.split()
+                if len(p) < 11 or line.startswith("#"):
+                    continue
+                new.append(BreakEvent(int(p[0]), float(p[1]), int(p[2]), int(p[3]), p[4],
+                                      *(float(v) for v in p[5:11])))
+        new.sort(key=lambda r: (r.step, r.id_a, r.id_b))
+        self.events.extend(new)
+        return self.events
+
+
 def read_break_log(path: Path) -> list[BreakEvent]:
-    """Break records of a log (and of its per-rank files FILE.<rank>), in step order:
-    ``step time id_A id_B mode x y z F_n F_s energy_released`` per line."""
-    path = Path(path)
-    rows = []
-    for f in [path] + sorted(path.parent.glob(path.name + ".*")):
-        if not f.is_file():
-            continue
-        for line in f.read_text().splitlines():
-            if not line or line.startswith("#"):
-                continue
-            p = line.split()
-            if len(p) < 11:  # a line cut by a killed run
-                continue
-            rows.append(BreakEvent(int(p[0]), float(p[1]), int(p[2]), int(p[3]), p[4],
-                                   *(float(v) for v in p[5:11])))
-    rows.sort(key=lambda r: (r.step, r.id_a, r.id_b))
-    return rows
+    """Every break record of a log (see ``BreakLog``), in step order."""
+    return BreakLog(path).read()
