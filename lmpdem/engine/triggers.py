@@ -31,3 +31,21 @@ class Periodic(Trigger):
 
     def next_after(self, step):
         return (step // self.period + 1) * self.period
+
+
+class Scheduled(Trigger):
+    """Every ``period`` steps and at the single steps added while the run goes on (``add``):
+    e.g. k steps after an output, to record what changed over k steps."""
+
+    def __init__(self, period: int):
+        self.periodic = Periodic(period)
+        self.extra: set[int] = set()
+
+    def add(self, step: int) -> None:
+        self.extra.add(int(step))
+
+    def due(self, step):
+        return self.periodic.due(step) or step in self.extra
+
+    def next_after(self, step):
+        return min([self.periodic.next_after(step)] + [s for s in self.extra if s > step])

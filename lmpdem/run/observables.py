@@ -129,16 +129,17 @@ class QuasiStatic(Observable):
 
 
 class Snapshot:
-    """Full state at one step: per-atom arrays (ids, positions, velocities, spins, radii, types,
-    roles) and the bond and contact lists with their forces, as the laws supply them."""
+    """Full state at one step: per-atom arrays (ids, positions, velocities, spins, orientations
+    (unit quaternions w, i, j, k: the rotation since the start), radii, types, roles) and the bond
+    and contact lists with their forces, as the laws supply them."""
 
     def commands(self, laws) -> list[str]:
         return laws.bond.snapshot_commands() + laws.contact.snapshot_commands()
 
     def arrays(self, sim) -> dict:
-        a = sim.engine.snapshot("x", "v", "omega", "radius", "type", "molecule")
-        out = {"id": a["id"], "x": a["x"], "v": a["v"], "omega": a["omega"], "radius": a["radius"],
-               "type": a["type"], "role": a["molecule"]}
+        a = sim.engine.snapshot("x", "v", "omega", "quat", "radius", "type", "molecule")
+        out = {"id": a["id"], "x": a["x"], "v": a["v"], "omega": a["omega"], "quat": a["quat"],
+               "radius": a["radius"], "type": a["type"], "role": a["molecule"]}
         out.update(sim.laws.bond.snapshot(sim.engine))
         out.update(sim.laws.contact.snapshot(sim.engine))
         return out

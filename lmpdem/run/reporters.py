@@ -12,11 +12,12 @@ from __future__ import annotations
 import sys
 import time
 
-from ..engine.triggers import Periodic
+from ..engine.triggers import Periodic, Scheduled
 from .loading import PLATE_FIXES
 
 HALT_FIX = "lmpdem_halt"
 STOP_FIX = "lmpdem_stop"
+DUMP_QUAT = "lmpdem_dump_quat"
 
 
 class Reporter:
@@ -50,17 +51,28 @@ class SeriesWriter(Reporter):
 
 class SnapshotWriter(Reporter):
     """A full snapshot (``observables.Snapshot``) at the first output at or past each strain
-    magnitude in ``strains``."""
+    magnitude in ``strains``; with ``window`` = k > 0 the positions k steps later join it
+    (``x_window`` and ``window_*`` attributes: the displacements over k steps that
+    ``lmpdem.analysis`` turns into fluctuations and vortices)."""
 
-    def __init__(self, every: int, strains):
-        self.trigger = Periodic(every)
+    def __init__(self, every: int, strains, window: int = 0):
+        self.trigger = Scheduled(every)
         self.todo = sorted(abs(float(s)) for s in strains)
+        self.window = window
+        self.waiting: dict[int, list[int]] = {}   # step -> snapshots waiting for their window
 
     def report(self, run, row):
-        while self.todo and abs(row["strain"]) >= self.todo[0]:
-            self.todo.pop(0)
-            run.file.snapshot({k: row[k] for k in ("step", "time", "strain", "stress")},
-                              run.snapshot.arrays(run.sim))
+        if self.trigger.periodic.due(row["step"]):
+            while self.todo and abs(row["strain"]) >= self.todo[0]:
+                self.todo.pop(0)
+                index = run.file.snapshot({k: row[k] for k in ("step", "time", "strain", "stress")},
+                                          run.snapshot.arrays(run.sim))
+                if self.window:
+                    self.waiting.setdefault(row["step"] + self.window, []).append(index)
+                    self.trigger.add(row["step"] + self.window)
+        for index in self.waiting.pop(row["step"], []):
+            run.file.add_to_snapshot(index, {"window_" + k: row[k] for k in ("step", "time", "strain")},
+                                     {"x_window": run.sim.engine.atoms("x")})
 
 
 class ProgressBar(Reporter):
@@ -123,15 +135,19 @@ class ThermoLog(Reporter):
 
 
 class DumpWriter(Reporter):
-    """A LAMMPS dump (``dump.lammpstrj``: MDAnalysis, OVITO) every ``every`` steps."""
+    """A LAMMPS dump (``dump.lammpstrj``: MDAnalysis, OVITO) every ``every`` steps; the
+    orientation quaternion (w, i, j, k) comes from a compute (dump custom has no quat of
+    bpm/sphere atoms)."""
 
     def __init__(self, every: int, name: str = "dump.lammpstrj"):
         self.every = every
         self.name = name
 
     def commands(self, run):
-        return [f"dump lmpdem_dump all custom {self.every} {self.name} "
-                "id type mol x y z radius vx vy vz fx fy fz",
+        quat = " ".join(f"c_{DUMP_QUAT}[{k}]" for k in range(1, 5))
+        return [f"compute {DUMP_QUAT} all property/atom quatw quati quatj quatk",
+                f"dump lmpdem_dump all custom {self.every} {self.name} "
+                f"id type mol x y z radius vx vy vz fx fy fz omegax omegay omegaz {quat}",
                 "dump_modify lmpdem_dump sort id"]
 
 

@@ -66,15 +66,21 @@ class ResultsFile:
             self.n_breaks += len(arr)
         self.f.flush()
 
-    def snapshot(self, attrs: dict, arrays: dict):
+    def snapshot(self, attrs: dict, arrays: dict) -> int:
+        """Write snapshot number ``n_snap`` (returned) from its attributes and arrays."""
+        self.n_snap += 1
+        self.add_to_snapshot(self.n_snap - 1, attrs, arrays)
+        return self.n_snap - 1
+
+    def add_to_snapshot(self, index: int, attrs: dict, arrays: dict):
+        """Add attributes and arrays to snapshot ``index`` (created if new)."""
         if self.f is None:
             return
-        g = self.snapshots.create_group(f"{self.n_snap:05d}")
+        g = self.snapshots.require_group(f"{index:05d}")
         for k, v in attrs.items():
             g.attrs[k] = v
         for k, v in arrays.items():
             g.create_dataset(k, data=v, compression="gzip", compression_opts=4)
-        self.n_snap += 1
         self.f.flush()
 
     def max_of(self, key: str) -> float:

@@ -39,6 +39,9 @@ class RunOutput:
     snapshots: tuple[float, ...] = param((), "strains (magnitudes) at which full snapshots are stored", lo=0)
     dump_every: int = param(0, "also write a LAMMPS dump (dump.lammpstrj for MDAnalysis/OVITO; "
                             "pair/cluster scenes: forces.dump) every N steps (0: none)", lo=0)
+    fluctuation_window: int = param(0, "steps k after each snapshot at which the grains' positions "
+                                    "are stored too (x_window: displacement fluctuations and "
+                                    "vortices, lmpdem analyze; the paper's k = 1000); 0: none", lo=0)
     progress: bool = param(True, "progress bar on stderr")
     depth_2d: float | None = param(None, "2D stress depth: stress = force / (width x depth_2d); "
                                    "default d50 (docs/conventions.md)", "m", lo=0, lo_open=True)
@@ -106,7 +109,8 @@ class UniaxialTest:
                             Interactions(), Energies(scene, self.plates, self.laws),
                             QuasiStatic(scene, loading.strain_rate, spec.grading.d50)]
         self.snapshot = Snapshot()
-        self.reporters = [SeriesWriter(self.every), SnapshotWriter(self.every, output.snapshots)]
+        self.reporters = [SeriesWriter(self.every), SnapshotWriter(self.every, output.snapshots,
+                                                                   output.fluctuation_window)]
         if output.progress:
             self.reporters.append(ProgressBar(self.every, self.total_steps))
         self.reporters.append(ThermoLog(self.every))

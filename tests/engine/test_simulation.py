@@ -4,6 +4,7 @@ import pytest
 
 from lmpdem import Hold, Model, Move, Periodic, Simulation, Stage
 from lmpdem.engine.instance import LammpsError
+from lmpdem.engine.triggers import Scheduled
 from lmpdem.verify.two_spheres import pair_scene
 
 MODEL = Model(damping=0.0, timestep=1e-8)
@@ -41,6 +42,13 @@ def test_periodic_trigger():
     t = Periodic(5)
     assert t.due(0) and t.due(10) and not t.due(3)
     assert t.next_after(0) == 5 and t.next_after(7) == 10
+
+
+def test_scheduled_trigger_adds_single_steps_to_a_period():
+    t = Scheduled(5)
+    t.add(7)
+    assert t.due(5) and t.due(7) and not t.due(8)
+    assert t.next_after(5) == 7 and t.next_after(7) == 10 and t.next_after(12) == 15
 
 
 def test_lammps_error_names_the_command_and_its_deck_line():
