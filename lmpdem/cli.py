@@ -1,4 +1,4 @@
-"""Command line: ``lmpdem run | summary | plot | plan | verify | export | demo | schema``
+"""Command line: ``lmpdem run | summary | plot | analyze | plan | verify | export | demo | schema``
 (a thin layer over the Python API)."""
 from __future__ import annotations
 
@@ -68,6 +68,29 @@ def _plot(args) -> int:
     return 0
 
 
+def _analyze(args) -> int:
+    from .analysis.report import analyze
+
+    sections = [_section(text) for text in args.section or []]
+    numbers, files = analyze(args.results, args.output, args.strain or None, sections or None,
+                             args.profile_strain)
+    for f in files:
+        print(f)
+    for note in numbers["notes"]:
+        print(f"note: {note}", file=sys.stderr)
+    return 0
+
+
+def _section(text: str):
+    from .errors import ParameterError
+
+    try:
+        x0, y0, x1, y1 = (float(v) for v in text.split(","))
+    except ValueError:
+        raise ParameterError(f"--section expects X0,Y0,X1,Y1 (m), got {text!r}") from None
+    return (x0, y0), (x1, y1)
+
+
 def _plan(args) -> int:
     import json
 
@@ -133,6 +156,19 @@ def main(argv=None) -> int:
     pl.add_argument("--strains", help="comma-separated strain magnitudes of the crack maps "
                     "(default: peak and end)")
     pl.set_defaults(fn=_plot)
+
+    an = sub.add_parser("analyze", help="micro-level analysis (the paper's Figs. 13-23): PNGs and "
+                        "analysis.json")
+    an.add_argument("results")
+    an.add_argument("-o", "--output", required=True, help="output folder")
+    an.add_argument("--strain", type=float, nargs="+", help="strain magnitudes of the maps "
+                    "(snapshots; default: a third of the peak strain, the peak, twice it)")
+    an.add_argument("--profile-strain", type=float, help="strain of the displacement profiles "
+                    "(default: the snapshot nearest 4/3 of the peak strain)")
+    an.add_argument("--section", action="append", metavar="X0,Y0,X1,Y1",
+                    help="a section for the profiles, in m in the specimen's plane (repeatable; "
+                    "default: three across the main crack)")
+    an.set_defaults(fn=_analyze)
 
     pn = sub.add_parser("plan", help="estimate particles, bonds, time step, steps, memory, time")
     pn.add_argument("scene")

@@ -120,9 +120,9 @@ def _outline(ax, spec):
     ax.plot([inset[-1], o.width - inset[-1]], [o.height, o.height], "k-", lw=1)
 
 
-def _save(fig, path: Path) -> Path:
+def _save(fig, path: Path, dpi: int = 120) -> Path:
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=dpi)
     import matplotlib.pyplot as plt
 
     plt.close(fig)
