@@ -61,9 +61,11 @@ def vortices(x, u, spacing: float, threshold: float = 3.0, max_count: int = 5) -
     ``threshold`` robust standard deviations of it (and a fifth of its largest value).  Each:
     ``centre`` (2,) [m], ``diameter`` [m], ``rotation`` [rad], ``grains`` inside, ``swirl``
     (mean tangential over mean radial displacement about the centre) and ``coherence`` (share
-    of the grains inside turning the vortex's way); kept if it circulates (swirl >= 1,
-    coherence >= 0.7) and is at least 2 ``spacing`` across; strongest (rotation x
-    diameter^2) first, at most ``max_count``."""
+    of the grains inside turning the vortex's way) and ``opening`` (the widest angle around the
+    centre with no grain inside [rad]); kept if it circulates (swirl >= 1, coherence >= 0.7),
+    lies within the specimen (opening below 2 pi / 3: not a group of edge grains) and is at
+    least 2 ``spacing`` across; strongest (rotation x diameter^2) first, at most
+    ``max_count``."""
     from scipy.ndimage import label
 
     x, u = np.asarray(x, float), np.asarray(u, float)
@@ -87,7 +89,7 @@ def vortices(x, u, spacing: float, threshold: float = 3.0, max_count: int = 5) -
                 continue
             v = _characterise(x, u, c, spacing)
             if v and v["diameter"] >= 2 * spacing and np.sign(v["rotation"]) == sign \
-                    and v["swirl"] >= 1.0 and v["coherence"] >= 0.7:
+                    and v["swirl"] >= 1.0 and v["coherence"] >= 0.7 and v["opening"] < 2 * np.pi / 3:
                 found.append(v)
     return _strongest(found, max_count)
 
@@ -113,9 +115,11 @@ def _characterise(x, u, c, spacing: float, iterations: int = 5, reach: float = 1
     r = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-300)
     tangential = (d[:, 0] * w[:, 1] - d[:, 1] * w[:, 0]) / r
     radial = np.abs(d[:, 0] * w[:, 0] + d[:, 1] * w[:, 1]) / r
+    angles = np.sort(np.arctan2(d[:, 1], d[:, 0]))
     return {"centre": c, "diameter": 2 * radius, "rotation": theta, "grains": n,
             "swirl": float(np.abs(tangential).mean() / max(radial.mean(), 1e-300)),
-            "coherence": float(np.mean(np.sign(tangential) == np.sign(theta)))}
+            "coherence": float(np.mean(np.sign(tangential) == np.sign(theta))),
+            "opening": float(np.diff(np.append(angles, angles[0] + 2 * np.pi)).max())}
 
 
 def _rigid_fit(x, u, c, radius):

@@ -13,13 +13,14 @@ LETTERS = "abcdefghij"
 
 
 def panels(frames, aspect: float, width: float = 3.2):
-    """A figure with one panel per frame (at most 3 a row), each ``width`` inches wide."""
+    """A figure with one panel per frame (at most 3 a row), each ``width`` inches wide, all on
+    the same axes limits."""
     plt = _plt()
     n = len(frames)
     cols = min(n, 3)
     rows = (n + cols - 1) // cols
     fig, axes = plt.subplots(rows, cols, figsize=(width * cols, width * aspect * rows + 0.6),
-                             squeeze=False)
+                             squeeze=False, sharex=True, sharey=True)
     for ax in axes.ravel()[n:]:
         ax.set_visible(False)
     return fig, axes.ravel()[:n]
@@ -63,19 +64,28 @@ def crack_map(frames, faces, modes, path, aspect):
 
 
 def void_map(maps, path, aspect):
-    """Fig. 16: local void-ratio change e - e0 on 5 d50 windows (red increase, pink decrease)."""
+    """Fig. 16: local void-ratio change e - e0 on 5 d50 windows (red increase, pink decrease),
+    each panel on its own symmetric scale, saturated at the 99th percentile of |e - e0| (the
+    changes grow by orders of magnitude; a grain leaving the boundary would set the scale)."""
     from matplotlib.colors import LinearSegmentedColormap
 
     cmap = LinearSegmentedColormap.from_list("pink_red", ["#ff5fc8", "white", "#c00000"])
-    lim = max(np.nanmax(np.abs(m[3])) for m in maps) or 1.0
     fig, axes = panels(maps, aspect)
     for k, (ax, (strain, xs, ys, de)) in enumerate(zip(axes, maps)):
+        lim = np.nanpercentile(np.abs(de), 99) or 1.0
         im = ax.pcolormesh(xs * MM, ys * MM, de, cmap=cmap, vmin=-lim, vmax=lim, shading="nearest")
         ax.set_aspect("equal")
         ax.tick_params(labelsize=7)
         title(ax, k, strain)
-    fig.colorbar(im, ax=list(axes), shrink=0.8, label="$e - e_0$ (+: dilatancy)")
+        bar(fig, im, ax, "$e - e_0$ (+: dilatancy)" if k == len(maps) - 1 else "")
     return _save_no_layout(fig, path)
+
+
+def bar(fig, mappable, ax, label):
+    """A colour bar beside one panel."""
+    cb = fig.colorbar(mappable, ax=ax, shrink=0.7)
+    cb.ax.tick_params(labelsize=6)
+    cb.set_label(label, fontsize=8)
 
 
 def _save_no_layout(fig, path):
@@ -86,17 +96,18 @@ def _save_no_layout(fig, path):
 
 
 def rotation_map(frames, rotations, path, aspect):
-    """Fig. 17: resultant rotation of each grain, darker = larger (degrees)."""
-    rots = [np.degrees(np.abs(r)) for r in rotations]
-    top = max(np.percentile(r, 99) for r in rots) or 1.0
+    """Fig. 17: resultant rotation of each grain [deg], darker = larger; each panel black from
+    the 99th percentile of its grains held by two or more interactions (loose grains spin)."""
     fig, axes = panels(frames, aspect)
-    for k, (ax, f, r) in enumerate(zip(axes, frames, rots)):
+    for k, (ax, f, r) in enumerate(zip(axes, frames, rotations)):
+        r = np.degrees(np.abs(r))
+        top = np.percentile(r[f.specimen & (f.interactions() >= 2)], 99) or 1.0
         col = discs(ax, f.x, f.radius, None, edge="0.8", lw=0.1)
         col.set_array(r)
         col.set_cmap("Greys")
         col.set_clim(0, top)
-        title(ax, k, f.strain, f"  (max {r.max():.2g}$^\\circ$)")
-    fig.colorbar(col, ax=list(axes), shrink=0.8, label="|rotation| [deg]")
+        title(ax, k, f.strain)
+        bar(fig, col, ax, "|rotation| [deg]" if k == len(frames) - 1 else "")
     return _save_no_layout(fig, path)
 
 
@@ -177,5 +188,5 @@ def displacement_map(frame, u, sections, path, aspect):
     col.set_clim(0, np.percentile(mag, 99))       # a loose grain would set the scale
     section_lines(ax, sections)
     title(ax, 0, frame.strain)
-    fig.colorbar(col, ax=ax, shrink=0.8, label="|u| [µm]")
+    bar(fig, col, ax, "|u| [µm]")
     return _save_no_layout(fig, path)

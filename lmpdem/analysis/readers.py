@@ -24,7 +24,8 @@ class Frame:
     (N,) the third coordinate in 3D (None in 2D), ``radius`` [m], ``ids``, ``role`` (0 specimen,
     1 bottom plate, 2 top plate), ``quat`` (N, 4) or None, ``x_window`` (N, 2) the positions
     ``window_steps`` later (None without ``output.fluctuation_window``), ``pairs``: name
-    ("bonds", "contacts") -> (index pairs (M, 2), F_n (M,) [N], compression positive)."""
+    ("bonds": intact and sliding, "intact": intact only, "contacts") -> (index pairs (M, 2), F_n
+    (M,) [N], compression positive)."""
 
     step: int
     time: float
@@ -50,9 +51,11 @@ class Frame:
         """Rows of atom ``ids`` (the frame's ids are sorted)."""
         return np.searchsorted(self.ids, np.asarray(ids))
 
-    def interactions(self) -> np.ndarray:
-        """Number of bonds and contacts of every grain (N,)."""
-        return np.bincount(self.all_pairs()[0].ravel(), minlength=len(self.ids))
+    def interactions(self, names=("bonds", "contacts")) -> np.ndarray:
+        """Number of bonds and contacts (or only those of ``names``) of every grain (N,)."""
+        pairs = [self.pairs[k][0] for k in names if k in self.pairs]
+        flat = np.concatenate([p.ravel() for p in pairs]) if pairs else np.zeros(0, int)
+        return np.bincount(flat, minlength=len(self.ids))
 
     def all_pairs(self) -> tuple[np.ndarray, np.ndarray]:
         """Bonds and contacts together: index pairs (M, 2) and F_n (M,)."""
@@ -154,6 +157,9 @@ def frame(snap: dict, dimension: int) -> Frame:
     for name, force in (("bonds", "bond_force"), ("contacts", "contact_force")):
         if name in snap and force in snap:
             out.pairs[name] = (np.searchsorted(ids, snap[name]), snap[force][:, 0])
+    if "bonds" in out.pairs and "bond_state" in snap:
+        intact = snap["bond_state"] == 1
+        out.pairs["intact"] = (out.pairs["bonds"][0][intact], out.pairs["bonds"][1][intact])
     return out
 
 

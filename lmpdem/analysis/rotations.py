@@ -38,8 +38,9 @@ def rotation_series(frames, ids, dimension: int) -> tuple[np.ndarray, np.ndarray
 def most_rotated(frame, dimension: int, count: int = 3, among=None) -> np.ndarray:
     """Ids of the ``count`` grains that turned most by ``frame`` (the spheres 'a', 'b', 'c' of
     Fig. 18), largest first, among the grains of mask ``among`` (default: the specimen's grains
-    held by at least two bonds or contacts: a loose grain spins freely)."""
-    among = frame.specimen & (frame.interactions() >= 2) if among is None else among
+    still held by two intact bonds: a grain freed by a crack may spin on its contacts and
+    sliding bonds)."""
+    among = frame.specimen & (frame.interactions(("intact",)) >= 2) if among is None else among
     rot = np.abs(frame_rotations(frame, dimension))
     rot[~among] = -1.0
     return frame.ids[np.argsort(rot)[::-1][:count]]

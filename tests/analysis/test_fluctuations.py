@@ -65,3 +65,9 @@ def test_grains_flying_apart_are_not_a_vortex():
     d = x - (0.04, 0.04)
     u = np.where(np.hypot(d[:, 0], d[:, 1])[:, None] < 6e-3, 0.01 * d, 0.0)     # a local blow-up
     assert vortices(x, u + rng.normal(0, 1e-7, x.shape), D50) == []
+
+
+def test_a_turning_half_disc_at_the_edge_is_not_a_vortex():
+    x, rng = grains()
+    u = spin(x, (0.0, 0.04), 6e-3, 4e-3)          # centred on the left edge: grains on one side
+    assert vortices(x, u + rng.normal(0, 2e-7, x.shape), D50) == []

@@ -31,6 +31,8 @@ def test_frames_of_a_run(tension_run):
     u = displacement(f, rec.reference)
     assert rec.reference.strain == 0 and np.abs(u[f.role == 2, 1]).mean() > 0   # the top plate moved
     assert f.interactions().sum() == 2 * len(f.all_pairs()[0])
+    intact = f.pairs["intact"][0]
+    assert np.array_equal(f.ids[intact], snap["bonds"][snap["bond_state"] == 1])
 
 
 def test_grading_of_the_scene_file_wins(tension_run, tmp_path):

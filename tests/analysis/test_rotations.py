@@ -26,7 +26,7 @@ def frame(angles, strain, pairs=((0, 1), (0, 2), (1, 2))):
     f = Frame(step=0, time=0.0, strain=strain, stress=0.0, ids=np.arange(1, n + 1),
               x=np.zeros((n, 2)), radius=np.ones(n), role=np.zeros(n, int),
               quat=np.array([about([0, 0, 1], a) for a in angles]))
-    f.pairs["bonds"] = (np.array(pairs), np.ones(len(pairs)))
+    f.pairs["bonds"] = f.pairs["intact"] = (np.array(pairs), np.ones(len(pairs)))
     return f
 
 
@@ -36,5 +36,8 @@ def test_series_unwraps_and_the_loose_grain_is_not_chosen():
     strain, rot = rotation_series(frames, [1, 3], 2)
     assert strain == pytest.approx(1e-4 * np.arange(6))
     assert rot[:, 0] == pytest.approx(turns) and rot[:, 1] == pytest.approx(-0.2 * turns)
-    # grain 4 has no bond nor contact: it spins freely and is not one of 'a', 'b', 'c'
-    assert list(most_rotated(frames[2], 2)) == [1, 3, 2]
+    # grain 4 has no bond: it spins freely and is not one of 'a', 'b', 'c'
+    f = frames[2]
+    f.pairs["contacts"] = (np.array([[3, 0]]), np.ones(1))
+    assert list(most_rotated(f, 2)) == [1, 3, 2]
+    assert list(most_rotated(f, 2, among=np.ones(4, bool))) == [4, 1, 3]
