@@ -1,5 +1,5 @@
-"""Command line: ``lmpdem run | summary | plot | plan | verify | export | demo | schema |
-export-packing | export-vtk | export-yade``
+"""Command line: ``lmpdem run | summary | plot | analyze | plan | verify | export | demo | schema
+| export-packing | export-vtk | export-yade``
 (a thin layer over the Python API)."""
 from __future__ import annotations
 
@@ -118,6 +118,29 @@ def _plot(args) -> int:
     return 0
 
 
+def _analyze(args) -> int:
+    from .analysis.report import analyze
+
+    sections = [_section(text) for text in args.section or []]
+    numbers, files = analyze(args.results, args.output, args.strain or None, sections or None,
+                             args.profile_strain)
+    for f in files:
+        print(f)
+    for note in numbers["notes"]:
+        print(f"note: {note}", file=sys.stderr)
+    return 0
+
+
+def _section(text: str):
+    from .errors import ParameterError
+
+    try:
+        x0, y0, x1, y1 = (float(v) for v in text.split(","))
+    except ValueError:
+        raise ParameterError(f"--section expects X0,Y0,X1,Y1 (m), got {text!r}") from None
+    return (x0, y0), (x1, y1)
+
+
 def _plan(args) -> int:
     import json
 
@@ -208,11 +231,7 @@ def _schema(args) -> int:
     return 0
 
 
-def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="lmpdem", description=__doc__)
-    p.add_argument("--debug", action="store_true", help="show the traceback of an internal error")
-    sub = p.add_subparsers(dest="cmd", required=True)
-
+def _add_scene_parsers(sub) -> None:
     v = sub.add_parser("verify", help="run the two-sphere verification cases")
     v.add_argument("--case", action="append", help="case name (repeatable); default: all")
     v.add_argument("--json", action="store_true", help="print JSON instead of a table")
@@ -238,18 +257,6 @@ def main(argv=None) -> int:
     r.add_argument("--strict", action="store_true", help="refuse to run on any warning")
     r.set_defaults(fn=_run)
 
-    sm = sub.add_parser("summary", help="summarise a results file")
-    sm.add_argument("results")
-    sm.add_argument("--json", action="store_true")
-    sm.set_defaults(fn=_summary)
-
-    pl = sub.add_parser("plot", help="PNG figures of a results file")
-    pl.add_argument("results")
-    pl.add_argument("-o", "--output", required=True, help="output folder")
-    pl.add_argument("--strains", help="comma-separated strain magnitudes of the crack maps "
-                    "(default: peak and end)")
-    pl.set_defaults(fn=_plot)
-
     pn = sub.add_parser("plan", help="estimate particles, bonds, time step, steps, memory, time")
     pn.add_argument("scene")
     pn.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE")
@@ -263,8 +270,41 @@ def main(argv=None) -> int:
     s = sub.add_parser("schema", help="print the scene-file reference (markdown)")
     s.set_defaults(fn=_schema)
 
-    _add_export_parsers(sub)
 
+def _add_results_parsers(sub) -> None:
+    sm = sub.add_parser("summary", help="summarise a results file")
+    sm.add_argument("results")
+    sm.add_argument("--json", action="store_true")
+    sm.set_defaults(fn=_summary)
+
+    pl = sub.add_parser("plot", help="PNG figures of a results file")
+    pl.add_argument("results")
+    pl.add_argument("-o", "--output", required=True, help="output folder")
+    pl.add_argument("--strains", help="comma-separated strain magnitudes of the crack maps "
+                    "(default: peak and end)")
+    pl.set_defaults(fn=_plot)
+
+    an = sub.add_parser("analyze", help="micro-level analysis (the paper's Figs. 13-23): PNGs and "
+                        "analysis.json")
+    an.add_argument("results")
+    an.add_argument("-o", "--output", required=True, help="output folder")
+    an.add_argument("--strain", type=float, nargs="+", help="strain magnitudes of the maps "
+                    "(snapshots; default: a third of the peak strain, the peak, twice it)")
+    an.add_argument("--profile-strain", type=float, help="strain of the displacement profiles "
+                    "(default: the snapshot nearest 4/3 of the peak strain)")
+    an.add_argument("--section", action="append", metavar="X0,Y0,X1,Y1",
+                    help="a section for the profiles, in m in the specimen's plane (repeatable; "
+                    "default: three across the main crack)")
+    an.set_defaults(fn=_analyze)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="lmpdem", description=__doc__)
+    p.add_argument("--debug", action="store_true", help="show the traceback of an internal error")
+    sub = p.add_subparsers(dest="cmd", required=True)
+    _add_scene_parsers(sub)
+    _add_results_parsers(sub)
+    _add_export_parsers(sub)
     args = p.parse_args(argv)
     debug = args.debug or bool(os.environ.get("LMPDEM_DEBUG"))
     warnings.showwarning = lambda message, *a, **k: _say(f"lmpdem: warning: {message}")
