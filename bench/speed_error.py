@@ -7,7 +7,7 @@ the paper's counts (layer convention) for the wall-time goals.  Each run is a sc
 `--set` overrides, run by the `lmpdem` CLI into out/speed_error/NAME.h5.  For each run: E, peak
 stress, strain at peak, the energy dissipated up to the first output after the peak where the
 stress is below half the peak, and the wall time; errors relative to the case's reference (the
-mean of the slowest rate at the default time step and at +-1 %); the scatter is the spread of
+mean of the slowest rate at the default time step and at -1 %); the scatter is the spread of
 runs whose time step differs by 1 %, at the reference and at the base setting.
 
     .venv/bin/python bench/speed_error.py --run [--jobs 2] [--quick]
@@ -38,11 +38,15 @@ LAYER = ["specimen.measure_2d=layer", "specimen.layer_depth=0.0032", "output.dep
 SCENES = {"c": "inputs/compression_2d.toml", "t": "inputs/tension_2d.toml"}
 # per case: the reference rate (the slowest; converged where the next faster rate agrees with
 # it within the scatter) and the rates of the rate knob [1/s]
-REF_RATE = {"c": 0.01, "t": 0.003}
-RATES = {"c": (1.0, 0.3, 0.1, 0.03), "t": (0.1, 0.03, 0.01)}
-BASE_RATE = {"c": 0.03, "t": 0.01}   # the rate the other knobs are varied at
+# (tension: 1e-2 and the paper's 1e-3 /s agree within 1 %, bench/validation.json)
+REF_RATE = {"c": 0.01, "t": 0.01}
+# the paper's counts are 3x dearer: their reference is one rate up (its distance from the
+# converged one is the area case's error at that rate)
+REF_RATE_PAPER = {"c": 0.03, "t": 0.01}
+RATES = {"c": (1.0, 0.3, 0.1, 0.03), "t": (0.3, 0.1, 0.03)}
+BASE_RATE = {"c": 0.1, "t": 0.03}   # the rate the other knobs are varied at
 # adaptive loading: the fast rate and the slow rates it falls back to [1/s]
-ADAPTIVE = {"c": (1.0, (0.1, 0.03, 0.01)), "t": (0.1, (0.01, 0.003))}
+ADAPTIVE = {"c": (1.0, (0.1, 0.03, 0.01)), "t": (0.3, (0.03, 0.01))}
 
 
 def _runs(quick: bool) -> dict:
@@ -54,7 +58,7 @@ def _runs(quick: bool) -> dict:
 
     for c in ("c", "t"):
         ref = REF_RATE[c]
-        for f in (1.0, 0.99, 1.01):   # the reference and its scatter (time step +-1 %)
+        for f in (1.0, 0.99):   # the reference and its scatter (time step -1 %)
             add(f"{c}_ref_dt{f}", c, [f"loading.strain_rate={ref}"]
                 + ([f"model.timestep_safety={DEFAULT_SAFETY * f!r}"] if f != 1.0 else []),
                 kind="reference", dt_factor=f)
@@ -86,7 +90,7 @@ def _runs(quick: bool) -> dict:
         add(f"{c}_ranks2", c, base + ["__ranks=2"], kind="ranks", value=2)
         # the paper's counts (layer convention): reference and fast settings for the goals
         cl = c + "L"
-        add(f"{cl}_ref", cl, [f"loading.strain_rate={ref}", *LAYER], kind="reference")
+        add(f"{cl}_ref", cl, [f"loading.strain_rate={REF_RATE_PAPER[c]}", *LAYER], kind="reference")
         for rate in RATES[c][:3]:
             add(f"{cl}_rate{rate}", cl, [f"loading.strain_rate={rate}", *LAYER], kind="rate", value=rate)
         for f in (0.99, 1.01):        # the scatter where the goals are met

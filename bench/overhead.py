@@ -1,0 +1,138 @@
+"""lmpdem's overhead over plain `lmp` running the same deck, per output feature (bench/report.md,
+section "Overhead").
+
+Case: the paper's 2D compression prism (area convention, 1 353 grains) at 0.3 /s to a strain of
+0.15 % (through the first breaks).  For each variant the scene's deck is exported (`lmpdem
+export`) and run by the wheel's `lmp`, and the same scene is run by `lmpdem run`; lmp and lmpdem
+runs alternate, variants interleave, and everything repeats (a noisy machine shifts all alike).
+Timed: the whole process (what a user waits for) and the run alone (the sum of LAMMPS's loop
+times for lmp, the results file's wall_time_s for lmpdem).
+
+    .venv/bin/python bench/overhead.py [--repeats 3] [--quick]     # writes bench/results/overhead.json
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(ROOT))
+
+import compact_json  # noqa: E402
+import goals  # noqa: E402
+from lmpdem.engine import runtime  # noqa: E402
+from lmpdem.run.summary import summary  # noqa: E402
+
+OUT = ROOT / "out" / "overhead"
+SCENE = "inputs/compression_2d.toml"
+CASE = ["loading.strain_rate=0.3", "loading.final_strain=0.0015", "output.progress=false"]
+#: variant -> (what it switches on, overrides)
+VARIANTS = {
+    "default": ("the default outputs (about 400 rows: stress, strain, contacts, energies)", []),
+    "every20": ("a row every 20 steps (about 3 000 rows)", ["output.every=20"]),
+    "snapshots": ("5 snapshots (positions, velocities, bonds, contacts with forces)",
+                  ["output.snapshots=[0.0003,0.0006,0.0009,0.0012,0.0015]"]),
+    "dump": ("a LAMMPS dump every 500 steps", ["output.dump_every=500"]),
+    "progress": ("the progress bar", ["output.progress=true"]),
+    "checkpoint": ("a checkpoint every 10 000 steps (restart file and reload)", ["output.checkpoint_every=10000"]),
+}
+QUICK = ("default", "snapshots")
+LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on")
+ENV = dict(os.environ, LMPDEM_CACHE=str(ROOT / "out" / "cache"), OMP_NUM_THREADS="1")
+
+
+def sets(variant) -> list[str]:
+    out = []
+    for s in CASE + VARIANTS[variant][1]:
+        out += ["--set", s]
+    return out
+
+
+def lmpdem(*args):
+    return [str(ROOT / ".venv" / "bin" / "lmpdem"), *args]
+
+
+def export(variant) -> Path:
+    d = OUT / variant / "deck"
+    shutil.rmtree(d, ignore_errors=True)
+    subprocess.run(lmpdem("export", SCENE, "-o", str(d), *sets(variant)), cwd=ROOT, env=ENV, check=True,
+                   capture_output=True)
+    return d
+
+
+def time_lmp(deck: Path) -> dict:
+    for f in ("breaks.log", "log.lammps"):
+        (deck / f).unlink(missing_ok=True)
+    t0 = time.perf_counter()
+    subprocess.run([str(runtime.lmp_executable()), "-in", "in.lmpdem", "-log", "log.lammps", "-screen", "none"],
+                   cwd=deck, env=ENV, check=True)
+    wall = time.perf_counter() - t0
+    loop = sum(float(m.group(1)) for line in (deck / "log.lammps").read_text().splitlines()
+               if (m := LOOP.match(line)))
+    return {"process_s": wall, "run_s": loop}
+
+
+def time_api(variant) -> dict:
+    path = OUT / variant / "api.h5"
+    t0 = time.perf_counter()
+    subprocess.run(lmpdem("run", SCENE, "-o", str(path), "--overwrite", *sets(variant)), cwd=ROOT, env=ENV,
+                   check=True, capture_output=True)
+    wall = time.perf_counter() - t0
+    d = summary(path)
+    return {"process_s": wall, "run_s": d["wall_time_s"], "steps": d["steps"], "rows": d.get("n_rows")}
+
+
+def measure(variants, repeats) -> dict:
+    decks = {v: export(v) for v in variants}
+    times = {v: {"lmp": [], "lmpdem": []} for v in variants}
+    for r in range(repeats):
+        for v in variants:
+            pair = [("lmp", lambda: time_lmp(decks[v])), ("lmpdem", lambda: time_api(v))]
+            for name, fn in (pair if r % 2 == 0 else pair[::-1]):
+                times[v][name].append(fn())
+                print(v, name, times[v][name][-1], flush=True)
+    out = {}
+    for v in variants:
+        row = {"feature": VARIANTS[v][0], "overrides": VARIANTS[v][1], "repeats": repeats}
+        for name in ("lmp", "lmpdem"):
+            for key in ("process_s", "run_s"):
+                row[f"{name}_{key}"] = float(np.median([t[key] for t in times[v][name]]))
+        # paired ratios (the two runs of a pair saw about the same machine load)
+        for key in ("process_s", "run_s"):
+            ratios = [a[key] / b[key] for a, b in zip(times[v]["lmpdem"], times[v]["lmp"])]
+            row[f"overhead_{key}"] = float(np.median(ratios) - 1)
+            row[f"overhead_{key}_range"] = [float(min(ratios) - 1), float(max(ratios) - 1)]
+        out[v] = row
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--quick", action="store_true", help=f"variants {', '.join(QUICK)}, one repeat")
+    a = ap.parse_args()
+    variants = QUICK if a.quick else tuple(VARIANTS)
+    rows = measure(variants, 1 if a.quick else a.repeats)
+    data = {"case": {"scene": SCENE, "overrides": CASE}, "load_average": os.getloadavg(), "variants": rows}
+    (HERE / "results").mkdir(exist_ok=True)
+    (HERE / "results" / "overhead.json").write_text(compact_json.dumps(data))
+    d = rows["default"]
+    cmd = "python bench/overhead.py" + (" --quick" if a.quick else f" --repeats {a.repeats}")
+    goals.record("overhead_over_lmp", d["overhead_process_s"] * 100, "%", "< 10", d["overhead_process_s"] < 0.10,
+                 cmd, f"whole process, default outputs; the run alone: {d['overhead_run_s'] * 100:+.1f} %")
+    for v, r in rows.items():
+        print(f"{v:11s} lmp {r['lmp_process_s']:6.1f} s  lmpdem {r['lmpdem_process_s']:6.1f} s  "
+              f"overhead {r['overhead_process_s'] * 100:+5.1f} % (run alone {r['overhead_run_s'] * 100:+5.1f} %)")
+
+
+if __name__ == "__main__":
+    main()
