@@ -4,6 +4,7 @@
 #include "bond_lmpdem_cohfrict.h"
 #include "compute_lmpdem_tally.h"
 #include "fix_lmpdem_energy.h"
+#include "fix_lmpdem_nve.h"
 #include "fix_lmpdem_peakstop.h"
 #include "fix_lmpdem_platen.h"
 #include "pair_lmpdem_contact.h"
@@ -40,6 +41,8 @@ const Style STYLES[] = {
      &make2<ComputeLmpdemContact>},
     {"compute", "lmpdem/contact/local", "contact list with forces of pair_style lmpdem/contact",
      nullptr, &make2<ComputeLmpdemContactLocal>},
+    {"fix", "lmpdem/nve/sphere", "velocity Verlet of spheres without the orientation", nullptr,
+     &make2<FixLmpdemNVESphere>},
     {"fix", "lmpdem/damping/tally", "dissipation of fix damping/cundall", nullptr,
      &make2<FixLmpdemDampingTally>},
     {"fix", "lmpdem/work", "external work of a driven group", nullptr, &make2<FixLmpdemWork>},

@@ -179,9 +179,11 @@ def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | 
     # then damped like contact forces, since fixes act in the order they are defined
     e += list(outputs or [])
     disc = dim == 2 and scene.mass_2d == "cylinder"
+    # the quaternion update costs a sixth of a step and only orientation readers need it
+    integrator = "nve/bpm/sphere" if model.orientation or laws.bond.needs_orientation else "lmpdem/nve/sphere"
     e += [
         "group lmpdem_mobile union all",
-        "fix lmpdem_nve lmpdem_mobile nve/bpm/sphere" + (" disc" if disc else ""),
+        f"fix lmpdem_nve lmpdem_mobile {integrator}" + (" disc" if disc else ""),
     ]
     if dim == 2:
         e.append("fix lmpdem_2d all enforce2d")

@@ -52,6 +52,10 @@ class Model:
     contact_classes: int | None = param(None, "granular: radii binned into this many atom types "
                                         "(settling only)", lo=1, hi=2000, scene=False)
     dynamic_radius: bool = param(False, "radii change during the run (packing growth)", scene=False)
+    orientation: bool = param(False, "integrate each grain's orientation (quaternion: fix "
+                              "nve/bpm/sphere) for snapshots or analyses that need rotations; the "
+                              "paper's law has no bending or twisting and needs none (off: fix "
+                              "lmpdem/nve/sphere, same trajectories, faster)")
 
     def __post_init__(self):
         if self.contact_law is None:

@@ -24,6 +24,8 @@ class BondLaw:
     contact_keeps_rest_length = False
     #: the most MPI ranks the law runs on (None: any number)
     max_ranks = None
+    #: the law reads the grains' orientations (quaternions), so the integrator must update them
+    needs_orientation = False
     #: why a checkpointed run cannot resume with this law ("" if it can)
     no_resume = ""
 
@@ -141,6 +143,7 @@ class BpmPythonBond(BondLaw):
     name = "bpm-python"
     default_contact = "granular"
     max_ranks = 1
+    needs_orientation = True    # bpm/rotational's shear and moments come from the rotations
     no_resume = ("bond_law = 'bpm-python' keeps its broken-bond state in Python, which a LAMMPS "
                  "restart file does not hold; checkpointed runs use bond_law = 'plugin'")
 
