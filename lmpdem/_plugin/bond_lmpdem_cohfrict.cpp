@@ -53,7 +53,7 @@ int BondLmpdemCohFrict::slot_of(int i, tagint partner) const
 
 BondLmpdemCohFrict::BondLmpdemCohFrict(LAMMPS *_lmp) :
     Bond(_lmp), Ec(nullptr), nuc(nullptr), tanmu(nullptr), Tstr(nullptr), Cstr(nullptr),
-    idx_hist(-1), idx_acc(-1), r0_max_estimate(0.0), logfp(nullptr), slot_cache_stamp(-1),
+    idx_hist(-1), idx_acc(-1), energy_step(-1), r0_max_estimate(0.0), logfp(nullptr), slot_cache_stamp(-1),
     slot_cache_valid(false), use_lanes(true), tension_contact(true)
 {
   partial_flag = 1;
@@ -238,6 +238,7 @@ struct BondLmpdemCohFrict::Ctx {
   int **bondlist;
   int nlocal;
   bool advance;
+  bool energy;    // tally the current elastic energies (en, es) in this evaluation
   double dt;
   // current-state tallies of this evaluation (stored in cur[] at the end)
   double en, es, nintact, nsliding;
@@ -421,16 +422,18 @@ void BondLmpdemCohFrict::bond_scalar(Ctx &c, int n)
     tb[2] += tB.z;
   }
 
-  if (mineA || evflag) {
+  if (mineA) {
+    if (state == INTACT)
+      c.nintact += 1.0;
+    else
+      c.nsliding += 1.0;
+  }
+  if ((mineA && c.energy) || evflag) {
     const double en = spring_energy(fn * fn, kn);
     const double es = spring_energy(fs2, ks);
-    if (mineA) {
+    if (mineA && c.energy) {
       c.en += en;
       c.es += es;
-      if (state == INTACT)
-        c.nintact += 1.0;
-      else
-        c.nsliding += 1.0;
     }
     if (evflag)
       ev_tally_xyz(iA, iB, nlocal, 0, en + es, -fB.x, -fB.y, -fB.z, x[iA][0] - x[iB][0],
@@ -490,8 +493,11 @@ template <class T> void BondLmpdemCohFrict::bond_lanes(Ctx &c, int n)
   const auto brk = (-fn >= Ft) | (fs_trial > L::sel(0.0 < smax, smax, T{}));
   V3T<T> fB, tA, tB;
   contact_forces<T>(g, fn, fs, fB, tA, tB);
-  const T en = spring_energy<T>(fn * fn, kn);
-  const T es = spring_energy<T>(fs2, ks);
+  T en{}, es{};
+  if (c.energy) {
+    en = spring_energy<T>(fn * fn, kn);
+    es = spring_energy<T>(fs2, ks);
+  }
 
   const int nlocal = c.nlocal;
 #pragma GCC unroll 4
@@ -522,8 +528,10 @@ template <class T> void BondLmpdemCohFrict::bond_lanes(Ctx &c, int n)
       ta[0] += L::get(tA.x, l);
       ta[1] += L::get(tA.y, l);
       ta[2] += L::get(tA.z, l);
-      c.en += L::get(en, l);
-      c.es += L::get(es, l);
+      if (c.energy) {
+        c.en += L::get(en, l);
+        c.es += L::get(es, l);
+      }
       c.nintact += 1.0;
     }
     if (iB[l] < nlocal) {
@@ -559,6 +567,7 @@ void BondLmpdemCohFrict::compute(int eflag, int vflag)
   // the setup force call of every run must not advance the incremental history
   c.advance = !update->setupflag;
   c.dt = update->dt;
+  c.energy = energy_wanted(lmp, eflag_global);
   c.en = c.es = c.nintact = c.nsliding = 0.0;
   c.nremoved = 0;
   const int nbondlist = neighbor->nbondlist;
@@ -595,8 +604,11 @@ void BondLmpdemCohFrict::compute(int eflag, int vflag)
   }
   for (; n < nbondlist; n++) bond_scalar(c, n);
 
-  cur[C_EN] = c.en;
-  cur[C_ES] = c.es;
+  if (c.energy) {
+    cur[C_EN] = c.en;
+    cur[C_ES] = c.es;
+    energy_step = update->ntimestep;
+  }
   cur[C_NINTACT] = c.nintact;
   cur[C_NSLIDING] = c.nsliding;
 
@@ -614,6 +626,7 @@ void BondLmpdemCohFrict::compute(int eflag, int vflag)
 
 void BondLmpdemCohFrict::tallies(double *out)
 {
+  check_energy_step(lmp, energy_step, "bond");
   double local[NTALLY], acc_sum[NACC] = {0.0, 0.0, 0.0, 0.0, 0.0};
   if (idx_acc >= 0) {
     double **acc = atom->darray[idx_acc];

@@ -45,6 +45,7 @@ class BondLmpdemCohFrict : public Bond {
   double *Ec, *nuc, *tanmu, *Tstr, *Cstr;
   int idx_hist, idx_acc;
   double cur[NCUR];
+  bigint energy_step;    // step of the last evaluation that tallied cur[C_EN], cur[C_ES]
   double r0_max_estimate;
   FILE *logfp;
   // per bondlist entry: local indices of A (lower tag) and B, and the bond's slot in A's and

@@ -19,6 +19,10 @@ ComputeLmpdemBond::ComputeLmpdemBond(LAMMPS *_lmp, int narg, char **arg) : Compu
   if (narg != 3) error->all(FLERR, "Illegal compute lmpdem/bond command: compute ID group lmpdem/bond");
   vector_flag = 1;
   size_vector = BondLmpdemCohFrict::NTALLY;
+  // an energy compute: steps on which it is read request energy from the force evaluation
+  // (Integrate::ev_set), the only steps on which the styles tally their elastic energies
+  peflag = 1;
+  timeflag = 1;
   extvector = 1;
   vector = new double[size_vector];
   for (int k = 0; k < size_vector; k++) vector[k] = 0.0;
@@ -57,6 +61,8 @@ ComputeLmpdemContact::ComputeLmpdemContact(LAMMPS *_lmp, int narg, char **arg) :
     error->all(FLERR, "Illegal compute lmpdem/contact command: compute ID group lmpdem/contact");
   vector_flag = 1;
   size_vector = PairLmpdemContact::NTALLY;
+  peflag = 1;    // as compute lmpdem/bond
+  timeflag = 1;
   extvector = 1;
   vector = new double[size_vector];
   for (int k = 0; k < size_vector; k++) vector[k] = 0.0;

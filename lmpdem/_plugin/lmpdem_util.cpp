@@ -8,6 +8,7 @@
 #include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
+#include "update.h"
 
 #include <cstring>
 
@@ -47,6 +48,22 @@ Fix *ensure_property_fix(LAMMPS *lmp, const std::string &fix_id, const std::stri
     }
   }
   return fix;
+}
+
+bool energy_wanted(LAMMPS *lmp, int eflag_global)
+{
+  const Update *u = lmp->update;
+  return eflag_global || u->setupflag || u->ntimestep == u->laststep;
+}
+
+void check_energy_step(LAMMPS *lmp, bigint step, const char *what)
+{
+  if (step >= 0 && step != lmp->update->ntimestep)
+    lmp->error->all(FLERR,
+                    "compute lmpdem/{}: elastic energies were last tallied on step {}, not on "
+                    "this step {}; read them at an output step (thermo, fix ave/time, fix print, "
+                    "dump) or between runs",
+                    what, step, lmp->update->ntimestep);
 }
 
 void write_restart_values(LAMMPS *lmp, FILE *fp, const double *values, int n)

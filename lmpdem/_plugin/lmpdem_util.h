@@ -32,6 +32,17 @@ void remove_special(LAMMPS_NS::LAMMPS *lmp, int i, LAMMPS_NS::tagint partner);
 // perpetual pairwise neighbour list, so the pair style sees the pair as unbonded at once.
 void clear_neighbor_special(LAMMPS_NS::LAMMPS *lmp, int i, LAMMPS_NS::tagint partner);
 
+// Whether a force evaluation tallies the current elastic energies of its interactions: when
+// LAMMPS asks for energy on this step (eflag_global: a thermo, fix ave/time, variable or dump
+// request of compute lmpdem/bond or lmpdem/contact, which are energy computes), in the setup
+// call of a run, and on the last step of a run (what is read between runs, from Python).
+// Other steps skip two divisions per interaction; where tallied, the sums are unchanged.
+bool energy_wanted(LAMMPS_NS::LAMMPS *lmp, int eflag_global);
+
+// Stop with an error when energies are read on a step that did not tally them (`step`: the
+// last step that did, -1 before the first force evaluation: then the zeros stand).
+void check_energy_step(LAMMPS_NS::LAMMPS *lmp, LAMMPS_NS::bigint step, const char *what);
+
 // A fix's global restart record: n doubles, written by rank 0 (the values must be the same on
 // every rank or already summed), in the size + values layout Modify::write_restart expects.
 void write_restart_values(LAMMPS_NS::LAMMPS *lmp, FILE *fp, const double *values, int n);

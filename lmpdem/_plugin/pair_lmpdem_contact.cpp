@@ -26,7 +26,7 @@ static const char *ACC_NAME = "lmpdem_contact_acc";
 
 PairLmpdemContact::PairLmpdemContact(LAMMPS *_lmp) :
     Pair(_lmp), Ec(nullptr), nuc(nullptr), tanmu(nullptr), maxrad(nullptr), maxslots(24),
-    idx_hist(-1), idx_acc(-1), ncount_stamp(-1)
+    idx_hist(-1), idx_acc(-1), energy_step(-1), ncount_stamp(-1)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -167,6 +167,7 @@ void PairLmpdemContact::compute(int eflag, int vflag)
   char *usedk = used.data();
 
   const bool advance = !update->setupflag;
+  const bool energy = energy_wanted(lmp, eflag_global);
   const double dt = update->dt;
   double cur_en = 0.0, cur_es = 0.0, cur_n = 0.0;
 
@@ -277,15 +278,19 @@ void PairLmpdemContact::compute(int eflag, int vflag)
       fi_[1] += fi.y;
       fi_[2] += fi.z;
 
-      const double en = spring_energy(fn * fn, kn);
-      const double es = spring_energy(dot(fs, fs), ks);
       if (i_is_A) {    // each contact is tallied once, by the owner of its lower-tag atom
-        cur_en += en;
-        cur_es += es;
         cur_n += 1.0;
         if (drop != 0.0) acc[i][0] += drop;
       }
-      if (evflag) ev_tally_xyz_full(i, en + es, 0.0, fi.x, fi.y, fi.z, -dx, -dy, -dz);
+      if ((i_is_A && energy) || evflag) {
+        const double en = spring_energy(fn * fn, kn);
+        const double es = spring_energy(dot(fs, fs), ks);
+        if (i_is_A && energy) {
+          cur_en += en;
+          cur_es += es;
+        }
+        if (evflag) ev_tally_xyz_full(i, en + es, 0.0, fi.x, fi.y, fi.z, -dx, -dy, -dz);
+      }
     }
 
     // contacts not seen in this call have opened (or their partner is gone): erase them
@@ -302,8 +307,11 @@ void PairLmpdemContact::compute(int eflag, int vflag)
     for (int k = keep; k < nc; k++) memset(h + 1 + NS * k, 0, sizeof(double) * NS);
     h[0] = ncnt[i] = keep;
   }
-  cur[0] = cur_en;
-  cur[1] = cur_es;
+  if (energy) {
+    cur[0] = cur_en;
+    cur[1] = cur_es;
+    energy_step = update->ntimestep;
+  }
   cur[2] = cur_n;
 }
 
@@ -348,6 +356,7 @@ int PairLmpdemContact::contact_rows(double **rows)
 
 void PairLmpdemContact::tallies(double *out)
 {
+  check_energy_step(lmp, energy_step, "contact");
   double local[NTALLY] = {cur[0], cur[1], 0.0, cur[2]};
   if (idx_acc >= 0) {
     double **acc = atom->darray[idx_acc];

@@ -42,6 +42,7 @@ class PairLmpdemContact : public Pair {
   int maxslots;
   int idx_hist, idx_acc;
   double cur[3];
+  bigint energy_step;    // step of the last evaluation that tallied cur[0], cur[1]
   std::vector<char> used;
   std::vector<int> ncount;    // slots in use per local atom (mirror of history column 0)
   bigint ncount_stamp;        // neighbor->ncalls when ncount was filled
