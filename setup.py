@@ -39,7 +39,7 @@ class BuildPlugin(build_ext):
         cxx = shlex.split(os.environ.get("CXX", "g++"))
         version = metadata.version("lammps")
         cmd = cxx + [
-            "-std=c++17", "-O2", "-fPIC", "-shared", "-DLAMMPS_SMALLBIG",
+            "-std=c++17", "-O2", "-ffp-contract=off", "-fPIC", "-shared", "-DLAMMPS_SMALLBIG",
             f'-DLMPDEM_LAMMPS_WHEEL="{version}"',
             f"-I{lammps_inc}", f"-I{mpi_inc}", f"-I{HERE / 'lmpdem' / '_plugin'}",
             *[str(HERE / s) for s in ext.sources], "-o", str(out),

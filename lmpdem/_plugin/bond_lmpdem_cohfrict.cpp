@@ -1,6 +1,6 @@
 #include "bond_lmpdem_cohfrict.h"
 
-#include "cohfrict_law.h"
+#include "bond_lmpdem_lanes.h"
 #include "lmpdem_util.h"
 
 #include "atom.h"
@@ -22,18 +22,6 @@
 using namespace LAMMPS_NS;
 using namespace LMPDEM;
 
-// lane type of the vector bond kernel (see cohfrict_law.h): v2d = 2 bonds per SSE2 register
-#ifndef LMPDEM_LANES
-#define LMPDEM_LANES 2
-#endif
-#if LMPDEM_LANES == 4
-typedef v4d LaneType;
-#elif LMPDEM_LANES == 2
-typedef v2d LaneType;
-#else
-typedef double LaneType;
-#endif
-
 static const char *FIX_ID = "LMPDEM_BOND_HISTORY";
 static const char *HIST_NAME = "lmpdem_bond_hist";
 static const char *ACC_NAME = "lmpdem_bond_acc";
@@ -54,7 +42,7 @@ int BondLmpdemCohFrict::slot_of(int i, tagint partner) const
 BondLmpdemCohFrict::BondLmpdemCohFrict(LAMMPS *_lmp) :
     Bond(_lmp), Ec(nullptr), nuc(nullptr), tanmu(nullptr), Tstr(nullptr), Cstr(nullptr),
     idx_hist(-1), idx_acc(-1), energy_step(-1), r0_max_estimate(0.0), logfp(nullptr), slot_cache_stamp(-1),
-    slot_cache_valid(false), use_lanes(true), tension_contact(true)
+    slot_cache_valid(false), kernel(-1), tension_contact(true)
 {
   partial_flag = 1;
   writedata = 1;
@@ -106,6 +94,7 @@ bool BondLmpdemCohFrict::two_way(int narg, char **arg, int iarg, const char *yes
 
 void BondLmpdemCohFrict::settings(int narg, char **arg)
 {
+  if (kernel < 0) kernel = choose_kernel("auto");
   int iarg = 0;
   while (iarg < narg) {
     const bool append = strcmp(arg[iarg], "log/append") == 0;
@@ -128,13 +117,28 @@ void BondLmpdemCohFrict::settings(int narg, char **arg)
       tension_contact = two_way(narg, arg, iarg, "contact", "end");
       iarg += 2;
     } else if (strcmp(arg[iarg], "kernel") == 0) {
-      // lanes (default): the vector kernel; scalar: the reference path only (for testing that
-      // both give identical results)
-      use_lanes = two_way(narg, arg, iarg, "lanes", "scalar");
+      if (iarg + 2 > narg) error->all(FLERR, "bond_style lmpdem/cohfrict: kernel needs a value");
+      kernel = choose_kernel(arg[iarg + 1]);
       iarg += 2;
     } else
       error->all(FLERR, "Unknown bond_style lmpdem/cohfrict keyword {}", arg[iarg]);
   }
+}
+
+// auto (or lanes): the widest vector kernel this CPU runs; scalar: the reference path only;
+// sse2, avx2: that width (all give identical results: tests/plugin/test_bond_lanes.py)
+int BondLmpdemCohFrict::choose_kernel(const char *name)
+{
+  const bool avx2 = __builtin_cpu_supports("avx2");
+  if (strcmp(name, "auto") == 0 || strcmp(name, "lanes") == 0) return avx2 ? K_AVX2 : K_SSE2;
+  if (strcmp(name, "scalar") == 0) return K_SCALAR;
+  if (strcmp(name, "sse2") == 0) return K_SSE2;
+  if (strcmp(name, "avx2") == 0) {
+    if (!avx2) error->all(FLERR, "bond_style lmpdem/cohfrict: this CPU has no AVX2");
+    return K_AVX2;
+  }
+  error->all(FLERR, "bond_style lmpdem/cohfrict: kernel must be auto, scalar, sse2 or avx2");
+  return K_SCALAR;
 }
 
 void BondLmpdemCohFrict::coeff(int narg, char **arg)
@@ -227,23 +231,6 @@ void BondLmpdemCohFrict::log_break(bigint id_a, bigint id_b, const char *mode, c
 }
 
 /* ---------------------------------------------------------------------- */
-
-// What one force evaluation shares between the per-bond routines.
-struct BondLmpdemCohFrict::Ctx {
-  double **x, **v, **omega, **f, **torque, **hist, **acc;
-  const double *radius;
-  const tagint *tag;
-  tagint **bond_atom;
-  int *num_bond;
-  int **bondlist;
-  int nlocal;
-  bool advance;
-  bool energy;    // tally the current elastic energies (en, es) in this evaluation
-  double dt;
-  // current-state tallies of this evaluation (stored in cur[] at the end)
-  double en, es, nintact, nsliding;
-  int nremoved;
-};
 
 // One bond, every case (first step, breaks, sliding, removal, setup calls, energy/virial
 // tallies): the reference implementation of the law.  bond_lanes() evaluates the common case
@@ -441,111 +428,6 @@ void BondLmpdemCohFrict::bond_scalar(Ctx &c, int n)
   }
 }
 
-// Bonds n .. n+N-1 (N = lanes of T) in one vector evaluation of the law.  Used in regular
-// steps without energy/virial tallies; a bond that is not intact or lacks a history slot is
-// left to bond_scalar(), and so is a bond that breaks in this step (its vector results are
-// dropped; nothing was written).  Results are committed in bond order, so forces and tallies
-// are summed in the same order as by bond_scalar() alone.
-template <class T> void BondLmpdemCohFrict::bond_lanes(Ctx &c, int n)
-{
-  using L = Lanes<T>;
-  using G = Gather<T>;
-  constexpr int N = L::N;
-  const BondSlots *bs = slot_cache.data() + n;
-  int type[N], iA[N], iB[N];
-  double *hA[N], *hB[N];
-  const double *h[N];
-  bool ok = true;
-#pragma GCC unroll 4
-  for (int l = 0; l < N; l++) {
-    type[l] = c.bondlist[n + l][2];
-    iA[l] = bs[l].iA;
-    iB[l] = bs[l].iB;
-    hA[l] = (bs[l].sA >= 0) ? c.hist[iA[l]] + NH * bs[l].sA : nullptr;
-    hB[l] = (bs[l].sB >= 0) ? c.hist[iB[l]] + NH * bs[l].sB : nullptr;
-    h[l] = hA[l] ? hA[l] : hB[l];
-    ok = ok && type[l] > 0 && h[l] && h[l][H_STATE] == (double) INTACT;
-  }
-  if (!ok) {
-    for (int l = 0; l < N; l++) bond_scalar(c, n + l);
-    return;
-  }
-
-  const V3T<T> xA = gather3_row<T>(c.x, iA), xB = gather3_row<T>(c.x, iB);
-  const T RA = G::vec(c.radius, iA), RB = G::vec(c.radius, iB);
-  GeometryT<T> g;
-  geometry<T>({xB.x - xA.x, xB.y - xA.y, xB.z - xA.z}, RA, RB, g);
-  const T kn = normal_stiffness<T>(G::vec(Ec, type), RA, RB);
-  const T ks = G::vec(nuc, type) * kn;
-  const T tm = G::vec(tanmu, type);
-  const T r0 = G::ptr(h, H_R0);
-  V3T<T> fs = gather3_ptr<T>(h, H_FS);
-  V3T<T> np = gather3_ptr<T>(h, H_NPREV);
-  advance_shear<T>(g, gather3_row<T>(c.v, iA), gather3_row<T>(c.v, iB),
-                   gather3_row<T>(c.omega, iA), gather3_row<T>(c.omega, iB), ks, c.dt, fs, np);
-  const T fn = kn * (r0 - g.r);
-  const T fs2 = dot(fs, fs);
-  const T fs_trial = L::sqrt(fs2);
-  const T rmin = L::sel(RB < RA, RB, RA);    // std::min(RA, RB)
-  const T Ft = G::vec(Tstr, type) * rmin * rmin;
-  const T Fc = G::vec(Cstr, type) * rmin * rmin;
-  const T smax = Fc + fn * tm;
-  const auto brk = (-fn >= Ft) | (fs_trial > L::sel(0.0 < smax, smax, T{}));
-  V3T<T> fB, tA, tB;
-  contact_forces<T>(g, fn, fs, fB, tA, tB);
-  T en{}, es{};
-  if (c.energy) {
-    en = spring_energy<T>(fn * fn, kn);
-    es = spring_energy<T>(fs2, ks);
-  }
-
-  const int nlocal = c.nlocal;
-#pragma GCC unroll 4
-  for (int l = 0; l < N; l++) {
-    // a break, or slots moved by a removal earlier in this loop: the reference path
-    if (L::lane(brk, l) || !slot_cache_valid) {
-      bond_scalar(c, n + l);
-      continue;
-    }
-    const double f0 = L::get(fs.x, l), f1 = L::get(fs.y, l), f2 = L::get(fs.z, l);
-    const double n0 = L::get(np.x, l), n1 = L::get(np.y, l), n2 = L::get(np.z, l);
-    // both atoms' copies of the bond history; r0 and the state (intact) are unchanged
-    for (double *hh : {hA[l], hB[l]}) {
-      if (!hh) continue;
-      hh[H_FS] = f0;
-      hh[H_FS + 1] = f1;
-      hh[H_FS + 2] = f2;
-      hh[H_NPREV] = n0;
-      hh[H_NPREV + 1] = n1;
-      hh[H_NPREV + 2] = n2;
-    }
-    const double bx = L::get(fB.x, l), by = L::get(fB.y, l), bz = L::get(fB.z, l);
-    if (iA[l] < nlocal) {
-      double *fa = c.f[iA[l]], *ta = c.torque[iA[l]];
-      fa[0] -= bx;
-      fa[1] -= by;
-      fa[2] -= bz;
-      ta[0] += L::get(tA.x, l);
-      ta[1] += L::get(tA.y, l);
-      ta[2] += L::get(tA.z, l);
-      if (c.energy) {
-        c.en += L::get(en, l);
-        c.es += L::get(es, l);
-      }
-      c.nintact += 1.0;
-    }
-    if (iB[l] < nlocal) {
-      double *fb = c.f[iB[l]], *tb = c.torque[iB[l]];
-      fb[0] += bx;
-      fb[1] += by;
-      fb[2] += bz;
-      tb[0] += L::get(tB.x, l);
-      tb[1] += L::get(tB.y, l);
-      tb[2] += L::get(tB.z, l);
-    }
-  }
-}
-
 void BondLmpdemCohFrict::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
@@ -592,15 +474,14 @@ void BondLmpdemCohFrict::compute(int eflag, int vflag)
     slot_cache_valid = true;
   }
 
+  c.slots = slot_cache.data();
   int n = 0;
-  if (use_lanes && c.advance && !evflag) {
-    // regular step: LMPDEM_LANES bonds at a time while the slot cache holds (a removal makes
-    // the remaining bonds of this evaluation look their slots up again)
-    constexpr int NL = Lanes<LaneType>::N;
-    while (n + NL <= nbondlist && slot_cache_valid) {
-      bond_lanes<LaneType>(c, n);
-      n += NL;
-    }
+  if (c.advance && !evflag) {
+    // regular step: the vector kernel of the chosen width
+    if (kernel == K_AVX2)
+      n = run_lanes_avx2(c, n, nbondlist);
+    else if (kernel == K_SSE2)
+      n = run_lanes<v2d>(c, n, nbondlist);
   }
   for (; n < nbondlist; n++) bond_scalar(c, n);
 

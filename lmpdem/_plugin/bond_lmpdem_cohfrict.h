@@ -56,7 +56,10 @@ class BondLmpdemCohFrict : public Bond {
   std::vector<BondSlots> slot_cache;
   bigint slot_cache_stamp;
   bool slot_cache_valid;
-  bool use_lanes;    // vector kernel in regular steps (bond_style keyword kernel lanes|scalar)
+  // kernel of regular steps (bond_style keyword kernel): the scalar reference only, or the
+  // vector kernel with 2 (SSE2) or 4 (AVX2) bonds per register
+  enum { K_SCALAR, K_SSE2, K_AVX2 };
+  int kernel;
   bool tension_contact;    // keyword tension contact|end: what a tension break leaves behind
 
   // per-bond kernels of compute() (bond_lmpdem_cohfrict.cpp); hidden: called directly, not
@@ -64,6 +67,11 @@ class BondLmpdemCohFrict : public Bond {
   struct Ctx;
   __attribute__((visibility("hidden"))) void bond_scalar(Ctx &, int n);
   template <class T> __attribute__((visibility("hidden"))) void bond_lanes(Ctx &, int n);
+  template <class T> __attribute__((visibility("hidden"))) int run_lanes(Ctx &, int n, int nbondlist);
+  // run_lanes of 4 lanes, compiled for AVX2 (bond_lanes_avx2.cpp); called only when the CPU
+  // has AVX2
+  __attribute__((visibility("hidden"))) int run_lanes_avx2(Ctx &, int n, int nbondlist);
+  int choose_kernel(const char *name);
 
   void allocate();
   int slot_of(int i, tagint partner) const;

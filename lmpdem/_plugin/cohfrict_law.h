@@ -1,25 +1,17 @@
-// The cohesive-frictional contact law shared by bond_style lmpdem/cohfrict and
-// pair_style lmpdem/contact: contact geometry, the incremental rotated tangential spring
-// (YADE ScGeom semantics), the Coulomb cap and the application of forces and torques.
-//
-// Conventions (both styles): A is the atom with the LOWER tag, B the other one, so that the
-// two ranks that compute a bond/contact across a sub-domain boundary do bit-identical
-// arithmetic.  n points from A to B.  F_n > 0 is compression (pushes B away from A).
-// fs is the tangential force acting ON B (the force on A is -fs), always orthogonal to n.
-//
 // Lanes.  The kernels are templates on the number type T: `double` (one interaction) or a
-// GCC vector of doubles (`v2d`: two interactions side by side in SSE2 registers, `v4d`: four,
-// lowered to two SSE2 streams on baseline x86-64).  Every operation is an IEEE operation on
-// each lane (+ - * / sqrt, no FMA contraction on baseline x86-64, no reassociation), and the
-// conditionals of the scalar law are selections made lane by lane, so a lane of a vector
-// evaluation is bit-identical to the scalar evaluation of the same interaction.  Vector lanes
-// interleave independent dependency chains: one interaction is a long chain of dependent
-// floating-point operations (sqrt, divisions, rotations), and lanes are the cheap way to keep
-// the core busy.
+// GCC vector of doubles: `v2d` (two interactions side by side in an SSE2 register, baseline
+// x86-64) or `v4d` (four, AVX2; compiled only in the translation unit built for AVX2,
+// bond_lanes_avx2.cpp, and used after a run-time check of the CPU).  Every operation is an IEEE operation on each
+// lane (+ - * / sqrt; no FMA contraction: those units are compiled without the FMA extension;
+// no reassociation), and the conditionals of the scalar law are selections made lane by lane,
+// so a lane of a vector evaluation is bit-identical to the scalar evaluation of the same
+// interaction, whatever the width.  Vector lanes interleave independent dependency chains and
+// do the arithmetic of several interactions with one instruction.
 #ifndef LMPDEM_COHFRICT_LAW_H
 #define LMPDEM_COHFRICT_LAW_H
 
 #include <cmath>
+#include <utility>
 
 // 32-byte vectors are passed between inlined helpers only: no ABI is involved
 #pragma GCC diagnostic ignored "-Wpsabi"
@@ -46,45 +38,39 @@ template <> struct Lanes<double> {
   static inline void set(double &a, int, double v) { a = v; }
 };
 
-template <> struct Lanes<v2d> {
-  using mask = v2l;
-  static constexpr int N = 2;
-  static inline v2d sqrt(v2d a) { return __builtin_ia32_sqrtpd(a); }
-  static inline v2d fabs(v2d a)
+// What every vector width shares (V: NL doubles, M: the matching mask of longs, -1 = true)
+template <class V, class M, int NL> struct VectorLanes {
+  using mask = M;
+  static constexpr int N = NL;
+  static inline V fabs(V a) { return (V) ((M) a & 0x7fffffffffffffffL); }
+  static inline V sel(M m, V a, V b) { return (V) (((M) a & m) | ((M) b & ~m)); }
+  static inline bool lane(M m, int l) { return m[l] != 0; }
+  static inline bool any(M m)
   {
-    const v2l m = {0x7fffffffffffffffL, 0x7fffffffffffffffL};
-    return (v2d) ((v2l) a & m);
+    long r = 0;
+    for (int l = 0; l < NL; l++) r |= m[l];
+    return r != 0;
   }
-  static inline v2d sel(v2l m, v2d a, v2d b) { return (v2d) (((v2l) a & m) | ((v2l) b & ~m)); }
-  static inline bool lane(v2l m, int l) { return m[l] != 0; }
-  static inline bool any(v2l m) { return (m[0] | m[1]) != 0; }
-  static inline bool all(v2l m) { return (m[0] & m[1]) != 0; }
-  static inline double get(v2d a, int l) { return a[l]; }
-  static inline void set(v2d &a, int l, double v) { a[l] = v; }
+  static inline bool all(M m)
+  {
+    long r = -1;
+    for (int l = 0; l < NL; l++) r &= m[l];
+    return r != 0;
+  }
+  static inline double get(V a, int l) { return a[l]; }
+  static inline void set(V &a, int l, double v) { a[l] = v; }
 };
 
-template <> struct Lanes<v4d> {
-  using mask = v4l;
-  static constexpr int N = 4;
-  static inline v4d sqrt(v4d a)
-  {
-    const v2d lo = __builtin_ia32_sqrtpd((v2d){a[0], a[1]});
-    const v2d hi = __builtin_ia32_sqrtpd((v2d){a[2], a[3]});
-    return (v4d){lo[0], lo[1], hi[0], hi[1]};
-  }
-  static inline v4d fabs(v4d a)
-  {
-    const v4l m = {0x7fffffffffffffffL, 0x7fffffffffffffffL, 0x7fffffffffffffffL,
-                   0x7fffffffffffffffL};
-    return (v4d) ((v4l) a & m);
-  }
-  static inline v4d sel(v4l m, v4d a, v4d b) { return (v4d) (((v4l) a & m) | ((v4l) b & ~m)); }
-  static inline bool lane(v4l m, int l) { return m[l] != 0; }
-  static inline bool any(v4l m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
-  static inline bool all(v4l m) { return (m[0] & m[1] & m[2] & m[3]) != 0; }
-  static inline double get(v4d a, int l) { return a[l]; }
-  static inline void set(v4d &a, int l, double v) { a[l] = v; }
+template <> struct Lanes<v2d> : VectorLanes<v2d, v2l, 2> {
+  static inline v2d sqrt(v2d a) { return __builtin_ia32_sqrtpd(a); }
 };
+
+#ifdef LMPDEM_AVX2    // (the translation unit is compiled for AVX2)
+template <> struct Lanes<v4d> : VectorLanes<v4d, v4l, 4> {
+  static inline v4d sqrt(v4d a) { return __builtin_ia32_sqrtpd256(a); }
+};
+#endif
+
 
 template <class T> struct V3T {
   T x, y, z;
@@ -293,32 +279,34 @@ template <class T> static inline T spring_energy(T f2, T k)
 }
 
 // Gathers: lane l of the result is p[l][off], a[idx[l]][off] or a[idx[l]].
-template <class T> struct Gather;
-template <> struct Gather<double> {
-  static inline double ptr(const double *const *p, int off) { return p[0][off]; }
-  static inline double row(double *const *a, const int *idx, int off) { return a[idx[0]][off]; }
-  static inline double vec(const double *a, const int *idx) { return a[idx[0]]; }
-};
-template <> struct Gather<v2d> {
-  static inline v2d ptr(const double *const *p, int off) { return (v2d){p[0][off], p[1][off]}; }
-  static inline v2d row(double *const *a, const int *idx, int off)
+template <class T> struct Gather {
+  static constexpr int N = Lanes<T>::N;
+  template <std::size_t... I>
+  static inline T ptr(const double *const *p, int off, std::index_sequence<I...>)
   {
-    return (v2d){a[idx[0]][off], a[idx[1]][off]};
+    return T{p[I][off]...};
   }
-  static inline v2d vec(const double *a, const int *idx) { return (v2d){a[idx[0]], a[idx[1]]}; }
-};
-template <> struct Gather<v4d> {
-  static inline v4d ptr(const double *const *p, int off)
+  template <std::size_t... I>
+  static inline T row(double *const *a, const int *idx, int off, std::index_sequence<I...>)
   {
-    return (v4d){p[0][off], p[1][off], p[2][off], p[3][off]};
+    return T{a[idx[I]][off]...};
   }
-  static inline v4d row(double *const *a, const int *idx, int off)
+  template <std::size_t... I>
+  static inline T vec(const double *a, const int *idx, std::index_sequence<I...>)
   {
-    return (v4d){a[idx[0]][off], a[idx[1]][off], a[idx[2]][off], a[idx[3]][off]};
+    return T{a[idx[I]]...};
   }
-  static inline v4d vec(const double *a, const int *idx)
+  static inline T ptr(const double *const *p, int off)
   {
-    return (v4d){a[idx[0]], a[idx[1]], a[idx[2]], a[idx[3]]};
+    return ptr(p, off, std::make_index_sequence<N>{});
+  }
+  static inline T row(double *const *a, const int *idx, int off)
+  {
+    return row(a, idx, off, std::make_index_sequence<N>{});
+  }
+  static inline T vec(const double *a, const int *idx)
+  {
+    return vec(a, idx, std::make_index_sequence<N>{});
   }
 };
 template <class T> static inline V3T<T> gather3_ptr(const double *const *p, int off)

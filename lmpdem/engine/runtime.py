@@ -113,3 +113,17 @@ def lmp_executable() -> Path:
 def mpiexec_executable() -> Path:
     """``mpiexec`` of the mpich wheel (hydra launcher)."""
     return _venv_tool("mpiexec", "mpiexec (mpich wheel)")
+
+
+@lru_cache(maxsize=None)
+def cpu_flags() -> frozenset[str]:
+    """The CPU's feature flags (/proc/cpuinfo; empty where unreadable): the bond style's
+    ``kernel auto`` takes its widest vector kernel from the same features (avx2, avx512f)."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("flags"):
+                    return frozenset(line.split(":", 1)[1].split())
+    except OSError:
+        pass
+    return frozenset()

@@ -1,5 +1,6 @@
-"""The vector kernel of bond_style lmpdem/cohfrict (two bonds per SSE2 register, the default)
-gives results identical bit for bit to the scalar reference path (`kernel scalar`).
+"""The vector kernels of bond_style lmpdem/cohfrict (2 bonds per SSE2 register, 4 per AVX2
+register where the CPU has AVX2; `kernel auto`, the default, takes the widest) give results
+identical bit for bit to the scalar reference path (`kernel scalar`).
 
 The 216-atom cluster of test_parallel_restart covers intact bonds, tension and shear breaks,
 sliding bonds, removals in the middle of a vector pair, pair contacts and per-step twist angles
@@ -7,6 +8,8 @@ above the 1e-3 rad of the series (cos/sin lanes); the nu_c = 0 variant has no ta
 increment (ks = 0 lanes); the lattice has fixed plates (zero spin: phi = 0 lanes)."""
 import numpy as np
 import pytest
+
+from lmpdem.engine.runtime import cpu_flags
 
 from plugin_helpers import (lattice_press, lattice_setup, CLUSTER_FIXES, CLUSTER_PHYSICS, CLUSTER_SETUP, CLUSTER_START,
                             DUMP_FINAL, EC, NUC, TANMU, cluster_data, read_breaks, read_dump,
@@ -30,15 +33,20 @@ def _run(tmp_path, name, deck, write=write_cluster):
              for r in read_breaks(w / "breaks.txt")])
 
 
+#: the vector kernels this machine runs (sse2 always, avx2 where the CPU has it)
+KERNELS = ["sse2"] + (["avx2"] if "avx2" in cpu_flags() else [])
+
+
 @pytest.mark.parametrize("nuc", [NUC, 0.0])
 def test_lanes_equal_scalar_cluster(tmp_path, nuc):
-    lanes = _run(tmp_path, "lanes", _deck("lanes", nuc))
     scalar = _run(tmp_path, "scalar", _deck("scalar", nuc))
-    assert np.array_equal(lanes[0], scalar[0])
-    assert lanes[1] == scalar[1]
-    assert lanes[2] == scalar[2]
     if nuc > 0:
-        assert sum(1 for b in lanes[2] if b[3] == "shear") > 100    # the scenario breaks bonds
+        assert sum(1 for b in scalar[2] if b[3] == "shear") > 100    # the scenario breaks bonds
+    for kernel in KERNELS:
+        lanes = _run(tmp_path, kernel, _deck(kernel, nuc))
+        assert np.array_equal(lanes[0], scalar[0]), kernel
+        assert lanes[1] == scalar[1], kernel
+        assert lanes[2] == scalar[2], kernel
 
 
 def _lattice_deck(kernel):
@@ -65,12 +73,13 @@ def test_lanes_equal_scalar_lattice(tmp_path):
         cluster_data(p, n=(6, 6, 6), diagonals=True)
 
     out = {}
-    for k in ("lanes", "scalar"):
+    for k in ["scalar"] + KERNELS:
         deck = _lattice_deck(k)
         w = tmp_path / k
         w.mkdir()
         write(w / "cluster.data")
         run_lmp(deck, w)
         out[k] = (read_dump(w / "final.dump"), (w / "tallies.txt").read_text())
-    assert np.array_equal(out["lanes"][0], out["scalar"][0])
-    assert out["lanes"][1] == out["scalar"][1]
+    for k in KERNELS:
+        assert np.array_equal(out[k][0], out["scalar"][0]), k
+        assert out[k][1] == out["scalar"][1], k
