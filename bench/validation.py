@@ -268,16 +268,21 @@ def ratio_table(rows):
 
 def lambda_table(rows):
     out = ["| lambda | case | grains | bonds/grain z (specimen) | E [GPa] | E over t = d_min [GPa] | peak [MPa] | at [%] | "
-           "re-hardening / softened at | wall [s] |", "|---|---|---|---|---|---|---|---|---|---|"]
+           "re-hardening / softened at | wall [s] | run |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for case in ("compression_2dL", "tension_2dL", "compression_3d", "tension_3d"):
         for lam in LAMBDAS[case.split("_")[1]]:
             d = rows.get(f"lambda{lam:.1f}_{case}")
             if d is None:
                 continue
             thin = f"{d['young_modulus'] * d['depth_2d'] / 1e-3 / 1e9:.1f}" if "2d" in case else "-"
+            # a run cut short (a machine restart): its peak counts only if the stress fell after it
+            rising = abs(d["strain_at_peak"]) >= abs(d["final_strain"])
+            peak = "-" if rising else f"{d['peak_stress'] / 1e6:.2f}"
+            at = "-" if rising else f"{abs(d['strain_at_peak']) * 100:.4f}"
+            run = "complete" if d.get("complete") else f"cut at {abs(d['final_strain']) * 100:.3f} %"
             out.append(f"| {lam:.1f} | {case} | {d['n_particles']} | {d['bond_coordination_specimen']:.2f} | "
-                       f"{d['young_modulus'] / 1e9:.1f} | {thin} | {d['peak_stress'] / 1e6:.2f} | "
-                       f"{abs(d['strain_at_peak']) * 100:.4f} | {_shape(d)} | {d['wall_time_s']:.0f} |")
+                       f"{d['young_modulus'] / 1e9:.1f} | {thin} | {peak} | {at} | {_shape(d)} | "
+                       f"{d['wall_time_s']:.0f} | {run} |")
     return "\n".join(out)
 
 

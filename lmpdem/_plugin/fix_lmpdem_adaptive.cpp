@@ -4,6 +4,8 @@
 
 #include "error.h"
 #include "input.h"
+#include "modify.h"
+#include "update.h"
 #include "variable.h"
 
 #include <cmath>
@@ -45,11 +47,15 @@ void FixLmpdemAdaptive::init()
   if (ivar < 0) error->all(FLERR, "fix lmpdem/adaptive: variable {} does not exist", varname);
   if (!input->variable->equalstyle(ivar))
     error->all(FLERR, "fix lmpdem/adaptive: variable {} is not equal-style", varname);
+  // the indicator reads energy computes: they tally on the steps it is evaluated, no others
+  modify->addstep_compute_all((update->ntimestep / nevery) * nevery + nevery);
 }
 
 void FixLmpdemAdaptive::end_of_step()
 {
+  modify->clearstep_compute();
   const double indicator = input->variable->compute_equal(ivar);
+  modify->addstep_compute(update->ntimestep + nevery);
   double speed = std::fabs(v);
   if (indicator > target)
     speed = std::max(0.5 * speed, vslow);

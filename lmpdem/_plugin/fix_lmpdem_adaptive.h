@@ -4,7 +4,7 @@
 // over its stored elastic energy) and sets the plate speed: halved (not below |v_slow|) when the
 // indicator is above target, raised by 10 % (not above |v_fast|) when it is below target/4,
 // kept otherwise.  It starts at v_fast; the sign is v_fast's.  The global scalar is the speed
-// (m/s) that `fix move variable` reads through `variable ... equal f_ID`.
+// (m/s) that fix lmpdem/move reads (and `variable ... equal f_ID` for other readers).
 #ifndef LMPDEM_FIX_ADAPTIVE_H
 #define LMPDEM_FIX_ADAPTIVE_H
 

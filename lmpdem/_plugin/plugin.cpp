@@ -5,6 +5,8 @@
 #include "compute_lmpdem_tally.h"
 #include "fix_lmpdem_energy.h"
 #include "fix_lmpdem_adaptive.h"
+#include "fix_lmpdem_move.h"
+#include "fix_lmpdem_nve.h"
 #include "fix_lmpdem_peakstop.h"
 #include "fix_lmpdem_platen.h"
 #include "pair_lmpdem_contact.h"
@@ -41,6 +43,8 @@ const Style STYLES[] = {
      &make2<ComputeLmpdemContact>},
     {"compute", "lmpdem/contact/local", "contact list with forces of pair_style lmpdem/contact",
      nullptr, &make2<ComputeLmpdemContactLocal>},
+    {"fix", "lmpdem/nve/sphere", "velocity Verlet of spheres without the orientation", nullptr,
+     &make2<FixLmpdemNVESphere>},
     {"fix", "lmpdem/damping/tally", "dissipation of fix damping/cundall", nullptr,
      &make2<FixLmpdemDampingTally>},
     {"fix", "lmpdem/work", "external work of a driven group", nullptr, &make2<FixLmpdemWork>},
@@ -50,6 +54,8 @@ const Style STYLES[] = {
      &make2<FixLmpdemPeakStop>},
     {"fix", "lmpdem/adaptive", "plate speed that follows a quasi-static indicator", nullptr,
      &make2<FixLmpdemAdaptive>},
+    {"fix", "lmpdem/move", "axial velocity from a fix's scalar, lateral motion free", nullptr,
+     &make2<FixLmpdemMove>},
 };
 }    // namespace
 

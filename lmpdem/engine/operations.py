@@ -223,7 +223,7 @@ class PlateGrains(Operation):
     velocity: float = 0.0
     axis: int = 2
     damping: float = 0.0
-    velocity_variable: str = ""   # the axial speed follows this equal-style variable (from ``velocity``)
+    velocity_fix: str = ""   # the axial speed is this fix's global scalar (from ``velocity`` on)
     kinematic = True
     separates = True
 
@@ -237,11 +237,9 @@ class PlateGrains(Operation):
         v = " ".join(v)
         cmds = [f"neigh_modify exclude molecule/intra {self.role}",
                 f"velocity {self.role} set {v} units box"]
-        if self.velocity_variable:
-            # displacement NULL, velocity given: fix move integrates x += v dt on that axis
-            speed = ["NULL", "NULL", "NULL"]
-            speed[self.axis] = f"v_{self.velocity_variable}"
-            cmds.append(f"fix {fix_id} {self.role} move variable NULL NULL NULL {' '.join(speed)}")
+        if self.velocity_fix:
+            # not fix move variable: that re-arms every compute on every step (docs/plugin.md)
+            cmds.append(f"fix {fix_id} {self.role} lmpdem/move {'xyz'[self.axis]} {self.velocity_fix}")
         else:
             cmds.append(f"fix {fix_id} {self.role} move linear {v} units box")
         if self.damping > 0:

@@ -41,6 +41,7 @@ MODES = ("compression", "tension")
 PLATE_FIXES = {"bottom": "lmpdem_plate_bottom", "top": "lmpdem_plate_top"}
 MAX_RUN_STEPS = 2**31 - 1   # LAMMPS keeps output intervals in an int
 ADAPTIVE_VELOCITY = "lmpdem_vtop"   # variable with the top plate's speed under adaptive loading
+ADAPTIVE_FIX = "lmpdem_adapt"      # fix lmpdem/adaptive: its scalar is that speed
 PLATE_ROLES = {"bottom": "plate_bottom", "top": "plate_top"}
 #: damping tallies of grain plates (their stage operations are named after the roles)
 PLATE_DAMP_TALLIES = tuple(PlateGrains.tally_id(role) for role in PLATE_ROLES.values())
@@ -129,7 +130,7 @@ def uniaxial_stages(loading: UniaxialLoading, plates: Plates, gauge: Gauge, dime
         top = {}
         if loading.adaptive_rate is not None:   # the speed follows fix lmpdem/adaptive (reporters)
             top = {"velocity": plate_velocity(loading, gauge, loading.adaptive_rate),
-                   "velocity_variable": ADAPTIVE_VELOCITY}
+                   "velocity_fix": ADAPTIVE_FIX}
         ops = {PLATE_ROLES["bottom"]: PlateGrains(PLATE_ROLES["bottom"], 0.0, gauge.axis, damping),
                PLATE_ROLES["top"]: PlateGrains(PLATE_ROLES["top"], top.pop("velocity", v), gauge.axis,
                                                damping, **top)}

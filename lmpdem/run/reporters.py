@@ -17,7 +17,7 @@ from ..engine.triggers import Periodic, Scheduled
 from ..errors import ParameterError
 from ..model.scene import inertia_factor
 from .energy import EROT_COMPUTE
-from .loading import ADAPTIVE_VELOCITY, PLATE_FIXES
+from .loading import ADAPTIVE_FIX, ADAPTIVE_VELOCITY, PLATE_FIXES
 
 HALT_FIX = "lmpdem_halt"
 DUMP_NAME = "dump.lammpstrj"
@@ -277,9 +277,9 @@ class AdaptiveRate(Reporter):
         return [f"variable lmpdem_ke_nonaffine atom mass*({'+'.join(parts)})/2",
                 "compute lmpdem_ke_specimen specimen reduce sum v_lmpdem_ke_nonaffine",
                 f"variable lmpdem_kinetic_ratio equal c_lmpdem_ke_specimen/({bond}+{contact}+1e-300)",
-                f"fix lmpdem_adapt all lmpdem/adaptive {self.every} v_lmpdem_kinetic_ratio "
+                f"fix {ADAPTIVE_FIX} all lmpdem/adaptive {self.every} v_lmpdem_kinetic_ratio "
                 f"{self.target!r} {self.fast!r} {self.slow!r}",
-                f"variable {ADAPTIVE_VELOCITY} equal f_lmpdem_adapt"]
+                f"variable {ADAPTIVE_VELOCITY} equal f_{ADAPTIVE_FIX}"]
 
 
 class StopAtStrain(Reporter):

@@ -126,7 +126,9 @@ class UniaxialTest:
         wall_e = np.array([scene.interactions(int(p), plate).E_c for p in range(len(scene.phases))])
         ground = wall_springs(self.plates, o, scene.positions, scene.radii, wall_e[scene.phase])
         self.timestep = resolve_timestep(scene, model, None if ground is None else (*ground, o.axis))
-        self.model = dataclasses.replace(model, timestep=self.timestep.dt)
+        # snapshots and dumps carry the orientations (rotation analysis): integrate them
+        self.model = dataclasses.replace(model, timestep=self.timestep.dt, orientation=model.orientation
+                                         or bool(output.snapshots) or bool(output.dump_every))
         self.laws = pick(scene, self.model)
         self.wall_moduli = wall_e[self.laws.contact.types().phase].tolist()
         self.stages = uniaxial_stages(loading, self.plates, self.gauge, o.dimension,
