@@ -195,11 +195,11 @@ def main():
     ap.add_argument("--run", action="store_true")
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--quick", action="store_true", help="a few runs only (minutes)")
-    ap.add_argument("--only", nargs="*", help="run names or prefixes")
+    ap.add_argument("--only", nargs="*", help="run names (NAME* for a prefix)")
     a = ap.parse_args()
     runs = _runs(a.quick)
     if a.run:
-        todo = [(n, s) for n, s in runs.items() if (not a.only or any(n.startswith(p) for p in a.only))
+        todo = [(n, s) for n, s in runs.items() if (not a.only or any(n == p or (p.endswith("*") and n.startswith(p[:-1])) for p in a.only))
                 and measure(n) is None]
         # MPI runs alone, the rest a job per core
         solo = [t for t in todo if "__ranks=2" in t[1][2]]

@@ -1,0 +1,204 @@
+"""bench/report.md and bench/figures/*.png from bench/results/*.json (written by bench/run.py).
+
+    .venv/bin/python bench/report.py
+"""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+RESULTS = HERE / "results"
+FIGS = HERE / "figures"
+sys.path.insert(0, str(HERE))
+
+from run import ACCURACY, candidate, tolerance  # noqa: E402
+
+CASES = {"c": "2D compression, area convention (1 353 grains)", "t": "2D tension, area convention (1 658 grains)",
+         "cL": "2D compression, the paper's counts (3 996 grains)", "tL": "2D tension, the paper's counts (4 894 grains)"}
+QUANTITIES = {"E": "E", "peak": "peak", "strain_at_peak": "strain at peak", "dissipated": "dissipated to 0.5 peak"}
+
+
+def load(name: str) -> dict | None:
+    p = RESULTS / f"{name}.json"
+    return json.loads(p.read_text()) if p.exists() else None
+
+
+def pct(x: float, tol: float | None = None) -> str:
+    if x is None or x != x:
+        return "-"
+    s = f"{x * 100:+.1f}"
+    return s + ("°" if tol is not None and abs(x) <= tol else "")
+
+
+def knob(r: dict) -> str:
+    kind = r.get("kind", "")
+    if kind == "adaptive":
+        return f"adaptive {r['fast']:g} -> {r['value']:g} /s" + (f", target {r['target']:g}" if "target" in r else "")
+    if kind in ("reference", "scatter"):
+        return f"{kind}, dt x {r.get('dt_factor', 1.0):g}"
+    return f"{kind} = {r['value']:g}" if isinstance(r.get("value"), float) else f"{kind} = {r.get('value')}"
+
+
+def speed_error_section(se: dict) -> list[str]:
+    out = ["## Speed against error", "",
+           "Errors relative to the case's reference (the mean of its reference runs: the slowest rate, at",
+           "the default time step and at 0.99 x); ° marks an error within the tolerance: "
+           f"{ACCURACY:.0%} or the measured",
+           "scatter (next table) where larger.  E is the slope between 10 % and 40 % of the first peak;",
+           "at fast rates the plate stress there is dominated by elastic waves, so E errors grow first.",
+           "Wall times: whole runs, two at a time on the two cores (ratios between rows are what",
+           "counts; the goals below are timed alone).", ""]
+    for case, what in CASES.items():
+        rows = {n: r for n, r in se["runs"].items() if r["case"] == case and "E" in r}
+        if not rows:
+            continue
+        ref = se["references"].get(case, {})
+        sc = se["scatter"].get(case, {})
+        tol = {q: tolerance(sc, q) for q in QUANTITIES}
+        out += [f"### {case}: {what}", "",
+                f"Reference: E {ref['E'] / 1e9:.2f} GPa, peak {ref['peak'] / 1e6:.3f} MPa at "
+                f"{ref['strain_at_peak'] * 100:.4f} %, dissipated {ref['dissipated']:.3g} J.  Scatter "
+                "(spread of runs 1 % apart in time step, at the reference / at the base rate): "
+                + ", ".join(f"{QUANTITIES[q]} {pct(sc.get('reference', {}).get(q))} / {pct(sc.get('base', {}).get(q))} %"
+                            for q in QUANTITIES) + ".", "",
+                "| run | knob | steps | wall [s] | E err [%] | peak err [%] | strain at peak err [%] | dissipated err [%] |",
+                "|---|---|---|---|---|---|---|---|"]
+        for n, r in sorted(rows.items(), key=lambda kv: kv[1]["wall_s"]):
+            e = r.get("error", {})
+            out.append(f"| {n} | {knob(r)} | {r['steps']} | {r['wall_s']:.1f} | "
+                       + " | ".join(pct(e.get(q), tol[q]) for q in QUANTITIES) + " |")
+        missing = [n for n, r in se["runs"].items() if r["case"] == case and "E" not in r]
+        if missing:
+            out += ["", "Not run (or not finished) for this report: " + ", ".join(missing) + "."]
+        front = se.get("pareto", {}).get(case, [])
+        best = candidate(se, case)
+        out += ["", "Pareto front (no run is both faster and more accurate; error = the larger of |E| and "
+                "|peak| error): " + " -> ".join(front) + ".",
+                ("Recommended for this case: **" + best[0] + f"** ({knob(best[1])}, {best[1]['wall_s']:.1f} s): "
+                 "the fastest run with E and peak within tolerance." if best else
+                 "No run other than the references is within tolerance in both E and peak."), ""]
+    return out
+
+
+def adaptive_section(se: dict) -> list[str]:
+    """Each adaptive run against the constant-rate runs of its case: the one nearest in wall time
+    (equal wall: which is more accurate) and the fastest one at least as accurate (equal error)."""
+    out = ["## Adaptive loading against constant rates", "",
+           "Error = the larger of |E| and |peak| error.  Equal wall: the constant-rate run nearest in",
+           "wall time; equal error: the fastest constant-rate run at least as accurate.", "",
+           "| adaptive run | wall [s] | error [%] | equal wall: constant run, wall, error | equal error: constant run, wall |",
+           "|---|---|---|---|---|"]
+    err = lambda r: max(abs(r["error"]["E"]), abs(r["error"]["peak"]))  # noqa: E731
+    for n, r in se["runs"].items():
+        if r.get("kind") != "adaptive" or "error" not in r:
+            continue
+        const = [(m, c) for m, c in se["runs"].items() if c["case"] == r["case"] and "error" in c
+                 and c.get("kind") in ("rate", "reference")]
+        if not const:
+            continue
+        m, c = min(const, key=lambda mc: abs(mc[1]["wall_s"] - r["wall_s"]))
+        better = sorted((c2["wall_s"], m2) for m2, c2 in const if err(c2) <= err(r))
+        eq = f"{better[0][1]}, {better[0][0]:.1f} s" if better else "none as accurate"
+        out.append(f"| {n} | {r['wall_s']:.1f} | {err(r) * 100:.1f} | {m}, {c['wall_s']:.1f} s, "
+                   f"{err(c) * 100:.1f} % | {eq} |")
+    return out + [""]
+
+
+def pareto_figure(se: dict) -> str:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    cases = [c for c in CASES if c in se["references"]]
+    fig, axes = plt.subplots(1, len(cases), figsize=(4.2 * len(cases), 3.6), squeeze=False)
+    for ax, case in zip(axes[0], cases):
+        rows = {n: r for n, r in se["runs"].items() if r["case"] == case and "error" in r}
+        for kind, mk in (("rate", "o"), ("adaptive", "s"), ("reference", "*"), ("scatter", "x")):
+            pts = [(r["wall_s"], max(abs(r["error"]["E"]), abs(r["error"]["peak"])) * 100)
+                   for r in rows.values() if r.get("kind") == kind]
+            if pts:
+                ax.plot(*zip(*pts), mk, ls="none", label=kind)
+        other = [(r["wall_s"], max(abs(r["error"]["E"]), abs(r["error"]["peak"])) * 100)
+                 for r in rows.values() if r.get("kind") not in ("rate", "adaptive", "reference", "scatter")]
+        if other:
+            ax.plot(*zip(*other), "^", ls="none", label="other knobs")
+        front = [rows[n] for n in se.get("pareto", {}).get(case, []) if n in rows]
+        if front:
+            ax.plot([r["wall_s"] for r in front], [max(abs(r["error"]["E"]), abs(r["error"]["peak"])) * 100
+                                                   for r in front], "k-", lw=0.8, label="Pareto front")
+        ax.axhline(tolerance(se["scatter"].get(case, {}), "peak") * 100, color="grey", ls=":", label="tolerance")
+        ax.set_xscale("log")
+        ax.set_yscale("symlog", linthresh=1)
+        ax.set_xlabel("wall time [s]")
+        ax.set_ylabel("max(|E err|, |peak err|) [%]")
+        ax.set_title(case, fontsize=9)
+        ax.legend(fontsize=6)
+    fig.tight_layout()
+    FIGS.mkdir(exist_ok=True)
+    fig.savefig(FIGS / "pareto.png", dpi=100)
+    plt.close(fig)
+    return "figures/pareto.png"
+
+
+def goals_section(g: dict) -> list[str]:
+    out = ["## Goals", "", "From `bench/results/goals.json` (each with the command that reproduces it).", "",
+           "| goal | measured | target | reached | note | command |", "|---|---|---|---|---|---|"]
+    for name, r in g.items():
+        val = "-" if r["value"] != r["value"] else f"{r['value']:.3g} {r['unit']}"
+        out.append(f"| {name} | {val} | {r['goal']} {r['unit']} | {'yes' if r['reached'] else '**no**'} | "
+                   f"{r['note']} | `{r['command']}` |")
+    return out + [""]
+
+
+def overhead_section(o: dict) -> list[str]:
+    out = ["## Overhead of lmpdem over plain `lmp` on the same deck", "",
+           f"Case: `{o['case']['scene']}` with {', '.join(o['case']['overrides'])}; paired runs, "
+           f"interleaved; load average at the end {', '.join(f'{x:.1f}' for x in o['load_average'])}.", "",
+           "| variant | what it switches on | lmp [s] | lmpdem [s] | overhead, process | overhead, run alone | range (process) |",
+           "|---|---|---|---|---|---|---|"]
+    for v, r in o["variants"].items():
+        lo, hi = r["overhead_process_s_range"]
+        out.append(f"| {v} | {r['feature']} | {r['lmp_process_s']:.1f} | {r['lmpdem_process_s']:.1f} | "
+                   f"{r['overhead_process_s'] * 100:+.1f} % | {r['overhead_run_s'] * 100:+.1f} % | "
+                   f"{lo * 100:+.1f} … {hi * 100:+.1f} % |")
+    return out + [""]
+
+
+def yade_section(y: dict) -> list[str]:
+    p = y["params"]["specimen"]
+    out = ["## lmpdem and YADE 2023.02a side by side", "",
+           f"`{y['command']}`: {p['n_particles']} spheres, {p['n_bonds']} bonds, {y['params']['steps']} steps, "
+           "one core each, interleaved.", "", "| code | particle-steps/s (median) | best | worst |", "|---|---|---|---|"]
+    for case, s in y["summary"].items():
+        out.append(f"| {case} | {s['median'] / 1e6:.2f} M | {s['best'] / 1e6:.2f} M | {s['worst'] / 1e6:.2f} M |")
+    r = y["ratios"]
+    out += ["", f"plugin / YADE: {r.get('plugin/yade (median)', float('nan')):.2f} (medians), "
+            f"{r.get('plugin/yade', float('nan')):.2f} (best).", ""]
+    return out
+
+
+def main() -> None:
+    parts = ["# Benchmark report", "",
+             "Generated by `bench/report.py` from `bench/results/*.json`; rerun the suite with",
+             "`.venv/bin/python bench/run.py` (or `--quick`, a few minutes).  Machine: 2 cores, shared",
+             "with other work while these numbers were taken unless a section says otherwise.", ""]
+    g = load("goals")
+    if g:
+        parts += goals_section(g)
+    se = load("speed_error")
+    if se:
+        parts += speed_error_section(se) + adaptive_section(se)
+        parts += ["![speed against error](" + pareto_figure(se) + ")", ""]
+    for name, fn in (("overhead", overhead_section), ("yade", yade_section)):
+        d = load(name)
+        if d:
+            parts += fn(d)
+    (HERE / "report.md").write_text("\n".join(parts) + "\n")
+    print("wrote", HERE / "report.md")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,124 @@
+"""The benchmark suite in one command: speed against error, overhead over plain `lmp`, YADE side
+by side, the goals (issue 11); writes bench/results/*.json and bench/report.md with its figures.
+
+    .venv/bin/python bench/run.py [--quick] [--parts speed_error,overhead,yade,goals] [--jobs 2]
+    .venv/bin/python bench/run.py --report-only        # bench/report.md from bench/results/
+
+--quick: a few minutes (four speed-against-error runs, two overhead variants once, a short YADE
+run; no goals).  Parts run one after the other; the timed comparisons inside each part are
+interleaved with repeats (overhead, YADE); the goals rerun their command alone, three times.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+PY = str(ROOT / ".venv" / "bin" / "python")
+RESULTS = HERE / "results"
+sys.path.insert(0, str(HERE))
+
+import compact_json  # noqa: E402
+import goals  # noqa: E402
+import speed_error  # noqa: E402
+
+PARTS = ("speed_error", "overhead", "yade", "goals")
+#: goal -> (paper-count case of speed_error, wall-time goal [s], what it is)
+GOALS = {"compression_2d_paper_counts": ("cL", 60.0, "the paper's 2D compression case at its counts (3 996 grains)"),
+         "tension_2d_paper_counts": ("tL", 30.0, "the paper's 2D tension case at its counts (4 894 grains)")}
+ACCURACY = 0.02     # E and peak within 2 % of the reference, or within the scatter where larger
+
+
+def sh(cmd: list[str]) -> None:
+    print("$", " ".join(cmd), flush=True)
+    subprocess.run(cmd, cwd=ROOT, check=True)
+
+
+def part_speed_error(quick: bool, jobs: int) -> None:
+    sh([PY, "bench/speed_error.py", "--run", "--jobs", str(jobs)] + (["--quick"] if quick else []))
+
+
+def part_overhead(quick: bool, jobs: int) -> None:
+    sh([PY, "bench/overhead.py"] + (["--quick"] if quick else ["--repeats", "3"]))
+
+
+def part_yade(quick: bool, jobs: int) -> None:
+    sh([PY, "bench/yade/run_bench.py", "--no-md", "--cases", "yade,plugin",
+        "--repeats", "1" if quick else "3", "--steps", "1000" if quick else "3000"])
+    d = json.loads((HERE / "yade" / "results.json").read_text())
+    keep = {k: d[k] for k in ("started", "command", "machine", "git", "yade", "params", "summary", "ratios")}
+    (RESULTS / "yade.json").write_text(compact_json.dumps(keep))
+
+
+def tolerance(scatter: dict, q: str) -> float:
+    """What an error of quantity ``q`` is judged against: 2 %, or the measured scatter where larger."""
+    vals = [v for v in (scatter.get("reference", {}).get(q), scatter.get("base", {}).get(q))
+            if v is not None and v == v]
+    return max([ACCURACY] + vals)
+
+
+def candidate(se: dict, case: str) -> tuple[str, dict] | None:
+    """The fastest run of ``case`` whose E and peak errors are within tolerance (not the reference)."""
+    sc = se["scatter"].get(case, {})
+    ok = [(r["wall_s"], n, r) for n, r in se["runs"].items() if r["case"] == case and "error" in r
+          and r.get("kind") != "reference"
+          and all(abs(r["error"][q]) <= tolerance(sc, q) for q in ("E", "peak"))]
+    return (min(ok)[1], min(ok)[2]) if ok else None
+
+
+def part_goals(quick: bool, jobs: int, repeats: int = 3) -> None:
+    """Each goal's best candidate, rerun alone ``repeats`` times: the median wall time counts."""
+    se = json.loads((RESULTS / "speed_error.json").read_text())
+    for name, (case, limit, what) in GOALS.items():
+        found = candidate(se, case)
+        if found is None:
+            goals.record(name, float("nan"), "s", f"< {limit:g}", False, "",
+                         f"{what}: no run within {ACCURACY:.0%} (or the scatter) of the reference")
+            continue
+        run_name, row = found
+        out = str(speed_error.OUT / f"{run_name}.h5")
+        cmd = [str(ROOT / "out" / "goals" / f"{run_name}.h5") if c == out else c
+               for c in speed_error.command(run_name, speed_error._runs(False)[run_name])]
+        walls = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            subprocess.run(cmd, cwd=ROOT, check=True, capture_output=True,
+                           env=dict(os.environ, LMPDEM_CACHE=str(ROOT / "out" / "cache"), OMP_NUM_THREADS="1"))
+            walls.append(time.perf_counter() - t0)
+        wall = statistics.median(walls)
+        err = row["error"]
+        goals.record(name, wall, "s", f"< {limit:g}", wall < limit, row["command"],
+                     f"{what}: run {run_name}, whole process with the packing from the cache (median of {repeats}, "
+                     f"alone on the machine); "
+                     f"errors E {err['E'] * 100:+.1f} %, peak {err['peak'] * 100:+.1f} % against {case}_ref",
+                     walls_s=walls, run=run_name, errors=err)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--parts", default=",".join(PARTS))
+    ap.add_argument("--jobs", type=int, default=2, help="speed-against-error runs at a time")
+    ap.add_argument("--report-only", action="store_true")
+    a = ap.parse_args(argv)
+    RESULTS.mkdir(exist_ok=True)
+    if not a.report_only:
+        for part in a.parts.split(","):
+            if part not in PARTS:
+                ap.error(f"--parts: {part!r} is not one of {', '.join(PARTS)}")
+            if part == "goals" and a.quick:
+                continue          # goals are timed on the full suite's runs only
+            globals()[f"part_{part}"](a.quick, a.jobs)
+    sh([PY, "bench/report.py"])
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
