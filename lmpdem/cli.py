@@ -1,5 +1,5 @@
 """Command line: ``lmpdem run | summary | plot | plan | verify | export | demo | schema |
-export-packing | export-vtk | export-yade``
+export-packing | export-vtk | export-yade | study``
 (a thin layer over the Python API)."""
 from __future__ import annotations
 
@@ -195,6 +195,52 @@ def _add_export_parsers(sub) -> None:
     ey.set_defaults(fn=_export_yade)
 
 
+def _study(args) -> int:
+    """``lmpdem study NAME`` (a study of the paper) or ``lmpdem study SCENE --vary KEY=V1,V2``."""
+    from .studies import STUDIES, run_study
+
+    values = []
+    if args.vary and (args.quick or args.values):
+        raise ParameterError("--quick and --values belong to the named studies, not to --vary")
+    if args.values:
+        try:
+            values = [float(v) for v in args.values.split(",")]
+        except ValueError:
+            raise ParameterError(f"--values expects comma-separated numbers, got {args.values!r}") from None
+    if args.seeds < 1 or (args.jobs is not None and args.jobs < 1):
+        raise ParameterError("--seeds and --jobs must be at least 1")
+    if not args.vary and args.name.endswith(".toml"):
+        raise ParameterError(f"{args.name} is a scene file: give --vary section.key=v1,v2,... "
+                             f"(named studies: {', '.join(STUDIES)})")
+    states, files = run_study(args.name, args.output, quick=args.quick, seeds=args.seeds,
+                              jobs=args.jobs, sets=args.set or (), values=values, vary=args.vary,
+                              say=_say)
+    for f in files:
+        print(f)
+    left = [t.path.name for t, st in states.items() if st != "complete"]
+    if left:
+        _say(f"lmpdem study: {len(left)} runs incomplete (run the same command again to resume): "
+             + ", ".join(left[:5]) + (" ..." if len(left) > 5 else ""))
+    return EXIT_INCOMPLETE if left else 0
+
+
+def _add_study_parser(sub) -> None:
+    st = sub.add_parser("study", help="run one of the paper's parametric studies (or a sweep of "
+                        "one key of a scene) in parallel processes, resumable; table and figure")
+    st.add_argument("name", help="density, contact-modulus, strain-rate, damping, min-size, "
+                    "size-effect, dimension, phases, energies; or a scene file with --vary")
+    st.add_argument("-o", "--output", required=True, help="output folder (results in "
+                    "OUTPUT/points/, report OUTPUT/NAME.md/.json/.png)")
+    st.add_argument("--quick", action="store_true", help="the scaled-down version (minutes)")
+    st.add_argument("--seeds", type=int, default=1, help="packing seeds per point (default 1)")
+    st.add_argument("--jobs", type=int, help="runs at a time (default: every core)")
+    st.add_argument("--vary", metavar="SECTION.KEY=V1,V2,...", help="sweep this key of scene NAME")
+    st.add_argument("--values", help="run only these values of the study's points (e.g. 75,150)")
+    st.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE",
+                    help="override a field of every point (after the study's own settings)")
+    st.set_defaults(fn=_study)
+
+
 def _demo(args) -> int:
     from .demo import run_demo
 
@@ -264,6 +310,7 @@ def main(argv=None) -> int:
     s.set_defaults(fn=_schema)
 
     _add_export_parsers(sub)
+    _add_study_parser(sub)
 
     args = p.parse_args(argv)
     debug = args.debug or bool(os.environ.get("LMPDEM_DEBUG"))

@@ -1,0 +1,136 @@
+"""A study's table, numbers and figure from the results files of its points (every complete
+seed found in the folder, also from earlier sweeps).
+
+``OUT/NAME.json``: per point its runs' numbers (``metrics.run_metrics``), their mean and spread
+over seeds and the command of each run; ``OUT/NAME.md``: the table and the measured trends;
+``OUT/NAME.png``: the paper's layout, one panel per mode with one curve per point (every seed,
+seed 1 bold), and the studied quantity's effect on the study's metric.  SI units in the JSON,
+MPa / GPa / % in the table and figure.
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from ..run.summary import json_safe
+from . import metrics
+from .definitions import Study
+from .sweep import Task, done_seeds
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def collect(study: Study, seed1: list[Task]) -> list[dict]:
+    """One row per point: its complete runs' numbers and their aggregate."""
+    rows = []
+    for t in seed1:
+        runs = done_seeds(t)
+        per = [{"seed": r.seed, "file": str(r.path), "command": r.command(ROOT), **metrics.run_metrics(r.path)}
+               for r in runs]
+        rows.append({"mode": t.point.mode, "label": t.point.label, "value": t.point.value,
+                     "command": t.command(ROOT), "runs": per, "stats": metrics.aggregate(per)})
+    return rows
+
+
+def _mean(row, key):
+    return row["stats"][key]["mean"] if row["stats"]["n"] else math.nan
+
+
+def findings(study: Study, rows: list[dict]) -> list[str]:
+    """The measured trends, one line each, in the terms of the paper's statement."""
+    out = []
+    for mode in study.modes:
+        mine = [r for r in rows if r["mode"] == mode and r["stats"]["n"]]
+        if len(mine) < 2:
+            continue
+        x = [r["value"] for r in mine]
+        for key, name, unit, scale in (("young_modulus", "E", "GPa", 1e-9), ("peak_stress", "peak", "MPa", 1e-6),
+                                       ("ductility", "softened-at / peak strain", "", 1.0)):
+            y = [_mean(r, key) for r in mine]
+            trend = f"rank correlation with {study.axis} {metrics.spearman(x, y):+.2f}; " if study.numeric else ""
+            out.append(f"{mode}: {name} {' / '.join(f'{v * scale:.3g}' for v in y)} {unit} "
+                       f"({trend}last / first {y[-1] / y[0]:.3f})")
+        if study.name == "contact-modulus":
+            E = [_mean(r, "young_modulus") for r in mine]
+            out.append(f"{mode}: log-log slope of E against E_c {metrics.loglog_slope(x, E):.3f}; E / E_c "
+                       + " / ".join(f"{e / (v * 1e9):.3f}" for e, v in zip(E, x)))
+        if study.name == "size-effect":
+            f = {r["value"]: _mean(r, "peak_stress") for r in mine}
+            out.append(f"{mode}: f_t(h = {min(f):g} mm) / f_t(h = {max(f):g} mm) - 1 = "
+                       f"{(f[min(f)] / f[max(f)] - 1) * 100:+.0f} %")
+    if study.kind == "energies":
+        out += _energy_findings(rows)
+    spreads = [r["stats"]["peak_stress"]["spread"] for r in rows if r["stats"]["peak_stress"]["n"] > 1]
+    if spreads:
+        out.append(f"packing seeds: peak spread (max - min) / mean {min(spreads) * 100:.1f} ... "
+                   f"{max(spreads) * 100:.1f} % over {len(spreads)} points")
+    return out
+
+
+def _energy_findings(rows) -> list[str]:
+    out = []
+    for r in rows:
+        if not r["stats"]["n"]:
+            continue
+        for when in ("peak", "end"):
+            out.append(f"{r['mode']} at the {when}: " + ", ".join(
+                f"{k} {_mean(r, f'{k}_at_{when}') * 100:.1f} %" for k in metrics.SHARES))
+    byw = {r["mode"]: r for r in rows if r["stats"]["n"]}
+    if {"compression", "tension"} <= set(byw):
+        for when in ("peak", "end"):
+            ratio = _mean(byw["compression"], f"work_at_{when}") / _mean(byw["tension"], f"work_at_{when}")
+            out.append(f"total energy W at the {when}: compression / tension = {ratio:.1f}")
+    return out
+
+
+def _pm(row, key, scale=1.0, fmt=".3g") -> str:
+    st = row["stats"][key]
+    if not st["n"]:
+        return "-"
+    text = f"{st['mean'] * scale:{fmt}}"
+    return text + (f" ± {st['sd'] * scale:{fmt}}" if st["n"] > 1 else "")
+
+
+def table(study: Study, rows: list[dict]) -> str:
+    """The markdown table of a study's points (mean ± sd over the seeds run)."""
+    head = ("| mode | point | seeds | grains | z0 | E [GPa] | peak [MPa] | at [%] | softened-at / peak "
+            "strain | pre-peak falls / peak | peak spread | shares at peak: elastic / plastic / damping / "
+            "broken / kinetic | wall [s] |")
+    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    for r in rows:
+        st = r["stats"]
+        if not st["n"]:
+            lines.append(f"| {r['mode']} | {r['label']} | 0 | not run |" + " |" * 10)
+            continue
+        shares = " / ".join(f"{_mean(r, f'{k}_at_peak'):.3f}" for k in metrics.SHARES)
+        spread = st["peak_stress"]["spread"]
+        lines.append(f"| {r['mode']} | {r['label']} | {st['n']} | {_mean(r, 'n_particles'):.0f} | "
+                     f"{_mean(r, 'coordination'):.2f} | {_pm(r, 'young_modulus', 1e-9)} | "
+                     f"{_pm(r, 'peak_stress', 1e-6)} | {_pm(r, 'strain_at_peak', 100)} | "
+                     f"{_pm(r, 'ductility')} | {_pm(r, 'prepeak_fluctuation', fmt='.2f')} | "
+                     f"{'-' if math.isnan(spread) else f'{spread * 100:.1f} %'} | {shares} | "
+                     f"{_mean(r, 'wall_time_s'):.0f} |")
+    return "\n".join(lines)
+
+
+def write(study: Study, seed1: list[Task], outdir, name: str | None = None) -> list[Path]:
+    """Write OUT/NAME.json, .md and .png; returns the files written."""
+    outdir = Path(outdir)
+    name = name or study.name
+    rows = collect(study, seed1)
+    found = findings(study, rows)
+    doc = {"study": study.name, "figure": study.figure, "paper": study.claim, "axis": study.axis,
+           "notes": list(study.notes), "findings": found, "points": rows}
+    files = [outdir / f"{name}.json", outdir / f"{name}.md"]
+    files[0].write_text(json.dumps(json_safe(doc), indent=1))
+    md = [f"# Study {study.name} ({study.figure})", "", f"Paper: {study.claim}.", "",
+          table(study, rows), "", "Measured:", "", *[f"* {line}" for line in found], "",
+          "Commands (seed 1):", "", "```", *[r["command"] for r in rows], "```", ""]
+    files[1].write_text("\n".join(md))
+    from .figures import figure
+
+    if any(r["stats"]["n"] for r in rows):
+        files.append(figure(study, rows, outdir / f"{name}.png"))
+    return files
+

@@ -1,0 +1,166 @@
+"""Running a study: one ``lmpdem run`` process per point and packing seed (one LAMMPS instance
+per process), ``jobs`` at a time; a point whose results file is complete is not run again, so an
+interrupted sweep resumes where it stopped.
+
+Results files live in ``OUT/points/``, named by the scene file, a hash of every scene value the
+point runs with (given or default, the seed excepted) and the seed: two studies that share a
+point (the paper's V_I = 90 % specimen is a point of most of them) share its file, and a point
+whose settings changed gets a new file.  An incomplete file is continued from its checkpoint
+(``lmpdem run OUT.h5 --resume``) where it has one, else run again (``--overwrite``).
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import Interrupted, LmpdemError
+from .definitions import Point, Study
+
+#: settings every point runs with (no progress bar in a log file)
+FIXED = ("output.progress=false",)
+EXIT_USER = 2   # `lmpdem run`: the run was refused (e.g. a checkpoint of another deck)
+
+
+@dataclass(frozen=True)
+class Task:
+    """A point of a study at one packing seed, and its results file."""
+
+    point: Point
+    seed: int
+    path: Path
+    sets: tuple[str, ...]    # every override of the run, seed included
+
+    def args(self) -> list[str]:
+        """``lmpdem run`` arguments of a fresh run."""
+        out = ["run", str(self.point.scene_path), "-o", str(self.path)]
+        for s in self.sets:
+            out += ["--set", s]
+        return out
+
+    def command(self, root: Path | None = None) -> str:
+        """The shell command that reproduces this run (paths relative to ``root``)."""
+        text = " ".join(["lmpdem", *(f"'{a}'" if " " in a else a for a in self.args())])
+        return text.replace(f"{root}/", "") if root else text
+
+    def state(self) -> str:
+        """'complete', 'resumable' (incomplete, with a checkpoint), 'incomplete' or 'missing'."""
+        from ..run.results import checkpoint_of, read
+
+        if not self.path.is_file():
+            return "missing"
+        try:
+            if read(self.path).attrs.get("complete"):
+                return "complete"
+            return "resumable" if checkpoint_of(self.path) else "incomplete"
+        except (LmpdemError, OSError, KeyError):   # a file cut short by a kill: run it again
+            return "incomplete"
+
+
+def point_hash(point: Point, extra=()) -> str:
+    """Hash of every scene value of ``point`` (with ``extra`` overrides), the seed excepted;
+    loading the scene also checks every key and value before anything runs."""
+    from ..io import scenefile
+
+    full = scenefile.load(point.scene_path, [*point.sets, *extra, *FIXED]).full()
+    full["packing"].pop("seed")
+    return hashlib.sha256(json.dumps(full, sort_keys=True).encode()).hexdigest()[:10]
+
+
+def tasks(study: Study, outdir, seeds: int = 1, extra=()) -> list[Task]:
+    """Every run of ``study`` at seeds 1..``seeds`` (seed-major: all points of seed 1 first),
+    with ``extra`` overrides after each point's own."""
+    folder = Path(outdir) / "points"
+    hashes = [point_hash(p, extra) for p in study.points]
+    return [Task(p, seed, folder / f"{p.scene_path.stem}-{h}-s{seed}.h5",
+                 (*p.sets, *extra, *FIXED, f"packing.seed={seed}"))
+            for seed in range(1, seeds + 1) for p, h in zip(study.points, hashes)]
+
+
+def done_seeds(task: Task) -> list[Task]:
+    """The complete runs of ``task``'s point at any seed (what a report can use)."""
+    stem = task.path.name.rsplit("-s", 1)[0]
+    found = []
+    for f in sorted(task.path.parent.glob(f"{stem}-s*.h5")):
+        seed = f.stem.rsplit("-s", 1)[1]
+        if seed.isdigit():
+            t = Task(task.point, int(seed), f, task.sets[:-1] + (f"packing.seed={seed}",))
+            if t.state() == "complete":
+                found.append(t)
+    return sorted(found, key=lambda t: t.seed)
+
+
+def run(todo: list[Task], jobs: int | None = None, say=print) -> dict[Task, str]:
+    """Run the tasks that are not complete, ``jobs`` processes at a time (default: every
+    core); returns each task's state afterwards.  Ctrl-C or SIGTERM stops every running point
+    (each marks its file interrupted) and is raised again."""
+    jobs = max(1, jobs or os.cpu_count() or 1)
+    pending = [t for t in todo if t.state() != "complete"]
+    say(f"{len(todo) - len(pending)} of {len(todo)} runs complete already; {len(pending)} to run, "
+        f"{jobs} at a time")
+    for t in pending:
+        t.path.parent.mkdir(parents=True, exist_ok=True)
+    running: dict[Task, tuple[subprocess.Popen, float, bool]] = {}
+    n, started = len(pending), 0
+    old = _raise_on_sigterm()
+    try:
+        while pending or running:
+            while pending and len(running) < jobs:
+                t = pending.pop(0)
+                started += 1
+                resume = t.state() == "resumable"
+                say(f"[{started}/{n}] {t.point.mode}, {t.point.label}, seed {t.seed}"
+                    + (" (resumed)" if resume else "") + f" -> {t.path.name}")
+                running[t] = (_start(t, resume), time.perf_counter(), resume)
+            time.sleep(0.2)
+            for t, (proc, t0, resumed) in list(running.items()):
+                if proc.poll() is None:
+                    continue
+                del running[t]
+                if resumed and proc.returncode == EXIT_USER:   # refused: run it afresh
+                    running[t] = (_start(t, False), time.perf_counter(), False)
+                    continue
+                say(f"    {t.point.mode}, {t.point.label}, seed {t.seed}: {t.state()} "
+                    f"(exit {proc.returncode}) after {time.perf_counter() - t0:.0f} s")
+    except BaseException:
+        for proc, _, _ in running.values():
+            proc.send_signal(signal.SIGTERM)
+        for proc, _, _ in running.values():
+            proc.wait()
+        raise
+    finally:
+        _restore(old)
+    return {t: t.state() for t in todo}
+
+
+def _start(task: Task, resume: bool) -> subprocess.Popen:
+    """One ``lmpdem run`` process (one core: no OpenMP threads), its output in PATH.log."""
+    args = ["run", str(task.path), "--resume"] if resume else task.args() + ["--overwrite"]
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    with open(task.path.with_suffix(".log"), "a") as log:
+        log.write(f"$ {task.command()}{' (resumed)' if resume else ''}\n")
+        log.flush()
+        return subprocess.Popen([sys.executable, "-m", "lmpdem.cli", *args], stdout=log,
+                                stderr=subprocess.STDOUT, env=env, start_new_session=True)
+
+
+def _raise_on_sigterm():
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def handler(signum, frame):
+        raise Interrupted(signal.Signals(signum).name)
+
+    return signal.signal(signal.SIGTERM, handler)
+
+
+def _restore(old) -> None:
+    if old is not None:
+        signal.signal(signal.SIGTERM, old)
