@@ -1,10 +1,12 @@
 """The numbers a study compares, per run and per point (mean and spread over packing seeds).
 
-Per run: the summary's E, peak and first peak, the post-peak shape, plus the stress
-fluctuation before the peak (the sum of every fall of |stress| before the peak over the peak:
-0 for a smooth rise), the energy shares of the external work W at the peak and at the end of
-the run (the paper's plastic dissipation is friction; bonds breaking release their elastic
-energy, counted apart), W itself, and the work done after the peak.  SI units.
+Per run: the summary's E, peak and first peak, the post-peak shape, plus the pre-peak
+non-linearity E eps_peak / sigma_peak (1: linear up to the peak), the stress fluctuation
+before the peak (the sum of every fall of |stress| before the peak over the peak: 0 for a
+smooth rise), the energy shares of the external work W at the peak and at the end of the run
+(the paper's plastic dissipation is friction; bonds breaking release their elastic energy,
+counted apart), the largest kinetic share after the peak, W itself, and the work done after
+the peak.  SI units.
 """
 from __future__ import annotations
 
@@ -17,7 +19,7 @@ SHARES = {"elastic": "E_elastic", "plastic": "D_friction", "damping": "D_damping
           "broken": "D_broken", "kinetic": "dE_kin"}
 #: the per-run numbers that are averaged over seeds (summary keys and the ones made here)
 KEYS = ("young_modulus", "peak_stress", "strain_at_peak", "first_peak_stress", "ductility",
-        "prepeak_fluctuation", "n_particles", "coordination", "work_at_peak", "work_at_end",
+        "nonlinearity", "prepeak_fluctuation", "kinetic_max_after_peak", "n_particles", "coordination", "work_at_peak", "work_at_end",
         "work_after_peak", "wall_time_s", "energy_balance_error",
         *(f"{k}_at_peak" for k in SHARES), *(f"{k}_at_end" for k in SHARES))
 
@@ -37,10 +39,14 @@ def run_metrics(path) -> dict:
     out["strain_at_peak"] = abs(d["strain_at_peak"])
     # softened-at / peak strain: 1 is a sudden drop, larger a slower decline (the paper's ductility)
     out["ductility"] = d["post_peak"]["softened_over_peak_strain"]
+    out["nonlinearity"] = d["young_modulus"] * out["strain_at_peak"] / d["peak_stress"] \
+        if d["peak_stress"] > 0 else math.nan
     out["prepeak_fluctuation"] = float(falls.sum() / stress[ip]) if stress[ip] > 0 else math.nan
     out["coordination"] = float(s["coordination"][0])
     W = s["W"]
     out.update(work_at_peak=float(W[ip]), work_at_end=float(W[-1]), work_after_peak=float(W[-1] - W[ip]))
+    after = s["dE_kin"][ip:] / np.where(W[ip:] != 0, W[ip:], np.nan)
+    out["kinetic_max_after_peak"] = float(np.nanmax(after)) if np.any(np.isfinite(after)) else math.nan
     for name, key in SHARES.items():
         out[f"{name}_at_peak"] = float(s[key][ip] / W[ip]) if W[ip] else math.nan
         out[f"{name}_at_end"] = float(s[key][-1] / W[-1]) if W[-1] else math.nan

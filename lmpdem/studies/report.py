@@ -29,8 +29,19 @@ def collect(study: Study, seed1: list[Task]) -> list[dict]:
         per = [{"seed": r.seed, "file": str(r.path), "command": r.command(ROOT), **metrics.run_metrics(r.path)}
                for r in runs]
         rows.append({"mode": t.point.mode, "label": t.point.label, "value": t.point.value,
-                     "command": t.command(ROOT), "runs": per, "stats": metrics.aggregate(per)})
+                     "command": t.command(ROOT), "runs": per, "stats": metrics.aggregate(per),
+                     "state": "complete" if runs else f"{t.state()} {t.error()}".strip()})
     return rows
+
+
+#: (key, name, unit, scale) of the trends every study states, and those some studies add
+QUANTITIES = (("young_modulus", "E", "GPa", 1e-9), ("peak_stress", "peak", "MPa", 1e-6),
+              ("nonlinearity", "E eps_peak / peak", "", 1.0),
+              ("ductility", "softened-at / peak strain", "", 1.0))
+EXTRA = {"damping": (("kinetic_max_after_peak", "largest kinetic / W after the peak", "", 1.0),),
+         "strain-rate": (("kinetic_max_after_peak", "largest kinetic / W after the peak", "", 1.0),),
+         "dimension": (("prepeak_fluctuation", "pre-peak falls / peak", "", 1.0),),
+         "phases": (("work_after_peak", "work after the peak", "J", 1.0),)}
 
 
 def _mean(row, key):
@@ -45,11 +56,10 @@ def findings(study: Study, rows: list[dict]) -> list[str]:
         if len(mine) < 2:
             continue
         x = [r["value"] for r in mine]
-        for key, name, unit, scale in (("young_modulus", "E", "GPa", 1e-9), ("peak_stress", "peak", "MPa", 1e-6),
-                                       ("ductility", "softened-at / peak strain", "", 1.0)):
+        for key, name, unit, scale in QUANTITIES + EXTRA.get(study.name, ()):
             y = [_mean(r, key) for r in mine]
             trend = f"rank correlation with {study.axis} {metrics.spearman(x, y):+.2f}; " if study.numeric else ""
-            out.append(f"{mode}: {name} {' / '.join(f'{v * scale:.3g}' for v in y)} {unit} "
+            out.append(f"{mode}: {name} {' / '.join(f'{v * scale:.3g}' for v in y)}{' ' + unit if unit else ''} "
                        f"({trend}last / first {y[-1] / y[0]:.3f})")
         if study.name == "contact-modulus":
             E = [_mean(r, "young_modulus") for r in mine]
@@ -94,23 +104,24 @@ def _pm(row, key, scale=1.0, fmt=".3g") -> str:
 
 def table(study: Study, rows: list[dict]) -> str:
     """The markdown table of a study's points (mean ± sd over the seeds run)."""
-    head = ("| mode | point | seeds | grains | z0 | E [GPa] | peak [MPa] | at [%] | softened-at / peak "
-            "strain | pre-peak falls / peak | peak spread | shares at peak: elastic / plastic / damping / "
-            "broken / kinetic | wall [s] |")
+    head = ("| mode | point | seeds | grains | z0 | E [GPa] | peak [MPa] | at [%] | E eps_p / peak | "
+            "softened-at / peak strain | pre-peak falls / peak | peak spread | shares at peak: elastic / "
+            "plastic / damping / broken / kinetic | kinetic / W after peak (max) | wall [s] |")
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
     for r in rows:
         st = r["stats"]
         if not st["n"]:
-            lines.append(f"| {r['mode']} | {r['label']} | 0 | not run |" + " |" * 10)
+            lines.append(f"| {r['mode']} | {r['label']} | 0 | {r['state']} |" + " |" * 12)
             continue
         shares = " / ".join(f"{_mean(r, f'{k}_at_peak'):.3f}" for k in metrics.SHARES)
         spread = st["peak_stress"]["spread"]
         lines.append(f"| {r['mode']} | {r['label']} | {st['n']} | {_mean(r, 'n_particles'):.0f} | "
                      f"{_mean(r, 'coordination'):.2f} | {_pm(r, 'young_modulus', 1e-9)} | "
                      f"{_pm(r, 'peak_stress', 1e-6)} | {_pm(r, 'strain_at_peak', 100)} | "
-                     f"{_pm(r, 'ductility')} | {_pm(r, 'prepeak_fluctuation', fmt='.2f')} | "
+                     f"{_pm(r, 'nonlinearity')} | {_pm(r, 'ductility')} | "
+                     f"{_pm(r, 'prepeak_fluctuation', fmt='.2f')} | "
                      f"{'-' if math.isnan(spread) else f'{spread * 100:.1f} %'} | {shares} | "
-                     f"{_mean(r, 'wall_time_s'):.0f} |")
+                     f"{_mean(r, 'kinetic_max_after_peak'):.3f} | {_mean(r, 'wall_time_s'):.0f} |")
     return "\n".join(lines)
 
 

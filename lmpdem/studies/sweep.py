@@ -50,6 +50,12 @@ class Task:
         text = " ".join(["lmpdem", *(f"'{a}'" if " " in a else a for a in self.args())])
         return text.replace(f"{root}/", "") if root else text
 
+    def error(self) -> str:
+        """The last error line of this run's log ('' if none)."""
+        log = self.path.with_suffix(".log")
+        lines = log.read_text().splitlines() if log.is_file() else []
+        return next((ln for ln in reversed(lines) if ln.startswith("lmpdem: ") and "error" in ln), "")
+
     def state(self) -> str:
         """'complete', 'resumable' (incomplete, with a checkpoint), 'incomplete' or 'missing'."""
         from ..run.results import checkpoint_of, read
@@ -127,8 +133,9 @@ def run(todo: list[Task], jobs: int | None = None, say=print) -> dict[Task, str]
                 if resumed and proc.returncode == EXIT_USER:   # refused: run it afresh
                     running[t] = (_start(t, False), time.perf_counter(), False)
                     continue
+                why = f": {t.error()}" if proc.returncode else ""
                 say(f"    {t.point.mode}, {t.point.label}, seed {t.seed}: {t.state()} "
-                    f"(exit {proc.returncode}) after {time.perf_counter() - t0:.0f} s")
+                    f"(exit {proc.returncode}) after {time.perf_counter() - t0:.0f} s{why}")
     except BaseException:
         for proc, _, _ in running.values():
             proc.send_signal(signal.SIGTERM)
