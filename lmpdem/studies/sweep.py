@@ -16,12 +16,12 @@ import os
 import signal
 import subprocess
 import sys
-import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import Interrupted, LmpdemError
+from ..errors import LmpdemError
+from ..run.uniaxial import _handle_sigterm, _restore_sigterm
 from .definitions import Point, Study
 
 #: settings every point runs with (no progress bar in a log file)
@@ -115,7 +115,7 @@ def run(todo: list[Task], jobs: int | None = None, say=print) -> dict[Task, str]
         t.path.parent.mkdir(parents=True, exist_ok=True)
     running: dict[Task, tuple[subprocess.Popen, float, bool]] = {}
     n, started = len(pending), 0
-    old = _raise_on_sigterm()
+    old = _handle_sigterm()   # SIGTERM raises Interrupted here: the points are stopped below
     try:
         while pending or running:
             while pending and len(running) < jobs:
@@ -143,7 +143,7 @@ def run(todo: list[Task], jobs: int | None = None, say=print) -> dict[Task, str]
             proc.wait()
         raise
     finally:
-        _restore(old)
+        _restore_sigterm(old)
     return {t: t.state() for t in todo}
 
 
@@ -157,17 +157,3 @@ def _start(task: Task, resume: bool) -> subprocess.Popen:
         return subprocess.Popen([sys.executable, "-m", "lmpdem.cli", *args], stdout=log,
                                 stderr=subprocess.STDOUT, env=env, start_new_session=True)
 
-
-def _raise_on_sigterm():
-    if threading.current_thread() is not threading.main_thread():
-        return None
-
-    def handler(signum, frame):
-        raise Interrupted(signal.Signals(signum).name)
-
-    return signal.signal(signal.SIGTERM, handler)
-
-
-def _restore(old) -> None:
-    if old is not None:
-        signal.signal(signal.SIGTERM, old)
