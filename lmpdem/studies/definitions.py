@@ -9,7 +9,7 @@ horizontally), at the strain rates of ``RATE``.  SI units.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ParameterError
@@ -49,7 +49,7 @@ class Point:
     @property
     def scene_path(self) -> Path:
         p = Path(self.scene)
-        return p if p.is_absolute() or p.exists() else INPUTS / p
+        return p if p.is_absolute() else INPUTS / p
 
 
 @dataclass(frozen=True)
@@ -69,7 +69,7 @@ class Study:
     log: bool = False
     kind: str = "stress"
     numeric: bool = True
-    notes: tuple[str, ...] = field(default=())
+    notes: tuple[str, ...] = ()
 
     @property
     def modes(self) -> list[str]:
@@ -97,14 +97,16 @@ def base(mode: str, quick: bool, rate: float | None = None) -> tuple[str, tuple[
     return SCENES[mode], sets + (f"loading.strain_rate={rate:g}",)
 
 
-def sweep(key: str, values, labels, quick: bool, modes=MODES, extra=lambda v: ()) -> tuple[Point, ...]:
-    """Points setting ``key`` to each value on the base specimen of each mode; ``labels``
-    (value -> legend) and ``extra`` (value -> further overrides) per value."""
+def sweep(key: str, values, label, quick: bool, unit: float = 1.0, extra=lambda v, mode: ()) -> tuple[Point, ...]:
+    """Points setting ``key`` to each value on the base specimen of both modes: ``label``
+    (value -> legend), ``unit`` (the point's value is value x unit: the study's axis) and
+    ``extra`` ((value, mode) -> further overrides)."""
     out = []
-    for mode in modes:
+    for mode in MODES:
         scene, sets = base(mode, quick)
         for v in values:
-            out.append(Point(mode, float(v), labels(v), scene, sets + (f"{key}={v:g}",) + tuple(extra(v))))
+            value = float(f"{v * unit:.12g}")   # 15e9 x 1e-9 is 15, not 15.000000000000002
+            out.append(Point(mode, value, label(v), scene, sets + (f"{key}={v:g}", *extra(v, mode))))
     return tuple(out)
 
 
@@ -113,23 +115,21 @@ def density(quick: bool) -> Study:
     return Study("density", "Fig. 3", "the denser the specimen, the higher the initial stiffness and "
                  "strength and the smaller the ductility; V_I = 90 %: E = 30 GPa, f_c = 43 MPa, "
                  "f_t = 4.5 MPa; 3 617-11 168 grains in compression, 4 537-13 193 in tension",
-                 "V_I [%]", tuple(_scaled(p, 100) for p in sweep(
-                     "grading.volume_ratio", values, lambda v: f"V_I = {v * 100:g} %", quick)))
-
-
-def _scaled(p: Point, factor: float) -> Point:
-    return Point(p.mode, p.value * factor, p.label, p.scene, p.sets)
+                 "V_I [%]", sweep("grading.volume_ratio", values, lambda v: f"V_I = {v * 100:g} %",
+                                  quick, unit=100))
 
 
 def contact_modulus(quick: bool) -> Study:
     values = (1.5e9, 5e9, 15e9) if quick else (1.5e9, 15e9, 30e9, 150e9)
-    # a softer contact peaks at a proportionally larger strain: the final strain grows with it
-    def longer(v, mode):
-        scene_final = 4e-3 if mode == "compression" else 6e-4
-        return (f"loading.final_strain={scene_final * max(1.0, 15e9 / v):g}",)
+    paper = 15e9   # the paper's E_c, at which the scene files' final strains apply
 
-    pts = tuple(Point(p.mode, p.value / 1e9, p.label, p.scene, p.sets + longer(p.value, p.mode))
-                for p in sweep("material.E_c", values, lambda v: f"E_c = {v / 1e9:g} GPa", quick))
+    def longer(v, mode):   # a softer contact peaks at a proportionally larger strain
+        from ..io import scenefile
+
+        final = scenefile.load(INPUTS / SCENES[mode]).loading().strain_limit
+        return (f"loading.final_strain={final * max(1.0, paper / v):g}",)
+
+    pts = sweep("material.E_c", values, lambda v: f"E_c = {v / 1e9:g} GPa", quick, unit=1e-9, extra=longer)
     return Study("contact-modulus", "Fig. 4", "E grows with E_c, E ≅ 2 E_c (E = 30 GPa at "
                  "E_c = 15 GPa)", "E_c [GPa]", pts, metric="young_modulus", log=True)
 
@@ -155,7 +155,7 @@ def damping(quick: bool) -> Study:
 
 def min_size(quick: bool) -> Study:
     values = (1e-3, 0.5e-3) if quick else (1e-3, 0.5e-3, 0.25e-3)
-    pts = tuple(_scaled(p, 1e3) for p in sweep("grading.d_min", values, lambda v: f"d_min = {v * 1e3:g} mm", quick))
+    pts = sweep("grading.d_min", values, lambda v: f"d_min = {v * 1e3:g} mm", quick, unit=1e3)
     return Study("min-size", "Fig. 6", "the smaller d_min, the higher f_t and the more ductile in "
                  "compression (section 6; section 3 says f_t grew with d_min); f_c unchanged; "
                  "3 992 / 8 791 / 23 488 grains in compression", "d_min [mm]", pts, log=True)
