@@ -71,6 +71,10 @@ def findings(study: Study, rows: list[dict]) -> list[str]:
                        f"{(f[min(f)] / f[max(f)] - 1) * 100:+.0f} %")
     if study.kind == "energies":
         out += _energy_findings(rows)
+    walls = [run["wall_time_s"] for r in rows for run in r["runs"]]
+    if walls:
+        out.append(f"{len(walls)} runs, {sum(walls):.0f} s of run wall time in all (packing excluded), "
+                   f"longest {max(walls):.0f} s")
     spreads = [r["stats"]["peak_stress"]["spread"] for r in rows if r["stats"]["peak_stress"]["n"] > 1]
     if spreads:
         out.append(f"packing seeds: peak spread (max - min) / mean {min(spreads) * 100:.1f} ... "
