@@ -119,16 +119,20 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--quick", action="store_true", help=f"variants {', '.join(QUICK)}, one repeat")
+    ap.add_argument("--results", default=str(HERE / "results"),
+                    help="folder of overhead.json (default: %(default)s; goals.json only there)")
     a = ap.parse_args()
     variants = QUICK if a.quick else tuple(VARIANTS)
     rows = measure(variants, 1 if a.quick else a.repeats)
     data = {"case": {"scene": SCENE, "overrides": CASE}, "load_average": os.getloadavg(), "variants": rows}
-    (HERE / "results").mkdir(exist_ok=True)
-    (HERE / "results" / "overhead.json").write_text(compact_json.dumps(data))
+    results = Path(a.results)
+    results.mkdir(parents=True, exist_ok=True)
+    (results / "overhead.json").write_text(compact_json.dumps(data))
     d = rows["default"]
     cmd = "python bench/overhead.py" + (" --quick" if a.quick else f" --repeats {a.repeats}")
-    goals.record("overhead_over_lmp", d["overhead_process_s"] * 100, "%", "< 10", d["overhead_process_s"] < 0.10,
-                 cmd, f"whole process, default outputs; the run alone: {d['overhead_run_s'] * 100:+.1f} %")
+    if results.resolve() == (HERE / "results").resolve() and not a.quick:
+        goals.record("overhead_over_lmp", d["overhead_process_s"] * 100, "%", "< 10", d["overhead_process_s"] < 0.10,
+                     cmd, f"whole process, default outputs; the run alone: {d['overhead_run_s'] * 100:+.1f} %")
     for v, r in rows.items():
         print(f"{v:11s} lmp {r['lmp_process_s']:6.1f} s  lmpdem {r['lmpdem_process_s']:6.1f} s  "
               f"overhead {r['overhead_process_s'] * 100:+5.1f} % (run alone {r['overhead_run_s'] * 100:+5.1f} %)")

@@ -5,7 +5,7 @@ by side, the goals (issue 11); writes bench/results/*.json and bench/report.md w
     .venv/bin/python bench/run.py --report-only        # bench/report.md from bench/results/
 
 --quick: a few minutes (four speed-against-error runs, two overhead variants once, a short YADE
-run; no goals).  Parts run one after the other; the timed comparisons inside each part are
+run; no goals), into bench/results/quick/ (report: bench/results/quick/report.md).  Parts run one after the other; the timed comparisons inside each part are
 interleaved with repeats (overhead, YADE); the goals rerun their command alone, three times.
 """
 from __future__ import annotations
@@ -41,20 +41,27 @@ def sh(cmd: list[str]) -> None:
     subprocess.run(cmd, cwd=ROOT, check=True)
 
 
+def results_dir(quick: bool) -> Path:
+    return RESULTS / "quick" if quick else RESULTS
+
+
 def part_speed_error(quick: bool, jobs: int) -> None:
-    sh([PY, "bench/speed_error.py", "--run", "--jobs", str(jobs)] + (["--quick"] if quick else []))
+    sh([PY, "bench/speed_error.py", "--run", "--jobs", str(jobs), "--results", str(results_dir(quick))]
+       + (["--quick"] if quick else []))
 
 
 def part_overhead(quick: bool, jobs: int) -> None:
-    sh([PY, "bench/overhead.py"] + (["--quick"] if quick else ["--repeats", "3"]))
+    sh([PY, "bench/overhead.py", "--results", str(results_dir(quick))] + (["--quick"] if quick else ["--repeats", "3"]))
 
 
 def part_yade(quick: bool, jobs: int) -> None:
-    sh([PY, "bench/yade/run_bench.py", "--no-md", "--cases", "yade,plugin",
+    full = results_dir(quick) / "yade_full.json"
+    sh([PY, "bench/yade/run_bench.py", "--no-md", "--cases", "yade,plugin", "--results", str(full),
         "--repeats", "1" if quick else "3", "--steps", "1000" if quick else "3000"])
-    d = json.loads((HERE / "yade" / "results.json").read_text())
+    d = json.loads(full.read_text())
+    full.unlink()
     keep = {k: d[k] for k in ("started", "command", "machine", "git", "yade", "params", "summary", "ratios")}
-    (RESULTS / "yade.json").write_text(compact_json.dumps(keep))
+    (results_dir(quick) / "yade.json").write_text(compact_json.dumps(keep))
 
 
 def tolerance(scatter: dict, q: str) -> float:
@@ -108,7 +115,7 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=2, help="speed-against-error runs at a time")
     ap.add_argument("--report-only", action="store_true")
     a = ap.parse_args(argv)
-    RESULTS.mkdir(exist_ok=True)
+    results_dir(a.quick).mkdir(parents=True, exist_ok=True)
     if not a.report_only:
         for part in a.parts.split(","):
             if part not in PARTS:
@@ -116,7 +123,7 @@ def main(argv=None) -> int:
             if part == "goals" and a.quick:
                 continue          # goals are timed on the full suite's runs only
             globals()[f"part_{part}"](a.quick, a.jobs)
-    sh([PY, "bench/report.py"])
+    sh([PY, "bench/report.py", "--results", str(results_dir(a.quick))])
     return 0
 
 

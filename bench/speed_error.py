@@ -196,6 +196,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--quick", action="store_true", help="a few runs only (minutes)")
     ap.add_argument("--only", nargs="*", help="run names (NAME* for a prefix)")
+    ap.add_argument("--results", default=str(RESULTS), help="folder of speed_error.json (default: %(default)s)")
     a = ap.parse_args()
     runs = _runs(a.quick)
     if a.run:
@@ -207,9 +208,10 @@ def main():
             list(pool.map(run, [t for t in todo if t not in solo]))
         for t in solo:
             run(t)
-    RESULTS.mkdir(exist_ok=True)
+    results = Path(a.results)
+    results.mkdir(parents=True, exist_ok=True)
     data = collect(runs)
-    (RESULTS / "speed_error.json").write_text(compact_json.dumps(data))
+    (results / "speed_error.json").write_text(compact_json.dumps(data))
     for name, r in data["runs"].items():
         if "E" in r:
             err = r.get("error", {})

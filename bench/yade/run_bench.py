@@ -244,6 +244,7 @@ def main(argv=None):
     ap.add_argument("--cases", default="yade,plugin,bpm20,bpm1")
     ap.add_argument("--no-md", action="store_true", help="do not regenerate bench/speed.md")
     ap.add_argument("--note", default="", help="free text stored with the results (machine load...)")
+    ap.add_argument("--results", default=str(RESULTS), help="where the results go (default: %(default)s)")
     ap.add_argument("--one", help=argparse.SUPPRESS)
     ap.add_argument("--out", help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
@@ -297,12 +298,12 @@ def main(argv=None):
         "yade": yade_version(), "params": params, "cases": {c: CASES[c]["label"] for c in cases},
         "summary": summary, "ratios": ratios, "goals": goals(ratios), "runs": runs,
     }
-    RESULTS.write_text(compact_json.dumps(results))
+    Path(a.results).write_text(compact_json.dumps(results))
     print(json.dumps({"summary": {c: {k: v for k, v in s.items() if k in ("best", "median", "spread_pct")}
                                   for c, s in summary.items()}, "ratios": ratios}, indent=1))
     if not a.no_md:
         SPEED_MD.write_text(render_md(results))
-        print(f"wrote {RESULTS.relative_to(ROOT)} and {SPEED_MD.relative_to(ROOT)}")
+        print(f"wrote {a.results} and {SPEED_MD.relative_to(ROOT)}")
 
 
 def goals(ratios: dict) -> dict:

@@ -60,7 +60,7 @@ def findings(study: Study, rows: list[dict]) -> list[str]:
             y = [_mean(r, key) for r in mine]
             trend = f"rank correlation with {study.axis} {metrics.spearman(x, y):+.2f}; " if study.numeric else ""
             out.append(f"{mode}: {name} {' / '.join(f'{v * scale:.3g}' for v in y)}{' ' + unit if unit else ''} "
-                       f"({trend}last / first {y[-1] / y[0]:.3f})")
+                       f"({trend}last / first {y[-1] / y[0] if y[0] else math.nan:.3f})")
         if study.name == "contact-modulus":
             E = [_mean(r, "young_modulus") for r in mine]
             out.append(f"{mode}: log-log slope of E against E_c {metrics.loglog_slope(x, E):.3f}; E / E_c "
