@@ -17,7 +17,7 @@ RESULTS = HERE / "results"
 FIGS = HERE / "figures"
 sys.path.insert(0, str(HERE))
 
-from run import ACCURACY, candidate, tolerance  # noqa: E402
+from run import ACCURACY, BALANCE, candidate, tolerance  # noqa: E402
 
 CASES = {"c": "2D compression, area convention (1 353 grains)", "t": "2D tension, area convention (1 658 grains)",
          "cL": "2D compression, the paper's counts (3 996 grains)", "tL": "2D tension, the paper's counts (4 894 grains)"}
@@ -58,7 +58,11 @@ def speed_error_section(se: dict) -> list[str]:
         rows = {n: r for n, r in se["runs"].items() if r["case"] == case and "E" in r}
         if not rows:
             continue
-        ref = se["references"].get(case, {})
+        ref = se["references"].get(case)
+        if not ref:
+            out += [f"### {case}: {what}", "", "Its reference run is missing: "
+                    + ", ".join(f"{n} ({r['wall_s']:.0f} s)" for n, r in rows.items()) + " have no errors.", ""]
+            continue
         sc = se["scatter"].get(case, {})
         tol = {q: tolerance(sc, q) for q in QUANTITIES}
         out += [f"### {case}: {what}", "",
@@ -81,7 +85,8 @@ def speed_error_section(se: dict) -> list[str]:
         out += ["", "Pareto front (no run is both faster and more accurate; error = the larger of |E| and "
                 "|peak| error): " + " -> ".join(front) + ".",
                 ("Recommended for this case: **" + best[0] + f"** ({knob(best[1])}, {best[1]['wall_s']:.1f} s): "
-                 "the fastest run with E and peak within tolerance." if best else
+                 "the fastest run with E and peak within tolerance and an energy balance within "
+                f"{BALANCE:g} of the work." if best else
                  "No run other than the references is within tolerance in both E and peak."), ""]
     return out
 
@@ -94,7 +99,7 @@ def adaptive_section(se: dict) -> list[str]:
            "wall time; equal error: the fastest constant-rate run at least as accurate.", "",
            "| adaptive run | wall [s] | error [%] | equal wall: constant run, wall, error | equal error: constant run, wall |",
            "|---|---|---|---|---|"]
-    err = lambda r: max(abs(r["error"]["E"]), abs(r["error"]["peak"]))  # noqa: E731
+    err = lambda r: err_pct(r) / 100  # noqa: E731
     for n, r in se["runs"].items():
         if r.get("kind") != "adaptive" or "error" not in r:
             continue
@@ -110,6 +115,11 @@ def adaptive_section(se: dict) -> list[str]:
     return out + [""]
 
 
+def err_pct(r: dict) -> float:
+    """The larger of |E| and |peak| error [%], at least 0.01 (a log axis)."""
+    return max(abs(r["error"]["E"]), abs(r["error"]["peak"]), 1e-4) * 100
+
+
 def pareto_figure(se: dict, figs: Path) -> Path:
     import matplotlib
     matplotlib.use("Agg")
@@ -119,21 +129,19 @@ def pareto_figure(se: dict, figs: Path) -> Path:
     for ax, case in zip(axes[0], cases):
         rows = {n: r for n, r in se["runs"].items() if r["case"] == case and "error" in r}
         for kind, mk in (("rate", "o"), ("adaptive", "s"), ("reference", "*"), ("scatter", "x")):
-            pts = [(r["wall_s"], max(abs(r["error"]["E"]), abs(r["error"]["peak"])) * 100)
-                   for r in rows.values() if r.get("kind") == kind]
+            pts = [(r["wall_s"], err_pct(r)) for r in rows.values() if r.get("kind") == kind]
             if pts:
                 ax.plot(*zip(*pts), mk, ls="none", label=kind)
-        other = [(r["wall_s"], max(abs(r["error"]["E"]), abs(r["error"]["peak"])) * 100)
-                 for r in rows.values() if r.get("kind") not in ("rate", "adaptive", "reference", "scatter")]
+        other = [(r["wall_s"], err_pct(r)) for r in rows.values()
+                 if r.get("kind") not in ("rate", "adaptive", "reference", "scatter")]
         if other:
             ax.plot(*zip(*other), "^", ls="none", label="other knobs")
         front = [rows[n] for n in se.get("pareto", {}).get(case, []) if n in rows]
         if front:
-            ax.plot([r["wall_s"] for r in front], [max(abs(r["error"]["E"]), abs(r["error"]["peak"])) * 100
-                                                   for r in front], "k-", lw=0.8, label="Pareto front")
+            ax.plot([r["wall_s"] for r in front], [err_pct(r) for r in front], "k-", lw=0.8, label="Pareto front")
         ax.axhline(tolerance(se["scatter"].get(case, {}), "peak") * 100, color="grey", ls=":", label="tolerance")
         ax.set_xscale("log")
-        ax.set_yscale("symlog", linthresh=1)
+        ax.set_yscale("log")    # (errors below 0.01 % drawn at 0.01 %: the references)
         ax.set_xlabel("wall time [s]")
         ax.set_ylabel("max(|E err|, |peak err|) [%]")
         ax.set_title(case, fontsize=9)
@@ -184,7 +192,11 @@ def yade_section(y: dict) -> list[str]:
 
 def knobs_section(validation: dict | None) -> list[str]:
     """The knobs that are not a row of the speed-against-error tables, and why."""
-    out = ["## Knobs without their own row", "",
+    out = ["## Knobs without their own row, and knobs that change the model", "",
+           "* **Plates** (`plates_rigid`, `plates_wall`) and **d_min** (`dmin0.5`) rows are changes of",
+           "  the model (boundary, grading: 4 x the grains), not approximations of the reference: their",
+           "  \"errors\" measure how much the result depends on them (docs/validation.md), and their wall",
+           "  times what they cost.",
            "* **Density scaling** is a change of rate, exactly: the law has no rate term and Cundall",
            "  damping no time scale, so scaling every mass by s^2 with the time step scaled by s",
            "  gives the same trajectory in units of strain as the rate divided by s (bit for bit:",
@@ -201,6 +213,34 @@ def knobs_section(validation: dict | None) -> list[str]:
                 out.append(f"  * {n}: {r['n_particles']} grains, {r['steps']} steps, {r['wall_time_s']:.0f} s "
                            f"({r['particle_steps_per_s'] / 1e6:.2f} M particle-steps/s)")
     return out + [""]
+
+
+def throughput_section(results: Path) -> list[str]:
+    """MPI ranks on a 34 000-sphere 3D specimen (bench/ranks.py) and packing at scale
+    (bench/pack_one.py): issue 12."""
+    out = ["## Throughput and scale", ""]
+    r = load(results, "ranks")
+    if r:
+        c = r["case"]
+        out += [f"`python bench/ranks.py`: `{c['scene']}` with {', '.join(c['overrides'])}: {c['atoms']} spheres, "
+                f"{c['steps']} steps, the exported deck under `mpiexec -n N lmp`, loop time, interleaved "
+                f"(load average at the end {', '.join(f'{x:.1f}' for x in r['load_average'])}).", "",
+                "| variant | loop time [s] (median) | speed-up | efficiency | particle-steps/s |", "|---|---|---|---|---|"]
+        for v, row in r["variants"].items():
+            out.append(f"| {v} | {row['median_s']:.2f} | {row['speedup']:.2f} | {row['efficiency'] * 100:.0f} % | "
+                       f"{row['particle_steps_per_s'] / 1e6:.2f} M |")
+        out.append("")
+    packs = sorted(results.glob("pack_*.json"))
+    if packs:
+        out += ["Packing, bonding and caching one specimen (`python bench/pack_one.py SCENE [--set ...] --out "
+                "FILE`), one core:", "", "| scene | overrides | spheres | bonds | wall [s] | CPU [s] | peak memory [MB] |",
+                "|---|---|---|---|---|---|---|"]
+        for f in packs:
+            d = json.loads(f.read_text())
+            out.append(f"| {d['scene']} | {' '.join(d['set']) or '-'} | {d['n_particles']} | {d['n_bonds']} | "
+                       f"{d['wall_s']:.0f} | {d['cpu_s']:.0f} | {d['peak_rss_MB']:.0f} |")
+        out.append("")
+    return out
 
 
 def writer_section() -> list[str]:
@@ -243,7 +283,7 @@ def main() -> None:
         d = load(results, name)
         if d:
             parts += fn(d)
-    parts += writer_section()
+    parts += throughput_section(results) + writer_section()
     results.mkdir(parents=True, exist_ok=True)
     report.write_text("\n".join(parts) + "\n")
     print("wrote", report)

@@ -1,11 +1,12 @@
 """The benchmark suite in one command: speed against error, overhead over plain `lmp`, YADE side
-by side, the goals (issue 11); writes bench/results/*.json and bench/report.md with its figures.
+by side, 1 against 2 MPI ranks, the goals (issues 11, 12); writes bench/results/*.json and
+bench/report.md with its figures.
 
-    .venv/bin/python bench/run.py [--quick] [--parts speed_error,overhead,yade,goals] [--jobs 2]
+    .venv/bin/python bench/run.py [--quick] [--parts speed_error,overhead,yade,ranks,goals] [--jobs 2]
     .venv/bin/python bench/run.py --report-only        # bench/report.md from bench/results/
 
 --quick: a few minutes (four speed-against-error runs, two overhead variants once, a short YADE
-run; no goals), into bench/results/quick/ (report: bench/results/quick/report.md).  Parts run one after the other; the timed comparisons inside each part are
+run; no ranks, no goals), into bench/results/quick/ (report: bench/results/quick/report.md).  Parts run one after the other; the timed comparisons inside each part are
 interleaved with repeats (overhead, YADE); the goals rerun their command alone, three times.
 """
 from __future__ import annotations
@@ -29,11 +30,13 @@ import compact_json  # noqa: E402
 import goals  # noqa: E402
 import speed_error  # noqa: E402
 
-PARTS = ("speed_error", "overhead", "yade", "goals")
+PARTS = ("speed_error", "overhead", "yade", "ranks", "goals")
+FULL_ONLY = ("ranks", "goals")    # not in --quick: a 34 000-sphere packing; timings of the full runs
 #: goal -> (paper-count case of speed_error, wall-time goal [s], what it is)
 GOALS = {"compression_2d_paper_counts": ("cL", 60.0, "the paper's 2D compression case at its counts (3 996 grains)"),
          "tension_2d_paper_counts": ("tL", 30.0, "the paper's 2D tension case at its counts (4 894 grains)")}
 ACCURACY = 0.02     # E and peak within 2 % of the reference, or within the scatter where larger
+BALANCE = 1e-3      # and an energy balance that closes to this fraction of the work (a trustworthy run)
 
 
 def sh(cmd: list[str]) -> None:
@@ -56,12 +59,16 @@ def part_overhead(quick: bool, jobs: int) -> None:
 
 def part_yade(quick: bool, jobs: int) -> None:
     full = results_dir(quick) / "yade_full.json"
-    sh([PY, "bench/yade/run_bench.py", "--no-md", "--cases", "yade,plugin", "--results", str(full),
+    sh([PY, "bench/yade/run_bench.py", "--no-md", "--cases", "yade,plugin", "--results", str(full.relative_to(ROOT)),
         "--repeats", "1" if quick else "3", "--steps", "1000" if quick else "3000"])
     d = json.loads(full.read_text())
     full.unlink()
     keep = {k: d[k] for k in ("started", "command", "machine", "git", "yade", "params", "summary", "ratios")}
     (results_dir(quick) / "yade.json").write_text(compact_json.dumps(keep))
+
+
+def part_ranks(quick: bool, jobs: int) -> None:
+    sh([PY, "bench/ranks.py", "--steps", "2000", "--repeats", "2"])
 
 
 def tolerance(scatter: dict, q: str) -> float:
@@ -72,10 +79,11 @@ def tolerance(scatter: dict, q: str) -> float:
 
 
 def candidate(se: dict, case: str) -> tuple[str, dict] | None:
-    """The fastest run of ``case`` whose E and peak errors are within tolerance (not the reference)."""
+    """The fastest run of ``case`` whose E and peak errors are within tolerance and whose energy
+    balance closes (not a reference run)."""
     sc = se["scatter"].get(case, {})
     ok = [(r["wall_s"], n, r) for n, r in se["runs"].items() if r["case"] == case and "error" in r
-          and r.get("kind") != "reference"
+          and r.get("kind") != "reference" and r.get("balance_error", 1.0) <= BALANCE
           and all(abs(r["error"][q]) <= tolerance(sc, q) for q in ("E", "peak"))]
     return (min(ok)[1], min(ok)[2]) if ok else None
 
@@ -101,11 +109,13 @@ def part_goals(quick: bool, jobs: int, repeats: int = 3) -> None:
             walls.append(time.perf_counter() - t0)
         wall = statistics.median(walls)
         err = row["error"]
+        tol = {q: tolerance(se["scatter"].get(case, {}), q) for q in ("E", "peak")}
         goals.record(name, wall, "s", f"< {limit:g}", wall < limit, row["command"],
                      f"{what}: run {run_name}, whole process with the packing from the cache (median of {repeats}, "
-                     f"alone on the machine); "
-                     f"errors E {err['E'] * 100:+.1f} %, peak {err['peak'] * 100:+.1f} % against {case}_ref",
-                     walls_s=walls, run=run_name, errors=err)
+                     f"alone on the machine); errors E {err['E'] * 100:+.1f} %, peak {err['peak'] * 100:+.1f} % "
+                     f"against {case}_ref, within the tolerance E {tol['E'] * 100:.1f} %, peak {tol['peak'] * 100:.1f} % "
+                     f"({ACCURACY:.0%} or the measured scatter where larger)",
+                     walls_s=walls, run=run_name, errors=err, tolerance=tol)
 
 
 def main(argv=None) -> int:
@@ -120,8 +130,8 @@ def main(argv=None) -> int:
         for part in a.parts.split(","):
             if part not in PARTS:
                 ap.error(f"--parts: {part!r} is not one of {', '.join(PARTS)}")
-            if part == "goals" and a.quick:
-                continue          # goals are timed on the full suite's runs only
+            if part in FULL_ONLY and a.quick:
+                continue
             globals()[f"part_{part}"](a.quick, a.jobs)
     sh([PY, "bench/report.py", "--results", str(results_dir(a.quick))])
     return 0

@@ -8,7 +8,8 @@ the paper's counts (layer convention) for the wall-time goals.  Each run is a sc
 stress, strain at peak, the energy dissipated up to the first output after the peak where the
 stress is below half the peak, and the wall time; errors relative to the case's reference (the
 mean of the slowest rate at the default time step and at -1 %); the scatter is the spread of
-runs whose time step differs by 1 %, at the reference and at the base setting.
+runs whose time step differs by 1 %, at the reference and at the base setting (the base-rate
+run with its runs at 0.99 and 1.01 x its time step).
 
     .venv/bin/python bench/speed_error.py --run [--jobs 2] [--quick]
     .venv/bin/python bench/speed_error.py            # collect, write bench/results/speed_error.json
@@ -47,6 +48,9 @@ RATES = {"c": (1.0, 0.3, 0.1, 0.03), "t": (0.3, 0.1, 0.03)}
 BASE_RATE = {"c": 0.1, "t": 0.03}   # the rate the other knobs are varied at
 # adaptive loading: the fast rate and the slow rates it falls back to [1/s]
 ADAPTIVE = {"c": (1.0, (0.1, 0.03, 0.01)), "t": (0.3, (0.03, 0.01))}
+#: the rate of each case's scatter runs (time step x 0.99 and 1.01): the base rate, and for the
+#: paper's counts the third of the rate knob's values
+BASE_RATES = {**BASE_RATE, "cL": RATES["c"][2], "tL": RATES["t"][2]}
 
 
 def _runs(quick: bool) -> dict:
@@ -93,9 +97,10 @@ def _runs(quick: bool) -> dict:
         add(f"{cl}_ref", cl, [f"loading.strain_rate={REF_RATE_PAPER[c]}", *LAYER], kind="reference")
         for rate in RATES[c][:3]:
             add(f"{cl}_rate{rate}", cl, [f"loading.strain_rate={rate}", *LAYER], kind="rate", value=rate)
-        for f in (0.99, 1.01):        # the scatter where the goals are met
+        for f in (0.99,):             # the scatter where the goals are met (with the base-rate run)
             add(f"{cl}_base_dt{f}", cl, [f"loading.strain_rate={RATES[c][2]}", *LAYER,
                 f"model.timestep_safety={DEFAULT_SAFETY * f!r}"], kind="scatter", dt_factor=f)
+        add(f"{cl}_ranks2", cl, [f"loading.strain_rate={RATES[c][2]}", *LAYER, "__ranks=2"], kind="ranks", value=2)
         for slow in slows[:2]:
             add(f"{cl}_adaptive{fast}-{slow}", cl, [f"loading.strain_rate={slow}",
                 f"loading.adaptive_rate={fast}", *LAYER], kind="adaptive", value=slow, fast=fast)
@@ -148,7 +153,7 @@ def measure(name) -> dict | None:
     r = read_results(path)
     return {"E": d["young_modulus"], "peak": d["peak_stress"], "strain_at_peak": abs(d["strain_at_peak"]),
             "dissipated": dissipated_to_half_peak(r.series), "wall_s": d["wall_time_s"],
-            "steps": d["steps"], "n_particles": d["n_particles"]}
+            "steps": d["steps"], "n_particles": d["n_particles"], "balance_error": d["energy_balance_error"]}
 
 
 QUANTITIES = ("E", "peak", "strain_at_peak", "dissipated")
@@ -166,7 +171,9 @@ def collect(runs) -> dict:
         out["references"][case] = ref
         spread = {q: float(np.nanmax([r[q] for r in refs]) - np.nanmin([r[q] for r in refs])) / abs(ref[q])
                   if len(refs) > 1 else float("nan") for q in QUANTITIES}
-        base = [r for r in rows.values() if r["case"] == case and r.get("kind") == "scatter" and "E" in r]
+        # the scatter runs and the base-rate run they perturb (dt x 1)
+        base = [r for r in rows.values() if r["case"] == case and "E" in r and (r.get("kind") == "scatter" or (
+            r.get("kind") == "rate" and r.get("value") == BASE_RATES[case]))]
         base_spread = {q: float(np.nanmax([r[q] for r in base]) - np.nanmin([r[q] for r in base])) / abs(ref[q])
                        if len(base) > 1 else float("nan") for q in QUANTITIES}
         out["scatter"][case] = {"reference": spread, "base": base_spread}

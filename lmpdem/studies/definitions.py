@@ -17,10 +17,11 @@ from ..errors import ParameterError
 #: the folder of the paper's scene files (a checkout of lmpdem: inputs/ beside the package)
 INPUTS = Path(__file__).resolve().parents[2] / "inputs"
 
-#: strain rate [1/s] of every point but the strain-rate study's own: until the speed-against-error
-#: study (issue 11) names its recommended rates, 0.1 /s in compression and 0.01 /s in tension,
-#: which changed the peaks by less than 3 % against the paper's 1e-3 /s (docs/validation.md)
-RATE = {"compression": 0.1, "tension": 0.01}
+#: strain rate [1/s] of every point but the strain-rate study's own: at the paper's counts these
+#: rates give E, peak and strain at peak within the measured scatter of the converged references
+#: (bench/report.md, runs cL_rate0.3 and tL_rate0.03: all three within 2.6 %, the dissipated
+#: energy after the peak within 10 %)
+RATE = {"compression": 0.3, "tension": 0.03}
 #: the paper's grain counts (docs/specimens.md): sphere volume over a 3.2 mm layer, stresses
 #: over the same depth
 LAYER = ("specimen.measure_2d=layer", "specimen.layer_depth=0.0032", "output.depth_2d=0.0032")
