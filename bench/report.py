@@ -96,9 +96,10 @@ def adaptive_section(se: dict) -> list[str]:
     (equal wall: which is more accurate) and the fastest one at least as accurate (equal error)."""
     out = ["## Adaptive loading against constant rates", "",
            "Error = the larger of |E| and |peak| error.  Equal wall: the constant-rate run nearest in",
-           "wall time; equal error: the fastest constant-rate run at least as accurate.", "",
-           "| adaptive run | wall [s] | error [%] | equal wall: constant run, wall, error | equal error: constant run, wall |",
-           "|---|---|---|---|---|"]
+           "wall time; equal error: the fastest constant-rate run at least as accurate.  Errors below the",
+           "case's tolerance (2 % or its scatter) cannot be told apart.", "",
+           "| adaptive run | wall [s] | error [%] | tolerance [%] | equal wall: constant run, wall, error | "
+           "equal error: constant run, wall |", "|---|---|---|---|---|---|"]
     err = lambda r: err_pct(r) / 100  # noqa: E731
     for n, r in se["runs"].items():
         if r.get("kind") != "adaptive" or "error" not in r:
@@ -110,7 +111,8 @@ def adaptive_section(se: dict) -> list[str]:
         m, c = min(const, key=lambda mc: abs(mc[1]["wall_s"] - r["wall_s"]))
         better = sorted((c2["wall_s"], m2) for m2, c2 in const if err(c2) <= err(r))
         eq = f"{better[0][1]}, {better[0][0]:.1f} s" if better else "none as accurate"
-        out.append(f"| {n} | {r['wall_s']:.1f} | {err(r) * 100:.1f} | {m}, {c['wall_s']:.1f} s, "
+        tol = max(tolerance(se["scatter"].get(r["case"], {}), q) for q in ("E", "peak")) * 100
+        out.append(f"| {n} | {r['wall_s']:.1f} | {err(r) * 100:.1f} | {tol:.1f} | {m}, {c['wall_s']:.1f} s, "
                    f"{err(c) * 100:.1f} % | {eq} |")
     return out + [""]
 
