@@ -136,7 +136,8 @@ def contact_modulus(quick: bool) -> Study:
 
 
 def strain_rate(quick: bool) -> Study:
-    values = (1.0, 5.0) if quick else (1e-2, 2e-2, 1e-1, 2e-1)
+    # the other studies' compression rate is one of the points (their shared run)
+    values = (1.0, 5.0) if quick else tuple(sorted({1e-2, 2e-2, 1e-1, 2e-1, RATE["compression"]}))
     pts = []
     for v in values:
         scene, sets = base("compression", quick, rate=v)

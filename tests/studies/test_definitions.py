@@ -52,7 +52,7 @@ def test_a_point_shared_by_studies_is_one_results_file(tmp_path):
 
     base = path("density", "compression", 90)
     assert base == path("damping", "compression", 0.08) == path("contact-modulus", "compression", 15)
-    assert base == path("min-size", "compression", 1) == path("strain-rate", "compression", 0.1)
+    assert base == path("min-size", "compression", 1) == path("strain-rate", "compression", RATE["compression"])
     assert path("size-effect", "tension", 150) == path("density", "tension", 90)
     assert path("energies", "compression", 0) == path("min-size", "compression", 0.5)
     assert base != path("density", "compression", 95)
