@@ -97,7 +97,7 @@ def place(outline: Outline, radii: np.ndarray, rng: np.random.Generator, max_tri
 
     order = np.argsort(-radii, kind="stable")
     pos = np.zeros((len(radii), 3))
-    done: list[int] = []          # placed, in the tree
+    done = np.zeros(0, dtype=int)  # placed, in the tree (an array: indexed for every candidate)
     recent: list[int] = []        # placed since the tree was built
     tree = None
     rmax = float(radii.max())
@@ -112,7 +112,7 @@ def place(outline: Outline, radii: np.ndarray, rng: np.random.Generator, max_tri
         pos[i] = cand[free[0]] if free.size else cand[int(np.argmin(worst))]
         recent.append(int(i))
         if len(recent) >= 256:
-            done += recent
+            done = np.concatenate([done, recent])
             recent = []
             tree = cKDTree(pos[done])
     return pos
@@ -124,7 +124,7 @@ def _overlaps(cand, r, pos, radii, done, recent, tree, rmax) -> np.ndarray:
     if tree is not None:
         for t, nb in enumerate(tree.query_ball_point(cand, r + rmax)):
             if nb:
-                jj = np.asarray(done)[nb]
+                jj = done[nb]
                 gap = np.linalg.norm(pos[jj] - cand[t], axis=1) - (r + radii[jj])
                 worst[t] = max(0.0, float(np.max(-gap / np.minimum(r, radii[jj]))))
     if recent:
