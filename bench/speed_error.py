@@ -104,8 +104,12 @@ def _runs(quick: bool) -> dict:
         for slow in slows[:2]:
             add(f"{cl}_adaptive{fast}-{slow}", cl, [f"loading.strain_rate={slow}",
                 f"loading.adaptive_rate={fast}", *LAYER], kind="adaptive", value=slow, fast=fast)
-    if quick:
-        runs = {k: v for k, v in runs.items() if k in ("c_rate1.0", "c_rate0.1", "c_adaptive1.0-0.1", "t_rate0.1")}
+    if quick:   # a few minutes: errors against the slowest rate of the set (not a converged reference)
+        keep = ("c_rate1.0", "c_rate0.3", "c_rate0.1", "c_adaptive1.0-0.1", "t_rate0.3", "t_rate0.1")
+        runs = {k: v for k, v in runs.items() if k in keep}
+        for k in ("c_rate0.1", "t_rate0.1"):
+            case, scene, sets, knob = runs[k]
+            runs[k] = (case, scene, sets, {**knob, "kind": "reference"})
     return runs
 
 
