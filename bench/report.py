@@ -231,6 +231,9 @@ def throughput_section(results: Path) -> list[str]:
         for v, row in r["variants"].items():
             out.append(f"| {v} | {row['median_s']:.2f} | {row['speedup']:.2f} | {row['efficiency'] * 100:.0f} % | "
                        f"{row['particle_steps_per_s'] / 1e6:.2f} M |")
+        if max(row["efficiency"] for row in r["variants"].values()) > 1.0:
+            out.append("\nAn efficiency above 100 % (a speed-up above the rank count) is measured, not explained: "
+                       "cache effects of the halved per-rank data are suspected, not tested.")
         out.append("")
     packs = sorted(results.glob("pack_*.json"))
     if packs:
