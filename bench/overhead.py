@@ -28,6 +28,7 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 
 import compact_json  # noqa: E402
+from bench_env import ENV  # noqa: E402
 import goals  # noqa: E402
 from lmpdem.engine import runtime  # noqa: E402
 from lmpdem.run.summary import summary  # noqa: E402
@@ -47,7 +48,6 @@ VARIANTS = {
 }
 QUICK = ("default", "snapshots")
 LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on")
-ENV = dict(os.environ, LMPDEM_CACHE=str(ROOT / "out" / "cache"), OMP_NUM_THREADS="1")
 
 
 def sets(variant) -> list[str]:

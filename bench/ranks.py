@@ -28,13 +28,13 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(HERE))
 
 import compact_json  # noqa: E402
+from bench_env import ENV  # noqa: E402
 import goals  # noqa: E402
 from lmpdem.engine import runtime  # noqa: E402
 
 OUT = ROOT / "out" / "ranks"
 SCENE = "inputs/compression_3d.toml"
 SETS = ["specimen.scale=0.65", "loading.strain_rate=1.0", "loading.stop_fraction=0", "output.progress=false"]
-ENV = dict(os.environ, LMPDEM_CACHE=str(ROOT / "out" / "cache"), OMP_NUM_THREADS="1")
 LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 BALANCE = "balance 1.0 shift xyz 10 1.05"
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import statistics
 import subprocess
 import sys
@@ -27,6 +26,7 @@ RESULTS = HERE / "results"
 sys.path.insert(0, str(HERE))
 
 import compact_json  # noqa: E402
+from bench_env import ENV  # noqa: E402
 import goals  # noqa: E402
 import speed_error  # noqa: E402
 
@@ -104,8 +104,7 @@ def part_goals(quick: bool, jobs: int, repeats: int = 3) -> None:
         walls = []
         for _ in range(repeats):
             t0 = time.perf_counter()
-            subprocess.run(cmd, cwd=ROOT, check=True, capture_output=True,
-                           env=dict(os.environ, LMPDEM_CACHE=str(ROOT / "out" / "cache"), OMP_NUM_THREADS="1"))
+            subprocess.run(cmd, cwd=ROOT, check=True, capture_output=True, env=ENV)
             walls.append(time.perf_counter() - t0)
         wall = statistics.median(walls)
         err = row["error"]

@@ -16,7 +16,6 @@ run with its runs at 0.99 and 1.01 x its time step).
 """
 import argparse
 import json
-import os
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
@@ -29,6 +28,7 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 
 import compact_json  # noqa: E402
+from bench_env import ENV  # noqa: E402
 from lmpdem import read_results  # noqa: E402
 from lmpdem.model.timestep import DEFAULT_SAFETY  # noqa: E402
 from lmpdem.run.summary import summary  # noqa: E402
@@ -129,10 +129,9 @@ def command(name, spec):
 def run(item):
     name, spec = item
     OUT.mkdir(parents=True, exist_ok=True)
-    env = dict(os.environ, LMPDEM_CACHE=str(ROOT / "out" / "cache"), OMP_NUM_THREADS="1")
     print("running", name, flush=True)
     with open(OUT / f"{name}.json", "w") as fo, open(OUT / f"{name}.log", "w") as fe:
-        subprocess.run(command(name, spec), cwd=ROOT, env=env, stdout=fo, stderr=fe)
+        subprocess.run(command(name, spec), cwd=ROOT, env=ENV, stdout=fo, stderr=fe)
 
 
 def dissipated_to_half_peak(series) -> float:

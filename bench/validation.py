@@ -11,8 +11,6 @@ bench/validation.json and draws docs/figures/validation_*.png.  Run:
     .venv/bin/python bench/validation.py --markdown         # the tables of docs/validation.md
 """
 import argparse
-import json
-import os
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
@@ -25,7 +23,7 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 
 import compact_json  # noqa: E402
-
+from bench_env import ENV  # noqa: E402
 from lmpdem.run.summary import first_peak  # noqa: E402
 from lmpdem.run.summary import summary  # noqa: E402
 from lmpdem.run.results import read  # noqa: E402
@@ -99,10 +97,9 @@ def command(name):
 
 def run(name):
     OUT.mkdir(parents=True, exist_ok=True)
-    env = dict(os.environ, LMPDEM_CACHE=str(ROOT / "out" / "cache"), OMP_NUM_THREADS="1")
     print("running", " ".join(command(name)), flush=True)
     with open(OUT / f"{name}.json", "w") as fo, open(OUT / f"{name}.log", "w") as fe:
-        subprocess.run(command(name), cwd=ROOT, env=env, stdout=fo, stderr=fe, check=True)
+        subprocess.run(command(name), cwd=ROOT, env=ENV, stdout=fo, stderr=fe, check=True)
 
 
 def shares(series, i):

@@ -4,8 +4,6 @@
 
 #include "error.h"
 #include "input.h"
-#include "modify.h"
-#include "update.h"
 #include "variable.h"
 
 #include <cmath>
@@ -47,15 +45,12 @@ void FixLmpdemAdaptive::init()
   if (ivar < 0) error->all(FLERR, "fix lmpdem/adaptive: variable {} does not exist", varname);
   if (!input->variable->equalstyle(ivar))
     error->all(FLERR, "fix lmpdem/adaptive: variable {} is not equal-style", varname);
-  // the indicator reads energy computes: they tally on the steps it is evaluated, no others
-  modify->addstep_compute_all((update->ntimestep / nevery) * nevery + nevery);
+  LMPDEM::arm_variable_every(lmp, nevery);    // the indicator reads energy computes
 }
 
 void FixLmpdemAdaptive::end_of_step()
 {
-  modify->clearstep_compute();
-  const double indicator = input->variable->compute_equal(ivar);
-  modify->addstep_compute(update->ntimestep + nevery);
+  const double indicator = LMPDEM::variable_every(lmp, ivar, nevery);
   double speed = std::fabs(v);
   if (indicator > target)
     speed = std::max(0.5 * speed, vslow);

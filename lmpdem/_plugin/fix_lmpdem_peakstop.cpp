@@ -39,11 +39,12 @@ void FixLmpdemPeakStop::init()
   if (ivar < 0) error->all(FLERR, "fix lmpdem/peakstop: variable {} does not exist", varname);
   if (!input->variable->equalstyle(ivar))
     error->all(FLERR, "fix lmpdem/peakstop: variable {} is not equal-style", varname);
+  LMPDEM::arm_variable_every(lmp, nevery);    // the stress may read the bond tallies (breaks)
 }
 
 void FixLmpdemPeakStop::end_of_step()
 {
-  const double v = std::fabs(input->variable->compute_equal(ivar));
+  const double v = std::fabs(LMPDEM::variable_every(lmp, ivar, nevery));
   if (v > peak) peak = v;
   stop = (v < fraction * peak) ? 1.0 : 0.0;
 }

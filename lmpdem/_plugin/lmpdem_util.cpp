@@ -4,11 +4,13 @@
 #include "comm.h"
 #include "error.h"
 #include "fix.h"
+#include "input.h"
 #include "lammps.h"
 #include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "update.h"
+#include "variable.h"
 
 #include <cstring>
 
@@ -64,6 +66,19 @@ void check_energy_step(LAMMPS *lmp, bigint step, const char *what)
                     "this step {}; read them at an output step (thermo, fix ave/time, fix print, "
                     "dump) or between runs",
                     what, step, lmp->update->ntimestep);
+}
+
+void arm_variable_every(LAMMPS *lmp, int nevery)
+{
+  lmp->modify->addstep_compute_all((lmp->update->ntimestep / nevery) * nevery + nevery);
+}
+
+double variable_every(LAMMPS *lmp, int ivar, int nevery)
+{
+  lmp->modify->clearstep_compute();
+  const double value = lmp->input->variable->compute_equal(ivar);
+  lmp->modify->addstep_compute(lmp->update->ntimestep + nevery);
+  return value;
 }
 
 void write_restart_values(LAMMPS *lmp, FILE *fp, const double *values, int n)

@@ -43,6 +43,13 @@ bool energy_wanted(LAMMPS_NS::LAMMPS *lmp, int eflag_global);
 // last step that did, -1 before the first force evaluation: then the zeros stand).
 void check_energy_step(LAMMPS_NS::LAMMPS *lmp, LAMMPS_NS::bigint step, const char *what);
 
+// The equal-style variable `ivar` of a fix that reads it every `nevery` steps, as fix halt
+// does: wrapped in clearstep/addstep_compute, so that the computes it reads (energy tallies
+// included) are current on those steps and on no others.  `arm_variable_every` in the fix's
+// init() requests the first such step.
+void arm_variable_every(LAMMPS_NS::LAMMPS *lmp, int nevery);
+double variable_every(LAMMPS_NS::LAMMPS *lmp, int ivar, int nevery);
+
 // A fix's global restart record: n doubles, written by rank 0 (the values must be the same on
 // every rank or already summed), in the size + values layout Modify::write_restart expects.
 void write_restart_values(LAMMPS_NS::LAMMPS *lmp, FILE *fp, const double *values, int n);

@@ -127,13 +127,12 @@ def uniaxial_stages(loading: UniaxialLoading, plates: Plates, gauge: Gauge, dime
     if loading.adaptive_rate is not None and plates.model != "grains":
         raise ParameterError(f"loading.adaptive_rate needs plates.model = 'grains' (got {plates.model!r})")
     if plates.model == "grains":
-        top = {}
+        top_v, top_fix = v, ""
         if loading.adaptive_rate is not None:   # the speed follows fix lmpdem/adaptive (reporters)
-            top = {"velocity": plate_velocity(loading, gauge, loading.adaptive_rate),
-                   "velocity_fix": ADAPTIVE_FIX}
+            top_v, top_fix = plate_velocity(loading, gauge, loading.adaptive_rate), ADAPTIVE_FIX
         ops = {PLATE_ROLES["bottom"]: PlateGrains(PLATE_ROLES["bottom"], 0.0, gauge.axis, damping),
-               PLATE_ROLES["top"]: PlateGrains(PLATE_ROLES["top"], top.pop("velocity", v), gauge.axis,
-                                               damping, **top)}
+               PLATE_ROLES["top"]: PlateGrains(PLATE_ROLES["top"], top_v, gauge.axis, damping,
+                                               velocity_fix=top_fix)}
     elif plates.model == "rigid":
         ops = {"plates": RigidPlates(PLATE_ROLES["bottom"], (PLATE_ROLES["top"],), (0.0, v),
                                      gauge.axis, dimension)}

@@ -31,8 +31,8 @@ from ..params import check, param
 from ..specimen.builder import Specimen
 from .loading import Gauge, UniaxialLoading, plate_commands, plate_velocity, uniaxial_stages, wall_springs
 from .observables import Energies, Interactions, LateralStrain, PlateGauge, QuasiStatic, Snapshot
-from .reporters import (DUMP_NAME, AdaptiveRate, Checkpoint, DumpWriter, StopAtStrain, ProgressBar, SeriesWriter, SnapshotWriter,
-                        StopBelowPeak, ThermoLog)
+from .reporters import (DUMP_NAME, AdaptiveRate, Checkpoint, DumpWriter, ProgressBar, SeriesWriter, SnapshotWriter,
+                        StopAtStrain, StopBelowPeak, ThermoLog)
 from .results import ResultsFile
 from .summary import summary
 

@@ -69,7 +69,9 @@ def test_a_python_error_inside_the_run_is_recorded(tmp_path):
 def test_a_signal_ends_the_run_cleanly_and_marks_the_file(tmp_path, sig):
     path = tmp_path / "s.h5"
     p = subprocess.Popen([sys.executable, "-m", "lmpdem.cli", "run", str(SCENE), "-o", str(path),
-                          "--set", "output.progress=false", "--set", "loading.stop_fraction=0"],
+                          "--set", "output.progress=false", "--set", "loading.stop_fraction=0",
+                          # long enough that the signal lands inside the run, not after it
+                          "--set", "loading.strain_rate=0.1"],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     while p.poll() is None:
         try:
