@@ -8,25 +8,19 @@
 #ifndef LMPDEM_FIX_ADAPTIVE_H
 #define LMPDEM_FIX_ADAPTIVE_H
 
-#include "fix.h"
-
-#include <string>
+#include "fix_lmpdem_watch.h"
 
 namespace LAMMPS_NS {
 
-class FixLmpdemAdaptive : public Fix {
+class FixLmpdemAdaptive : public FixLmpdemWatch {
  public:
   FixLmpdemAdaptive(class LAMMPS *, int, char **);
-  int setmask() override;
-  void init() override;
   void end_of_step() override;
   double compute_scalar() override;
   void write_restart(FILE *) override;
   void restart(char *) override;
 
  protected:
-  std::string varname;
-  int ivar;
   double target, vfast, vslow, v;
 };
 

@@ -7,25 +7,19 @@
 #ifndef LMPDEM_FIX_PEAKSTOP_H
 #define LMPDEM_FIX_PEAKSTOP_H
 
-#include "fix.h"
-
-#include <string>
+#include "fix_lmpdem_watch.h"
 
 namespace LAMMPS_NS {
 
-class FixLmpdemPeakStop : public Fix {
+class FixLmpdemPeakStop : public FixLmpdemWatch {
  public:
   FixLmpdemPeakStop(class LAMMPS *, int, char **);
-  int setmask() override;
-  void init() override;
   void end_of_step() override;
   double compute_scalar() override;
   void write_restart(FILE *) override;
   void restart(char *) override;
 
  protected:
-  std::string varname;
-  int ivar;
   double fraction, peak, stop;
 };
 
