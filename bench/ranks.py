@@ -39,23 +39,26 @@ LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps w
 BALANCE = "balance 1.0 shift xyz 10 1.05"
 
 
-def export(steps: int) -> Path:
-    """The deck of the case, its final strain set so that the test runs ``steps`` steps."""
-    deck = OUT / "deck"
+def export(steps: int, sets=SETS, out: Path = OUT) -> Path:
+    """The deck of the case (``SCENE`` with ``sets``) in ``out``/deck, its final strain set so that
+    the loading run takes ``steps`` steps at the 1 /s of ``sets``."""
+    deck = out / "deck"
     shutil.rmtree(deck, ignore_errors=True)
     plan = subprocess.run([str(ROOT / ".venv" / "bin" / "lmpdem"), "plan", SCENE, "--json"]
-                          + [x for s in SETS for x in ("--set", s)], cwd=ROOT, env=ENV, check=True,
+                          + [x for s in sets for x in ("--set", s)], cwd=ROOT, env=ENV, check=True,
                           capture_output=True, text=True).stdout
     dt = json.loads(plan)["timestep_s"]
     final = f"loading.final_strain={steps * dt * 1.0!r}"
     subprocess.run([str(ROOT / ".venv" / "bin" / "lmpdem"), "export", SCENE, "-o", str(deck)]
-                   + [x for s in SETS + [final] for x in ("--set", s)], cwd=ROOT, env=ENV, check=True)
+                   + [x for s in list(sets) + [final] for x in ("--set", s)], cwd=ROOT, env=ENV, check=True)
     return deck
 
 
 def run(deck: Path, ranks: int, balance: bool) -> dict:
+    """Run the deck under ``mpiexec -n ranks lmp`` in a copy beside it: LAMMPS' loop time of the
+    loading run, its steps, atoms and time step, and the peak resident memory of the largest rank [MB]."""
     name = f"n{ranks}{'b' if balance else ''}"
-    d = OUT / name
+    d = deck.parent / name
     shutil.rmtree(d, ignore_errors=True)
     shutil.copytree(deck, d)
     text = (d / "in.lmpdem").read_text()
@@ -63,11 +66,17 @@ def run(deck: Path, ranks: int, balance: bool) -> dict:
         head, sep, tail = text.rpartition("\nrun ")
         text = head + f"\n{BALANCE}" + sep + tail
     (d / "in.lmpdem").write_text(text)
-    subprocess.run([str(runtime.mpiexec_executable()), "-n", str(ranks), str(runtime.lmp_executable()), "-in",
-                    "in.lmpdem", "-log", "log.lammps", "-screen", "none"], cwd=d, env=ENV, check=True)
+    dt = float(re.search(r"^timestep (\S+)", text, re.M).group(1))
+    proc = subprocess.Popen([str(runtime.mpiexec_executable()), "-n", str(ranks), str(runtime.lmp_executable()),
+                             "-in", "in.lmpdem", "-log", "log.lammps", "-screen", "none"], cwd=d, env=ENV)
+    _, status, usage = os.wait4(proc.pid, 0)     # this child's own peak memory (ru_maxrss: largest descendant)
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    if proc.returncode:
+        raise subprocess.CalledProcessError(proc.returncode, proc.args)
     loops = [m for line in (d / "log.lammps").read_text().splitlines() if (m := LOOP.match(line))]
     m = loops[-1]     # the loading run
-    return {"loop_s": float(m.group(1)), "steps": int(m.group(3)), "atoms": int(m.group(4))}
+    return {"loop_s": float(m.group(1)), "steps": int(m.group(3)), "atoms": int(m.group(4)), "timestep_s": dt,
+            "peak_rss_MB": usage.ru_maxrss / 1024.0}
 
 
 def main() -> None:

@@ -246,6 +246,51 @@ def throughput_section(results: Path) -> list[str]:
     return out
 
 
+def scaling_section(d: dict) -> list[str]:
+    """The 3D scaling series and the projection of the paper's 3D case (bench/scaling.py)."""
+    c = d["case"]
+    out = ["### Scaling series in 3D", "",
+           f"`LMPDEM_CACHE=out/cache python bench/scaling.py`: `{c['scene']}` scaled (specimen.scale), packed once "
+           f"each (bench/pack_one.py), then {c['steps']} steps of its exported deck at 1 /s under `lmp` on one rank "
+           f"(loop time; load average at the end {', '.join(f'{x:.1f}' for x in d['load_average'])}).", "",
+           "| scale | spheres | bonds | coordination | pack wall [s] | pack CPU [s] | pack memory [MB] | time per step [ms] "
+           "| particle-steps/s | run memory [MB] | per particle [kB] |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in d["sizes"]:
+        out.append(f"| {r['scale']:g} | {r['spheres']} | {r['bonds']} | {r['coordination']:.2f} | {r['pack_wall_s']:.0f} | "
+                   f"{r['pack_cpu_s']:.0f} | {r['pack_peak_rss_MB']:.0f} | {r['step_s'] * 1e3:.2f} | "
+                   f"{r['particle_steps_per_s'] / 1e6:.2f} M | {r['run_peak_rss_MB']:.0f} | {r['run_kB_per_particle']:.1f} |")
+    f = d["fits"]
+    names = {"step_s": "time per step", "pack_wall_s": "packing wall time", "pack_cpu_s": "packing CPU time",
+             "run_peak_rss_MB": "run memory", "pack_peak_rss_MB": "packing memory"}
+    out += ["", "Fitted exponents b of y = a N^b: " + "; ".join(f"{names[k]} {v['exponent']:.2f}" for k, v in f.items()) + ".",
+            ""]
+    pr = d["projection"]
+    node = ", ".join(f"{float(e) * 100:.0f} %: {h:.1f} h" for e, h in pr["node_h_at_efficiency"].items())
+    out += [f"**Projection, not a measurement**: the paper's 3D case ({pr['spheres']} spheres, {pr['final_strain'] * 100:g} % "
+            f"at {pr['strain_rate']:g} /s: {pr['steps']:.3g} steps of {pr['timestep_s']:.3g} s) takes "
+            f"{pr['step_s_one_core'] * 1e3:.1f} ms per step by the fit, {pr['one_core_h']:.0f} h on one core, and on a "
+            f"{pr['node_cores']}-core node at a parallel efficiency of {node} (2 ranks were measured above, 64 were not); "
+            f"memory about {pr['memory_GB']:.1f} GB.", ""]
+    return out
+
+
+def paper_3d_section(d: dict) -> list[str]:
+    """The paper's 3D compression case run once (bench/paper_3d.py)."""
+    out = ["### The paper's 3D compression case, run once", "",
+           "`LMPDEM_CACHE=out/cache python bench/paper_3d.py` (figure: docs/figures/paper_3d_compression.png).", "",
+           "| case | command | spheres | coordination | E [GPa] | peak [MPa] at [%] | softened at / peak strain | "
+           "pre-peak fluctuation | end: strain [%], stress / peak | run wall [s] | status |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, r in d["cases"].items():
+        out.append(f"| {name} | `{r['command']}` | {r['n_particles']} | {r['coordination']:.2f} | "
+                   f"{r['young_modulus'] / 1e9:.2f} | {r['peak_stress'] / 1e6:.2f} at {r['strain_at_peak'] * 100:.3f} | "
+                   f"{r['ductility']:.2f} | {r['prepeak_fluctuation']:.3f} | {r['final_strain'] * 100:.3f}, "
+                   f"{r['final_over_peak']:.2f} | {r['wall_time_s']:.0f} | {r['status']} |")
+    p = d["paper"]
+    out += ["", f"The paper: {p['spheres']} spheres, coordination {p['coordination']:g}, {p['days']} days.", ""]
+    return out
+
+
 def writer_section() -> list[str]:
     """The YADE script writer's check (issue 16): bench/yade/writer_check*.json."""
     out = ["## The YADE script writer against lmpdem on one packing", "",
@@ -290,7 +335,12 @@ def main() -> None:
         d = load(results, name)
         if d:
             parts += fn(d)
-    parts += throughput_section(results) + writer_section()
+    parts += throughput_section(results)
+    for name, fn in (("scaling", scaling_section), ("paper_3d", paper_3d_section)):
+        d = load(results, name)
+        if d:
+            parts += fn(d)
+    parts += writer_section()
     results.mkdir(parents=True, exist_ok=True)
     report.write_text("\n".join(parts) + "\n")
     print("wrote", report)

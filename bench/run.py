@@ -1,12 +1,12 @@
 """The benchmark suite in one command: speed against error, overhead over plain `lmp`, YADE side
-by side, 1 against 2 MPI ranks, the goals (issues 11, 12); writes bench/results/*.json and
+by side, 1 against 2 MPI ranks, the 3D scaling series, the paper's 3D case, the goals (issues 11, 12); writes bench/results/*.json and
 bench/report.md with its figures.
 
-    .venv/bin/python bench/run.py [--quick] [--parts speed_error,overhead,yade,ranks,goals] [--jobs 2]
+    .venv/bin/python bench/run.py [--quick] [--parts speed_error,overhead,yade,ranks,scaling,paper_3d,goals] [--jobs 2]
     .venv/bin/python bench/run.py --report-only        # bench/report.md from bench/results/
 
 --quick: a few minutes (four speed-against-error runs, two overhead variants once, a short YADE
-run; no ranks, no goals), into bench/results/quick/ (report: bench/results/quick/report.md).  Parts run one after the other; the timed comparisons inside each part are
+run; no ranks, scaling, 3D case or goals), into bench/results/quick/ (report: bench/results/quick/report.md).  Parts run one after the other; the timed comparisons inside each part are
 interleaved with repeats (overhead, YADE); the goals rerun their command alone, three times.
 """
 from __future__ import annotations
@@ -30,8 +30,9 @@ from bench_env import ENV  # noqa: E402
 import goals  # noqa: E402
 import speed_error  # noqa: E402
 
-PARTS = ("speed_error", "overhead", "yade", "ranks", "goals")
-FULL_ONLY = ("ranks", "goals")    # not in --quick: a 34 000-sphere packing; timings of the full runs
+PARTS = ("speed_error", "overhead", "yade", "ranks", "scaling", "paper_3d", "goals")
+# not in --quick: 3D packings of 34 000-125 000 spheres, the paper's 3D case, timings of the full runs
+FULL_ONLY = ("ranks", "scaling", "paper_3d", "goals")
 #: goal -> (paper-count case of speed_error, wall-time goal [s], what it is)
 GOALS = {"compression_2d_paper_counts": ("cL", 60.0, "the paper's 2D compression case at its counts (3 996 grains)"),
          "tension_2d_paper_counts": ("tL", 30.0, "the paper's 2D tension case at its counts (4 894 grains)")}
@@ -69,6 +70,14 @@ def part_yade(quick: bool, jobs: int) -> None:
 
 def part_ranks(quick: bool, jobs: int) -> None:
     sh([PY, "bench/ranks.py", "--steps", "2000", "--repeats", "2"])
+
+
+def part_scaling(quick: bool, jobs: int) -> None:
+    sh([PY, "bench/scaling.py"])
+
+
+def part_paper_3d(quick: bool, jobs: int) -> None:
+    sh([PY, "bench/paper_3d.py"])
 
 
 def tolerance(scatter: dict, q: str) -> float:

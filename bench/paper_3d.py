@@ -1,0 +1,127 @@
+"""The paper's 3D compression case run once (issue 12, Fig. 9A): the 10 cm cube of
+inputs/compression_3d.toml (d 1/2/12 mm, V_I 90 %) on both cores (`mpiexec -n 2 lmpdem run`), at
+1 /s: the fastest rate at which the speed-against-error study kept E and the peak of the paper's
+2D compression case within 2 % of converged (bench/report.md, run cL_rate1.0).  Beside it, as in
+the paper's Fig. 9A, the 2D case at its grain counts at the same rate.
+
+A results file that is already complete is read, not rerun; with --read an existing one is read
+as it is (a run that was ended by a signal once past its peak).  Writes bench/results/paper_3d.json
+(the numbers, commands, wall times), docs/figures/paper_3d_compression.png and the goal
+paper_3d_compression_hours.
+
+    LMPDEM_CACHE=out/cache .venv/bin/python bench/paper_3d.py [--read]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(HERE))
+
+import compact_json  # noqa: E402
+import goals  # noqa: E402
+from bench_env import ENV  # noqa: E402
+from lmpdem.studies.definitions import LAYER  # noqa: E402
+from lmpdem.studies.metrics import curves, run_metrics  # noqa: E402
+
+OUT = ROOT / "out" / "cube3d"
+RATE = "loading.strain_rate=1"
+CASES = {
+    "3d": ("mpiexec -n 2 lmpdem run inputs/compression_3d.toml -o out/cube3d/compression_3d_rate1.h5 --json "
+           f"--set {RATE}"),
+    "2d": ("lmpdem run inputs/compression_2d.toml -o out/cube3d/compression_2dL_rate1.h5 --json "
+           f"--set {RATE} " + " ".join(f"--set {s}" for s in LAYER)),
+}
+PAPER = {"spheres": 291577, "coordination": 11.0, "days": 30}
+PAST = 0.9    # "past its peak": the last stress of the run at most this fraction of the peak
+
+
+def results_file(command: str) -> Path:
+    words = command.split()
+    return ROOT / words[words.index("-o") + 1]
+
+
+def complete(path: Path) -> bool:
+    from lmpdem.run.summary import summary
+
+    return path.exists() and summary(path)["complete"]
+
+
+def run(command: str, read: bool) -> float | None:
+    """Run ``command`` unless its results file is complete (or exists, with ``read``); its process
+    wall time [s] (None: read)."""
+    path = results_file(command)
+    if complete(path) or (read and path.exists()):
+        return None
+    words = command.split()
+    exe = {"mpiexec": str(ROOT / ".venv" / "bin" / "mpiexec"), "lmpdem": str(ROOT / ".venv" / "bin" / "lmpdem")}
+    words = [exe.get(w, w) for w in words] + ["--overwrite"]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    t = time.perf_counter()
+    subprocess.run(words, cwd=ROOT, env=ENV, check=True, stdout=subprocess.DEVNULL)
+    return time.perf_counter() - t
+
+
+def figure(files: dict, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5.2, 3.6))
+    for label, f in files.items():
+        c = curves(f)
+        ax.plot(c["strain"], c["stress"], label=label)
+    ax.set_xlabel("vertical strain [%]")
+    ax.set_ylabel("vertical stress [MPa]")
+    ax.set_title("uniaxial compression, d 1/2/12 mm, V_I 90 %, 1 /s")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--read", action="store_true", help="record the existing results files as they are")
+    a = ap.parse_args()
+    data = {"cases": {}, "paper": PAPER}
+    for name, command in CASES.items():
+        wall = run(command, a.read)
+        m = run_metrics(results_file(command))
+        c = curves(results_file(command))
+        data["cases"][name] = {"command": command, "process_wall_s": wall, "final_strain": float(c["strain"][-1] / 100),
+                               "final_over_peak": float(c["stress"][-1] / c["stress"].max()), **m}
+    pack = json.loads((HERE / "results" / "pack_cube_10cm.json").read_text())
+    d3 = data["cases"]["3d"]
+    d3.update(pack_wall_s=pack["wall_s"], pack_cpu_s=pack["cpu_s"], coordination_packing=pack["coordination"])
+    figure({"3D, 10 cm cube (124 838 spheres)": results_file(CASES["3d"]),
+            "2D, the paper's counts (3 996 grains)": results_file(CASES["2d"])},
+           ROOT / "docs" / "figures" / "paper_3d_compression.png")
+    (HERE / "results" / "paper_3d.json").write_text(compact_json.dumps(data))
+    whole = d3["process_wall_s"] is not None
+    hours = (d3["process_wall_s"] if whole else d3["wall_time_s"]) / 3600.0
+    past = d3["final_over_peak"] <= PAST
+    goals.record("paper_3d_compression_hours", hours, "h", "< 3", hours < 3 and past,
+                 "LMPDEM_CACHE=out/cache " + CASES["3d"],
+                 f"the paper's 3D compression cube at 1 /s on 2 MPI ranks, {d3['n_particles']} spheres "
+                 f"(paper {PAPER['spheres']}), packing cached (its build: {pack['wall_s'] / 3600:.2f} h, "
+                 f"bench/results/pack_cube_10cm.json); status {d3['status']} at {d3['final_strain'] * 100:.3f} % strain, the "
+                 f"stress there {d3['final_over_peak']:.2f} x the peak ({'past' if past else 'not past'} its peak: "
+                 f"at most {PAST:g}); "
+                 + ("whole process" if whole else "the run's own wall time (the results file was read, not rerun: "
+                    "start-up not counted)"))
+    print(json.dumps({k: {kk: v[kk] for kk in ("young_modulus", "peak_stress", "strain_at_peak", "ductility",
+                                              "wall_time_s", "status")} for k, v in data["cases"].items()}, indent=1))
+
+
+if __name__ == "__main__":
+    main()
