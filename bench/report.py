@@ -251,26 +251,34 @@ def scaling_section(d: dict) -> list[str]:
     c = d["case"]
     out = ["### Scaling series in 3D", "",
            f"`LMPDEM_CACHE=out/cache python bench/scaling.py`: `{c['scene']}` scaled (specimen.scale), packed once "
-           f"each (bench/pack_one.py), then {c['steps']} steps of its exported deck at 1 /s under `lmp` on one rank "
-           f"(loop time; load average at the end {', '.join(f'{x:.1f}' for x in d['load_average'])}).", "",
-           "| scale | spheres | bonds | coordination | pack wall [s] | pack CPU [s] | pack memory [MB] | time per step [ms] "
-           "| particle-steps/s | run memory [MB] | per particle [kB] |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+           f"each (bench/pack_one.py), then its exported deck at 1 /s under `lmp` on one rank for {c['steps']} steps at "
+           f"the planned time step (the steps column: at the deck's own) (loop time; load average at the end {', '.join(f'{x:.1f}' for x in d['load_average'])}).", "",
+           "| scale | spheres | bonds | coordination | pack wall [s] | pack CPU [s] | pack memory [MB] | steps | time per step [ms] "
+           "| particle-steps/s | run memory [MB] | per particle [kB] |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in d["sizes"]:
         out.append(f"| {r['scale']:g} | {r['spheres']} | {r['bonds']} | {r['coordination']:.2f} | {r['pack_wall_s']:.0f} | "
-                   f"{r['pack_cpu_s']:.0f} | {r['pack_peak_rss_MB']:.0f} | {r['step_s'] * 1e3:.2f} | "
+                   f"{r['pack_cpu_s']:.0f} | {r['pack_peak_rss_MB']:.0f} | {r['steps']} | {r['step_s'] * 1e3:.2f} | "
                    f"{r['particle_steps_per_s'] / 1e6:.2f} M | {r['run_peak_rss_MB']:.0f} | {r['run_kB_per_particle']:.1f} |")
+    pairs = list(zip(d["sizes"], d["sizes"][1:]))
+    a, b = max(pairs, key=lambda p: p[0]["particle_steps_per_s"] / p[1]["particle_steps_per_s"])
+    drop = a["particle_steps_per_s"] / b["particle_steps_per_s"]
     f = d["fits"]
     names = {"step_s": "time per step", "pack_wall_s": "packing wall time", "pack_cpu_s": "packing CPU time",
              "run_peak_rss_MB": "run memory", "pack_peak_rss_MB": "packing memory"}
     out += ["", "Fitted exponents b of y = a N^b: " + "; ".join(f"{names[k]} {v['exponent']:.2f}" for k, v in f.items()) + ".",
-            ""]
+            f"The time per step is not a power law: the throughput falls most, by {drop:.1f} x, from {a['spheres']} to "
+            f"{b['spheres']} spheres (a cache cliff of the bond history, whose per-atom rows are sized by the largest "
+            "grain's bond count: bench/plugin_speed.md).  A packing wall time much above its CPU time was taken on a "
+            "shared core.", ""]
     pr = d["projection"]
-    node = ", ".join(f"{float(e) * 100:.0f} %: {h:.1f} h" for e, h in pr["node_h_at_efficiency"].items())
+    node = ", ".join(f"{float(e) * 100:.0f} %: {h:.0f} h" for e, h in pr["node_h_at_efficiency"].items())
+    flat = ", ".join(f"{float(e) * 100:.0f} %: {h:.0f} h" for e, h in pr["node_h_at_efficiency_flat"].items())
     out += [f"**Projection, not a measurement**: the paper's 3D case ({pr['spheres']} spheres, {pr['final_strain'] * 100:g} % "
             f"at {pr['strain_rate']:g} /s: {pr['steps']:.3g} steps of {pr['timestep_s']:.3g} s) takes "
             f"{pr['step_s_one_core'] * 1e3:.1f} ms per step by the fit, {pr['one_core_h']:.0f} h on one core, and on a "
-            f"{pr['node_cores']}-core node at a parallel efficiency of {node} (2 ranks were measured above, 64 were not); "
-            f"memory about {pr['memory_GB']:.1f} GB.", ""]
+            f"{pr['node_cores']}-core node at a parallel efficiency of {node}; with the largest cube's throughput held "
+            f"instead (the other bound) {pr['one_core_h_flat']:.0f} h on one core, on the node {flat} (2 ranks were "
+            f"measured above, 64 were not); memory about {pr['memory_GB']:.1f} GB.", ""]
     return out
 
 

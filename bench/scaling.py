@@ -66,8 +66,14 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", default=f"6000,16000,64000,{FULL}")
     ap.add_argument("--steps", type=int, default=1000)
+    ap.add_argument("--refit", action="store_true", help="the fits and projection again from the sizes measured "
+                    "in bench/results/scaling.json (nothing is run)")
     a = ap.parse_args()
     OUT.mkdir(parents=True, exist_ok=True)
+    if a.refit:
+        old = json.loads((HERE / "results" / "scaling.json").read_text())
+        write(old["sizes"], old["case"]["steps"], old["load_average"])
+        return
     rows = []
     for n in (int(x) for x in a.sizes.split(",")):
         s = scale_for(n)
@@ -83,6 +89,11 @@ def main() -> None:
                "particle_steps_per_s": packed["n_particles"] * timed["steps"] / timed["loop_s"]}
         rows.append(row)
         print(json.dumps(row), flush=True)
+    write(rows, a.steps, os.getloadavg())
+
+
+def write(rows: list[dict], nsteps: int, load) -> None:
+    """Fits, projection and bench/results/scaling.json from the measured ``rows``."""
     n = np.array([r["spheres"] for r in rows], float)
     fits = {key: fit(n, [r[key] for r in rows]) for key in ("step_s", "pack_wall_s", "pack_cpu_s", "run_peak_rss_MB",
                                                            "pack_peak_rss_MB")}
@@ -92,13 +103,18 @@ def main() -> None:
     steps = FINAL_STRAIN / (PAPER_RATE * dt)
     step_paper = fits["step_s"]["prefactor"] * PAPER ** fits["step_s"]["exponent"]
     one_core_h = step_paper * steps / 3600.0
-    data = {"case": {"scene": ranks.SCENE, "overrides": ranks.SETS[1:], "steps": a.steps},
-            "load_average": os.getloadavg(), "sizes": rows, "fits": fits,
+    # the fit runs through the cache cliff between 16k and 64k (bench/plugin_speed.md); the
+    # largest size's throughput held constant is the other bound
+    flat_h = PAPER / rows[-1]["particle_steps_per_s"] * steps / 3600.0
+    data = {"case": {"scene": ranks.SCENE, "overrides": ranks.SETS[1:], "steps": nsteps},
+            "load_average": list(load), "sizes": rows, "fits": fits,
             "projection": {
                 "spheres": PAPER, "strain_rate": PAPER_RATE, "final_strain": FINAL_STRAIN,
                 "steps": steps, "timestep_s": dt, "step_s_one_core": step_paper, "one_core_h": one_core_h,
+                "one_core_h_flat": flat_h,
                 # a projection, not a measurement: 2 ranks were measured (bench/results/ranks.json), 64 were not
                 "node_cores": NODE, "node_h_at_efficiency": {f"{e:g}": one_core_h / (NODE * e) for e in (1.0, 0.7, 0.5)},
+                "node_h_at_efficiency_flat": {f"{e:g}": flat_h / (NODE * e) for e in (1.0, 0.7, 0.5)},
                 "memory_GB": fits["run_peak_rss_MB"]["prefactor"] * PAPER ** fits["run_peak_rss_MB"]["exponent"] / 1024}}
     (HERE / "results").mkdir(exist_ok=True)
     (HERE / "results" / "scaling.json").write_text(compact_json.dumps(data))
