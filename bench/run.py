@@ -66,6 +66,18 @@ def part_yade(quick: bool, jobs: int) -> None:
     full.unlink()
     keep = {k: d[k] for k in ("started", "command", "machine", "git", "yade", "params", "summary", "ratios")}
     (results_dir(quick) / "yade.json").write_text(compact_json.dumps(keep))
+    if not quick:
+        yade_goal(keep)
+
+
+def yade_goal(d: dict) -> None:
+    """Goal single_core_vs_yade (issue 12) from the side-by-side comparison's medians."""
+    ratio = d["ratios"]["plugin/yade (median)"]
+    s = d["summary"]
+    goals.record("single_core_vs_yade", ratio, "x", ">= 8", ratio >= 8, d["command"],
+                 f"particle-steps/s of the plugin law against YADE 2023.02a on the same packing and law, one core "
+                 f"each, side by side (medians {s['plugin']['median'] / 1e6:.2f} M and {s['yade']['median'] / 1e6:.2f} M, "
+                 f"{s['plugin']['intact_bonds']} bonds); what limits it: bench/plugin_speed.md")
 
 
 def part_ranks(quick: bool, jobs: int) -> None:
