@@ -72,7 +72,10 @@ def test_a_signal_ends_the_run_cleanly_and_marks_the_file(tmp_path, sig):
                           "--set", "output.progress=false", "--set", "loading.stop_fraction=0",
                           # long enough that the signal lands inside the run, not after it
                           "--set", "loading.strain_rate=0.1"],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         # a shell's background job inherits SIGINT ignored (and lmpdem honours
+                         # that): the run under test gets the default disposition
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     while p.poll() is None:
         try:
             with h5py.File(path, "r", locking=False) as f:
