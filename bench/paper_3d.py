@@ -28,6 +28,8 @@ sys.path.insert(0, str(HERE))
 import compact_json  # noqa: E402
 import goals  # noqa: E402
 from bench_env import ENV  # noqa: E402
+from lmpdem.engine import runtime  # noqa: E402
+from lmpdem.run.summary import summary  # noqa: E402
 from lmpdem.studies.definitions import LAYER  # noqa: E402
 from lmpdem.studies.metrics import curves, run_metrics  # noqa: E402
 
@@ -49,8 +51,6 @@ def results_file(command: str) -> Path:
 
 
 def complete(path: Path) -> bool:
-    from lmpdem.run.summary import summary
-
     return path.exists() and summary(path)["complete"]
 
 
@@ -61,7 +61,7 @@ def run(command: str, read: bool) -> float | None:
     if complete(path) or (read and path.exists()):
         return None
     words = command.split()
-    exe = {"mpiexec": str(ROOT / ".venv" / "bin" / "mpiexec"), "lmpdem": str(ROOT / ".venv" / "bin" / "lmpdem")}
+    exe = {"mpiexec": str(runtime.mpiexec_executable()), "lmpdem": str(ROOT / ".venv" / "bin" / "lmpdem")}
     words = [exe.get(w, w) for w in words] + ["--overwrite"]
     path.parent.mkdir(parents=True, exist_ok=True)
     t = time.perf_counter()
@@ -69,15 +69,15 @@ def run(command: str, read: bool) -> float | None:
     return time.perf_counter() - t
 
 
-def figure(files: dict, path: Path) -> None:
+def figure(curve_of: dict, path: Path) -> None:
+    """Stress-strain curves (label -> ``metrics.curves`` of a run) on one axes."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(5.2, 3.6))
-    for label, f in files.items():
-        c = curves(f)
+    for label, c in curve_of.items():
         ax.plot(c["strain"], c["stress"], label=label)
     ax.set_xlabel("vertical strain [%]")
     ax.set_ylabel("vertical stress [MPa]")
@@ -94,17 +94,18 @@ def main() -> None:
     ap.add_argument("--read", action="store_true", help="record the existing results files as they are")
     a = ap.parse_args()
     data = {"cases": {}, "paper": PAPER}
+    curve_of = {}
     for name, command in CASES.items():
         wall = run(command, a.read)
         m = run_metrics(results_file(command))
-        c = curves(results_file(command))
+        c = curve_of[name] = curves(results_file(command))
         data["cases"][name] = {"command": command, "process_wall_s": wall, "final_strain": float(c["strain"][-1] / 100),
                                "final_over_peak": float(c["stress"][-1] / c["stress"].max()), **m}
     pack = json.loads((HERE / "results" / "pack_cube_10cm.json").read_text())
     d3 = data["cases"]["3d"]
     d3.update(pack_wall_s=pack["wall_s"], pack_cpu_s=pack["cpu_s"], coordination_packing=pack["coordination"])
-    figure({"3D, 10 cm cube (124 838 spheres)": results_file(CASES["3d"]),
-            "2D, the paper's counts (3 996 grains)": results_file(CASES["2d"])},
+    figure({f"3D, 10 cm cube ({d3['n_particles']} spheres)": curve_of["3d"],
+            f"2D, the paper's counts ({data['cases']['2d']['n_particles']} grains)": curve_of["2d"]},
            ROOT / "docs" / "figures" / "paper_3d_compression.png")
     (HERE / "results" / "paper_3d.json").write_text(compact_json.dumps(data))
     whole = d3["process_wall_s"] is not None
