@@ -1,10 +1,15 @@
 """Writes tests/data/renovation_reference.npz: the stress-strain curves (and energies, lateral
 strain) and break logs of a small 2D and a small 3D compression, the reference that
-tests/run/test_reference_runs.py holds every later version to, bit for bit.  The file in the
-repository was written by the code before the architecture renovation (issue 10); rerun this
-only when a change of the dynamics is intended, and say so in the commit.
+tests/run/test_reference_runs.py holds every later version to, bit for bit.  Rerun this only
+when a change of the dynamics is intended, and say so in the commit.
 
-    .venv/bin/python tests/data/make_reference.py
+The runs start from packings frozen in tests/data/reference_<case>.txt (x y z r, exact), not
+from a packing generated at test time: the generator's last bits depend on the CPU (NumPy's
+power/exp/log take other code paths with AVX-512), and the first reference, written on an
+AVX-512 machine before the architecture renovation (issue 10), failed on a CPU without it with
+the code unchanged.  The present reference was written by main at 4a1b548 from those files.
+
+    .venv/bin/python tests/data/make_reference.py [--freeze]   (--freeze: new packings first)
 """
 import os
 import sys
@@ -19,14 +24,21 @@ os.environ["LMPDEM_CACHE"] = tempfile.mkdtemp()
 
 from helpers import small_spec  # noqa: E402
 from lmpdem import Model, RunOutput, UniaxialLoading, UniaxialTest, build_specimen, read_results  # noqa: E402
+from lmpdem.io.packing_files import export_packing  # noqa: E402
+from lmpdem.specimen.imported import PackingSource  # noqa: E402
 
 CASES = {"c2d": (2, 0.012), "c3d": (3, 0.004)}
 KEYS = ("step", "strain", "stress", "W", "E_elastic", "D_damping", "balance_error", "lateral_strain")
 
 
+def packing_file(name) -> Path:
+    return HERE / f"reference_{name}.txt"
+
+
 def run_case(name, workdir):
     dim, strain = CASES[name]
-    sp = build_specimen(small_spec("compression", dimension=dim))
+    sp = build_specimen(small_spec("compression", dimension=dim,
+                                   source=PackingSource(file=str(packing_file(name)))))
     test = UniaxialTest(sp, UniaxialLoading("compression", 1.0, strain, 0.5), Model(damping=0.08),
                         RunOutput(progress=False, every=200))
     path = Path(workdir) / f"{name}.h5"
@@ -35,6 +47,9 @@ def run_case(name, workdir):
 
 
 if __name__ == "__main__":
+    if "--freeze" in sys.argv:
+        for name, (dim, _) in CASES.items():
+            export_packing(build_specimen(small_spec("compression", dimension=dim)), packing_file(name), "text")
     out = {}
     with tempfile.TemporaryDirectory() as wd:
         for name in CASES:

@@ -1,6 +1,6 @@
-"""The renovation kept the dynamics: a small 2D and a small 3D compression give the stress-strain
-curves, energies and break logs of the reference written before it, bit for bit
-(tests/data/make_reference.py)."""
+"""The dynamics stay as they were: a small 2D and a small 3D compression, from packings frozen in
+tests/data, give the stress-strain curves, energies and break logs of the reference, bit for bit
+(tests/data/make_reference.py says which code wrote it and why the packings are frozen)."""
 import sys
 
 import numpy as np
