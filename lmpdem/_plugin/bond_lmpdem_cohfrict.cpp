@@ -23,6 +23,7 @@ using namespace LAMMPS_NS;
 using namespace LMPDEM;
 
 static const char *FIX_ID = "LMPDEM_BOND_HISTORY";
+static const char *SYNC_ID = "LMPDEM_BOND_SYNC";
 static const char *HIST_NAME = "lmpdem_bond_hist";
 static const char *ACC_NAME = "lmpdem_bond_acc";
 
@@ -34,6 +35,15 @@ static inline int find_slot(const tagint *bond_atom, int nbond, tagint partner)
   return -1;
 }
 
+// The fix that calls sync_history() before atoms migrate and at the end of runs.  Created with
+// the first bond_coeff (the bond_style's place in the input, where the box exists) so that it
+// precedes fixes defined later; init_style() creates it after a read_restart.
+static void ensure_sync_fix(LAMMPS *lmp)
+{
+  if (!lmp->modify->get_fix_by_id(SYNC_ID))
+    lmp->modify->add_fix(std::string(SYNC_ID) + " all lmpdem/bond/sync");
+}
+
 int BondLmpdemCohFrict::slot_of(int i, tagint partner) const
 {
   return find_slot(atom->bond_atom[i], atom->num_bond[i], partner);
@@ -42,7 +52,8 @@ int BondLmpdemCohFrict::slot_of(int i, tagint partner) const
 BondLmpdemCohFrict::BondLmpdemCohFrict(LAMMPS *_lmp) :
     Bond(_lmp), Ec(nullptr), nuc(nullptr), tanmu(nullptr), Tstr(nullptr), Cstr(nullptr),
     idx_hist(-1), idx_acc(-1), energy_step(-1), r0_max_estimate(0.0), logfp(nullptr), slot_cache_stamp(-1),
-    slot_cache_valid(false), kernel(-1), tension_contact(true)
+    slot_cache_valid(false), slots_moved(false), store(nullptr), store_cap(0), store_dirty(false),
+    kernel(-1), tension_contact(true)
 {
   partial_flag = 1;
   writedata = 1;
@@ -55,6 +66,7 @@ BondLmpdemCohFrict::~BondLmpdemCohFrict()
 {
   delete[] svector;
   if (logfp) fclose(logfp);
+  free(store);
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(Ec);
@@ -145,6 +157,7 @@ void BondLmpdemCohFrict::coeff(int narg, char **arg)
 {
   if (narg != 6) error->all(FLERR, "bond_coeff for lmpdem/cohfrict needs: N E_c nu_c tan_mu T C");
   if (!allocated) allocate();
+  ensure_sync_fix(lmp);
   int ilo, ihi;
   utils::bounds(FLERR, arg[0], 1, atom->nbondtypes, ilo, ihi, error);
   const double e = utils::numeric(FLERR, arg[1], false, lmp);
@@ -193,6 +206,18 @@ void BondLmpdemCohFrict::init_style()
   ensure_property_fix(lmp, FIX_ID, names, ncols, 2, idx, fresh);
   idx_hist = idx[0];
   idx_acc = idx[1];
+
+  // A fix that moves atoms in its pre_exchange() before the sync would carry stale history.
+  ensure_sync_fix(lmp);
+  for (Fix *f : modify->get_fix_list()) {
+    if (strcmp(f->id, SYNC_ID) == 0) break;
+    if (f->setmask() & (FixConst::PRE_EXCHANGE | FixConst::MIN_PRE_EXCHANGE))
+      error->all(FLERR,
+                 "fix {} ({}) acts before atoms migrate and is defined before bond_style "
+                 "lmpdem/cohfrict's history sync (fix {}): define it after the first bond_coeff",
+                 f->id, f->style, SYNC_ID);
+  }
+  sync_history();    // per-atom history current for what init reads (restart, data, r0 estimate)
   r0_max_estimate = 0.0;
   slot_cache_valid = false;
 }
@@ -243,16 +268,7 @@ void BondLmpdemCohFrict::bond_scalar(Ctx &c, int n)
   const int type = c.bondlist[n][2];
   if (type <= 0) return;
   const int iA = slot_cache[n].iA, iB = slot_cache[n].iB;
-  int sA = slot_cache[n].sA, sB = slot_cache[n].sB;
-  if (!slot_cache_valid) {    // a bond was removed earlier in this loop: slots may have moved
-    sA = (iA < nlocal) ? find_slot(c.bond_atom[iA], c.num_bond[iA], tag[iB]) : -1;
-    sB = (iB < nlocal) ? find_slot(c.bond_atom[iB], c.num_bond[iB], tag[iA]) : -1;
-  }
-  if (sA < 0 && sB < 0)
-    error->one(FLERR, "lmpdem/cohfrict: bond {}-{} has no history slot", tag[iA], tag[iB]);
-  double *hA = (sA >= 0) ? c.hist[iA] + NH * sA : nullptr;
-  double *hB = (sB >= 0) ? c.hist[iB] + NH * sB : nullptr;
-  const double *h = hA ? hA : hB;
+  double *h = c.store + NH * n;
 
   double r0 = h[H_R0];
   V3 fs = load3(h + H_FS);
@@ -372,21 +388,17 @@ void BondLmpdemCohFrict::bond_scalar(Ctx &c, int n)
   if (remove) {
     // no force on the removal step; the pair style takes the pair over at the next step
     c.bondlist[n][2] = 0;
-    slot_cache_valid = false;    // slots of other bonds of these atoms move
+    slots_moved = true;    // slots of other bonds of these atoms move
     if (iA < nlocal) remove_bond(iA, tag[iB]);
     if (iB < nlocal) remove_bond(iB, tag[iA]);
     if (mineA) c.nremoved++;
     return;
   }
 
-  const double dstate = state;
-  for (double *hh : {hA, hB}) {
-    if (!hh) continue;
-    hh[H_R0] = r0;
-    store3(hh + H_FS, fs);
-    store3(hh + H_NPREV, np);
-    hh[H_STATE] = dstate;
-  }
+  h[H_R0] = r0;
+  store3(h + H_FS, fs);
+  store3(h + H_NPREV, np);
+  h[H_STATE] = state;
 
   V3 fB, tA, tB;
   contact_forces(g, fn, fs, fB, tA, tB);
@@ -438,12 +450,9 @@ void BondLmpdemCohFrict::compute(int eflag, int vflag)
   c.omega = atom->omega;
   c.f = atom->f;
   c.torque = atom->torque;
-  c.hist = atom->darray[idx_hist];
   c.acc = atom->darray[idx_acc];
   c.radius = atom->radius;
   c.tag = atom->tag;
-  c.bond_atom = atom->bond_atom;
-  c.num_bond = atom->num_bond;
   c.bondlist = neighbor->bondlist;
   c.nlocal = atom->nlocal;
   // the setup force call of every run must not advance the incremental history
@@ -453,27 +462,13 @@ void BondLmpdemCohFrict::compute(int eflag, int vflag)
   c.en = c.es = c.nintact = c.nsliding = 0.0;
   c.nremoved = 0;
   const int nbondlist = neighbor->nbondlist;
-  const tagint *tag = c.tag;
 
-  // slots of each bond in its atoms' arrays: found by tag search after each neighbour build
-  // (atom indices change) or bond removal (slots move), reused otherwise.  Entries are stored
-  // with A (the lower tag) first.
   if (!slot_cache_valid || slot_cache_stamp != neighbor->ncalls ||
-      (int) slot_cache.size() != nbondlist) {
-    slot_cache.resize(nbondlist);
-    for (int n = 0; n < nbondlist; n++) {
-      int iA = c.bondlist[n][0], iB = c.bondlist[n][1];
-      if (tag[iB] < tag[iA]) std::swap(iA, iB);
-      BondSlots &bs = slot_cache[n];
-      bs.iA = iA;
-      bs.iB = iB;
-      bs.sA = (iA < c.nlocal) ? find_slot(c.bond_atom[iA], c.num_bond[iA], tag[iB]) : -1;
-      bs.sB = (iB < c.nlocal) ? find_slot(c.bond_atom[iB], c.num_bond[iB], tag[iA]) : -1;
-    }
-    slot_cache_stamp = neighbor->ncalls;
-    slot_cache_valid = true;
-  }
+      (int) slot_cache.size() != nbondlist)
+    load_history(nbondlist);
+  store_dirty = true;
 
+  c.store = store;
   c.slots = slot_cache.data();
   int n = 0;
   if (c.advance && !evflag) {
@@ -501,6 +496,76 @@ void BondLmpdemCohFrict::compute(int eflag, int vflag)
     nremoved = all;
   }
   atom->nbonds -= nremoved;
+}
+
+/* ---------------------------------------------------------------------- */
+
+// After a neighbour build (atom indices change): each bond's slots in its atoms' arrays, by tag
+// search, with A (the lower tag) first, and its history from the per-atom array into the store.
+void BondLmpdemCohFrict::load_history(int nbondlist)
+{
+  const tagint *tag = atom->tag;
+  tagint **bond_atom = atom->bond_atom;
+  const int *num_bond = atom->num_bond;
+  const int nlocal = atom->nlocal;
+  int **bondlist = neighbor->bondlist;
+  double **hist = atom->darray[idx_hist];
+  if (nbondlist > store_cap) {
+    free(store);
+    store_cap = std::max(nbondlist, store_cap + store_cap / 2);
+    // rows of NH = 8 doubles on cache-line boundaries
+    store = static_cast<double *>(aligned_alloc(64, sizeof(double) * NH * (size_t) store_cap));
+    if (!store) error->one(FLERR, "lmpdem/cohfrict: cannot allocate the history of {} bonds", store_cap);
+  }
+  slot_cache.resize(nbondlist);
+  for (int n = 0; n < nbondlist; n++) {
+    int iA = bondlist[n][0], iB = bondlist[n][1];
+    if (tag[iB] < tag[iA]) std::swap(iA, iB);
+    BondSlots &bs = slot_cache[n];
+    bs.iA = iA;
+    bs.iB = iB;
+    bs.sA = (iA < nlocal) ? find_slot(bond_atom[iA], num_bond[iA], tag[iB]) : -1;
+    bs.sB = (iB < nlocal) ? find_slot(bond_atom[iB], num_bond[iB], tag[iA]) : -1;
+    double *h = store + NH * n;
+    if (bondlist[n][2] <= 0) {
+      memset(h, 0, sizeof(double) * NH);
+      continue;
+    }
+    if (bs.sA < 0 && bs.sB < 0)
+      error->one(FLERR, "lmpdem/cohfrict: bond {}-{} has no history slot", tag[iA], tag[iB]);
+    memcpy(h, bs.sA >= 0 ? hist[iA] + NH * bs.sA : hist[iB] + NH * bs.sB, sizeof(double) * NH);
+  }
+  slot_cache_stamp = neighbor->ncalls;
+  slot_cache_valid = true;
+  slots_moved = false;
+  store_dirty = false;
+}
+
+void BondLmpdemCohFrict::sync_history()
+{
+  if (!store_dirty || idx_hist < 0) return;
+  // the store is indexed by the bond list it was loaded for: a newer list has other indices
+  if (slot_cache_stamp != neighbor->ncalls)
+    error->one(FLERR, "lmpdem/cohfrict: the bond list was rebuilt before the bond history was "
+               "written back (atoms moved without fix {}'s pre_exchange)", SYNC_ID);
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  int **bondlist = neighbor->bondlist;
+  double **hist = atom->darray[idx_hist];
+  const int nbond = std::min((int) slot_cache.size(), neighbor->nbondlist);
+  for (int n = 0; n < nbond; n++) {
+    if (bondlist[n][2] <= 0) continue;    // removed: its slots are gone
+    const BondSlots &bs = slot_cache[n];
+    int sA = bs.sA, sB = bs.sB;
+    if (slots_moved) {
+      sA = (bs.iA < nlocal) ? slot_of(bs.iA, tag[bs.iB]) : -1;
+      sB = (bs.iB < nlocal) ? slot_of(bs.iB, tag[bs.iA]) : -1;
+    }
+    const double *h = store + NH * n;
+    if (sA >= 0) memcpy(hist[bs.iA] + NH * sA, h, sizeof(double) * NH);
+    if (sB >= 0) memcpy(hist[bs.iB] + NH * sB, h, sizeof(double) * NH);
+  }
+  store_dirty = false;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -609,6 +674,7 @@ double BondLmpdemCohFrict::single(int type, double rsq, int i, int j, double &ff
   fforce = 0.0;
   for (int k = 0; k < single_extra; k++) svector[k] = 0.0;
   if (type <= 0 || idx_hist < 0) return 0.0;
+  sync_history();
   const int nlocal = atom->nlocal;
   int s = (i < nlocal) ? slot_of(i, atom->tag[j]) : -1;
   int owner = i;
@@ -638,5 +704,6 @@ double BondLmpdemCohFrict::single(int type, double rsq, int i, int j, double &ff
 
 double BondLmpdemCohFrict::memory_usage()
 {
-  return Bond::memory_usage() + 5.0 * (atom->nbondtypes + 1) * sizeof(double);
+  return Bond::memory_usage() + 5.0 * (atom->nbondtypes + 1) * sizeof(double) +
+      (double) store_cap * NH * sizeof(double) + (double) slot_cache.capacity() * sizeof(BondSlots);
 }

@@ -13,7 +13,7 @@ namespace LAMMPS_NS {
 
 class BondLmpdemCohFrict : public Bond {
  public:
-  // per-bond history slot layout in the per-atom array (bond_per_atom slots per atom)
+  // layout of one bond's history (a row of the working store, a slot of the per-atom array)
   enum { H_R0 = 0, H_FS = 1, H_NPREV = 4, H_STATE = 7, NH = 8 };
   enum { UNSET = 0, INTACT = 1, SLIDING = 2 };
   // per-atom cumulative tallies, kept on the lower-tag atom of the bond
@@ -41,6 +41,10 @@ class BondLmpdemCohFrict : public Bond {
   static constexpr int NTALLY = 10;
   void tallies(double *out);
 
+  // Write the working store back into the per-atom history (fix lmpdem/bond/sync: before atoms
+  // migrate, at the end of each run; here: at init and for single()).  A no-op when clean.
+  void sync_history();
+
  protected:
   double *Ec, *nuc, *tanmu, *Tstr, *Cstr;
   int idx_hist, idx_acc;
@@ -54,8 +58,16 @@ class BondLmpdemCohFrict : public Bond {
     int iA, iB, sA, sB;
   };
   std::vector<BondSlots> slot_cache;
-  bigint slot_cache_stamp;
-  bool slot_cache_valid;
+  bigint slot_cache_stamp;    // neighbor->ncalls of the bond list that slot_cache and store index
+  bool slot_cache_valid;      // false: rebuild at the next compute (new bond list, init)
+  bool slots_moved;           // a bond was removed since: sA/sB may be stale, search by tag
+  // Working store: the history of bondlist entry n in store[NH n ..], read and written by the
+  // force loop in bond-list order.  Loaded from the per-atom array after each neighbour build,
+  // written back by sync_history(); the per-atom rows (bond_per_atom slots each, set by the
+  // most-bonded grain) are not touched between the two.
+  double *store;
+  int store_cap;       // rows allocated
+  bool store_dirty;    // store holds values the per-atom array lacks
   // kernel of regular steps (bond_style keyword kernel): the scalar reference only, or the
   // vector kernel with 2 (SSE2) or 4 (AVX2) bonds per register
   enum { K_SCALAR, K_SSE2, K_AVX2 };
@@ -74,6 +86,7 @@ class BondLmpdemCohFrict : public Bond {
   int choose_kernel(const char *name);
 
   void allocate();
+  void load_history(int nbondlist);
   int slot_of(int i, tagint partner) const;
   void remove_bond(int i, tagint partner);
   void log_break(bigint id_a, bigint id_b, const char *mode, const double *xc, double fn,

@@ -14,11 +14,10 @@ using namespace LMPDEM;
 
 // What one force evaluation shares between the per-bond routines.
 struct BondLmpdemCohFrict::Ctx {
-  double **x, **v, **omega, **f, **torque, **hist, **acc;
+  double **x, **v, **omega, **f, **torque, **acc;
+  double *store;    // the working store: bondlist entry n at store + NH n
   const double *radius;
   const tagint *tag;
-  tagint **bond_atom;
-  int *num_bond;
   int **bondlist;
   const BondSlots *slots;    // slot_cache, one entry per bondlist entry
   int nlocal;
@@ -31,10 +30,10 @@ struct BondLmpdemCohFrict::Ctx {
 };
 
 // Bonds n .. n+N-1 (N = lanes of T) in one vector evaluation of the law.  Used in regular
-// steps without energy/virial tallies; a bond that is not intact or lacks a history slot is
-// left to bond_scalar(), and so is a bond that breaks in this step (its vector results are
-// dropped; nothing was written).  Results are committed in bond order, so forces and tallies
-// are summed in the same order as by bond_scalar() alone.
+// steps without energy/virial tallies; a bond that is not intact is left to bond_scalar(), and
+// so is a bond that breaks in this step (its vector results are dropped; nothing was written).
+// Results are committed in bond order, so forces and tallies are summed in the same order as
+// by bond_scalar() alone.
 template <class T> void BondLmpdemCohFrict::bond_lanes(Ctx &c, int n)
 {
   using L = Lanes<T>;
@@ -42,18 +41,15 @@ template <class T> void BondLmpdemCohFrict::bond_lanes(Ctx &c, int n)
   constexpr int N = L::N;
   const BondSlots *bs = c.slots + n;
   int type[N], iA[N], iB[N];
-  double *hA[N], *hB[N];
-  const double *h[N];
+  double *h[N];
   bool ok = true;
 #pragma GCC unroll 4
   for (int l = 0; l < N; l++) {
     type[l] = c.bondlist[n + l][2];
     iA[l] = bs[l].iA;
     iB[l] = bs[l].iB;
-    hA[l] = (bs[l].sA >= 0) ? c.hist[iA[l]] + NH * bs[l].sA : nullptr;
-    hB[l] = (bs[l].sB >= 0) ? c.hist[iB[l]] + NH * bs[l].sB : nullptr;
-    h[l] = hA[l] ? hA[l] : hB[l];
-    ok = ok && type[l] > 0 && h[l] && h[l][H_STATE] == (double) INTACT;
+    h[l] = c.store + NH * (n + l);
+    ok = ok && type[l] > 0 && h[l][H_STATE] == (double) INTACT;
   }
   if (!ok) {
     for (int l = 0; l < N; l++) bond_scalar(c, n + l);
@@ -91,24 +87,19 @@ template <class T> void BondLmpdemCohFrict::bond_lanes(Ctx &c, int n)
   const int nlocal = c.nlocal;
 #pragma GCC unroll 4
   for (int l = 0; l < N; l++) {
-    // a break, or slots moved by a removal earlier in this loop: the reference path
-    if (L::lane(brk, l) || !slot_cache_valid) {
+    // a break: the reference path
+    if (L::lane(brk, l)) {
       bond_scalar(c, n + l);
       continue;
     }
-    const double f0 = L::get(fs.x, l), f1 = L::get(fs.y, l), f2 = L::get(fs.z, l);
-    const double n0 = L::get(np.x, l), n1 = L::get(np.y, l), n2 = L::get(np.z, l);
-    // both atoms' copies of the bond history; r0 and the state (intact) are unchanged
-    double *const copies[2] = {hA[l], hB[l]};
-    for (double *hh : copies) {
-      if (!hh) continue;
-      hh[H_FS] = f0;
-      hh[H_FS + 1] = f1;
-      hh[H_FS + 2] = f2;
-      hh[H_NPREV] = n0;
-      hh[H_NPREV + 1] = n1;
-      hh[H_NPREV + 2] = n2;
-    }
+    // r0 and the state (intact) are unchanged
+    double *hh = h[l];
+    hh[H_FS] = L::get(fs.x, l);
+    hh[H_FS + 1] = L::get(fs.y, l);
+    hh[H_FS + 2] = L::get(fs.z, l);
+    hh[H_NPREV] = L::get(np.x, l);
+    hh[H_NPREV + 1] = L::get(np.y, l);
+    hh[H_NPREV + 2] = L::get(np.z, l);
     const double bx = L::get(fB.x, l), by = L::get(fB.y, l), bz = L::get(fB.z, l);
     if (iA[l] < nlocal) {
       double *fa = c.f[iA[l]], *ta = c.torque[iA[l]];
@@ -137,13 +128,11 @@ template <class T> void BondLmpdemCohFrict::bond_lanes(Ctx &c, int n)
 }
 
 
-// Bonds from n on in vector evaluations of Lanes<T>::N bonds while the slot cache holds (a
-// removal makes the remaining bonds of this evaluation look their slots up again); returns
-// the first bond not done.
+// Bonds from n on in vector evaluations of Lanes<T>::N bonds; returns the first bond not done.
 template <class T> int BondLmpdemCohFrict::run_lanes(Ctx &c, int n, int nbondlist)
 {
   constexpr int NL = Lanes<T>::N;
-  while (n + NL <= nbondlist && slot_cache_valid) {
+  while (n + NL <= nbondlist) {
     bond_lanes<T>(c, n);
     n += NL;
   }

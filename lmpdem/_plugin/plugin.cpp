@@ -5,6 +5,7 @@
 #include "compute_lmpdem_tally.h"
 #include "fix_lmpdem_energy.h"
 #include "fix_lmpdem_adaptive.h"
+#include "fix_lmpdem_bondsync.h"
 #include "fix_lmpdem_move.h"
 #include "fix_lmpdem_nve.h"
 #include "fix_lmpdem_peakstop.h"
@@ -54,6 +55,8 @@ const Style STYLES[] = {
      &make2<FixLmpdemPeakStop>},
     {"fix", "lmpdem/adaptive", "plate speed that follows a quasi-static indicator", nullptr,
      &make2<FixLmpdemAdaptive>},
+    {"fix", "lmpdem/bond/sync", "writes lmpdem/cohfrict's working bond history to the atoms",
+     nullptr, &make2<FixLmpdemBondSync>},
     {"fix", "lmpdem/move", "axial velocity from a fix's scalar, lateral motion free", nullptr,
      &make2<FixLmpdemMove>},
 };

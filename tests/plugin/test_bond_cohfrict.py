@@ -9,8 +9,8 @@ import math
 import numpy as np
 import pytest
 
-from plugin_helpers import (EC, FC, FT, KN, KS, RA, RB, TANMU, new_lammps, per_atom,
-                            read_breaks, sphere_mass, tallies, two_spheres)
+from plugin_helpers import (EC, FC, FT, KN, KS, RA, RB, TANMU, header, material_cmds, new_lammps,
+                            per_atom, read_breaks, sphere_mass, tallies, two_spheres)
 
 RTOL = 1e-9
 
@@ -326,7 +326,6 @@ def test_energy_conservation_free_bonded_pair(L):
 def test_break_keeps_history_of_the_other_bonds(L, tmp_path):
     """Chain A(1 mm)-B(2 mm)-C(2 mm): B's bond to C sits behind its bond to A in B's arrays and
     moves when A-B breaks; B-C must keep its reference length and force (15 N) through it."""
-    from plugin_helpers import header, material_cmds
     L.commands_list(header())
     L.commands_list([
         "create_atoms 1 single 0 0 0", f"create_atoms 2 single {RA + RB} 0 0",
@@ -355,3 +354,45 @@ def test_break_keeps_history_of_the_other_bonds(L, tmp_path):
     # both copies of the B-C history agree (B's slot 0, C's slot 0)
     h = per_atom(L, "d2_lmpdem_bond_hist")
     assert np.array_equal(h[1, :8], h[2, :8]) and h[1, 0] == pytest.approx(2 * RB, rel=1e-12)
+
+
+def test_per_atom_history_is_current_after_each_run_chunk(L):
+    """The force loop keeps the history in bond-list order and writes it back to the atoms' rows
+    at the end of every run, chunks of `run N pre no post no` included: both atoms' rows then
+    hold the shear force that acts (F_s = K_s r w t along +y on B)."""
+    two_spheres(L)
+    r, dt = RA + RB, 1e-8
+    w = 1.0 / (KS * r * dt * 100)                            # 1 N per 100 steps
+    spin_both(L, w)
+    L.command("run 0")
+    for k in range(1, 4):
+        L.command("run 30 pre no post no")
+        h = per_atom(L, "d2_lmpdem_bond_hist")
+        assert np.array_equal(h[0, :8], h[1, :8])
+        assert h[0, 0] == pytest.approx(r, rel=1e-12) and h[0, 7] == 1.0     # r0, intact
+        fs_b = force_on_b(L)[1]
+        assert fs_b == pytest.approx(KS * r * w * dt * 30 * k, rel=1e-9)
+        assert h[0, 2] == pytest.approx(fs_b, rel=1e-12)                # F_s on B
+
+
+def test_a_fix_that_moves_atoms_before_the_history_sync_is_refused():
+    """fix balance migrates atoms in its pre_exchange: defined before the bond style's sync fix
+    it would move stale rows, so the run stops with an error naming it; after, it runs."""
+    for before, ok in ((True, False), (False, True)):
+        L = new_lammps()
+        try:
+            L.commands_list(header())
+            L.commands_list(["create_atoms 1 single 0 0 0", f"create_atoms 2 single {RA + RB} 0 0",
+                             f"set atom 1 diameter {2 * RA}", f"set atom 2 diameter {2 * RB}",
+                             "set atom * mass 1e-5", "timestep 1e-8", "bond_style zero", "bond_coeff *",
+                             "create_bonds single/bond 1 1 2"])
+            bal = "fix lb all balance 10 1.0 shift x 5 1.1"
+            L.commands_list(([bal] if before else []) + material_cmds() + ([] if before else [bal]))
+            if ok:
+                L.command("run 20")
+                assert tallies(L)["n_intact"] == 1
+            else:
+                with pytest.raises(Exception, match=r"fix lb \(balance\) acts before atoms migrate"):
+                    L.command("run 20")
+        finally:
+            L.close()
