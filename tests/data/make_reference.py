@@ -4,10 +4,12 @@ tests/run/test_reference_runs.py holds every later version to, bit for bit.  Rer
 when a change of the dynamics is intended, and say so in the commit.
 
 The runs start from packings frozen in tests/data/reference_<case>.txt (x y z r, exact), not
-from a packing generated at test time: the generator's last bits depend on the CPU (NumPy's
-power/exp/log take other code paths with AVX-512), and the first reference, written on an
-AVX-512 machine before the architecture renovation (issue 10), failed on a CPU without it with
-the code unchanged.  The present reference was written by main at 4a1b548 from those files.
+from a packing generated at test time: the first reference, written on an Intel Xeon before the
+architecture renovation (issue 10), failed on an AMD EPYC (no AVX-512) with the code unchanged,
+its first difference at step 0 of the run, so in the generated packing (suspected, not
+confirmed: NumPy's vectorised power/exp/log, which the grading uses, differ in the last bits
+between CPU feature levels).  The present reference was written by main at 4a1b548 from those
+files.
 
     .venv/bin/python tests/data/make_reference.py [--freeze]   (--freeze: new packings first)
 """
