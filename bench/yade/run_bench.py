@@ -119,8 +119,9 @@ def run_lmpdem_case(case: str, out_path: Path) -> None:
     scene = specimen().scene
     model = Model(bond_law=c["bond_law"], damping=P["damping"], timestep=P["timestep"],
                   check_every=c["check_every"])
-    stages = [Stage(P["steps"], {"hold": Hold("plate_bottom"),
-                                 "push": Move("plate_top", (0.0, 0.0, -P["velocity_top"]))})]
+    # rigid plates: the contacts between grains of one plate act on nothing (YADE: groupMask)
+    stages = [Stage(P["steps"], {"hold": Hold("plate_bottom", rigid=True),
+                                 "push": Move("plate_top", (0.0, 0.0, -P["velocity_top"]), rigid=True)})]
     with tempfile.TemporaryDirectory(prefix="lmpdem-bench-") as wd:
         t_setup = time.perf_counter()
         sim = Simulation(scene, model, stages, workdir=wd)
@@ -357,7 +358,10 @@ def render_md(R: dict) -> str:
         "concrete: E_c 15 GPa, nu_c 0.2, mu 30 deg, C 140 MPa, T 25 MPa, rho 2500 kg/m^3. "
         + ("Plate grains are glued to the specimen (plate bonds "
            "with K_s 0, mu 0 and strength 1e15 Pa, i.e. never breaking; plate grains are not "
-           "bonded to each other and touch smoothly)." if P["plate"].get("bonded_to_specimen") else
+           "bonded to each other, and the grains of one plate, blocked as one rigid body, do not "
+           "interact: lmpdem Hold/Move rigid=True, YADE groupMask with the collider's "
+           "avoidSelfInteractionMask; until 2026-12-18 both computed those 1 555 contacts, which "
+           "act on nothing)." if P["plate"].get("bonded_to_specimen") else
            "Plate grains are smooth (K_s 0, mu 0) and not bonded to the specimen."),
         "",
         "Why glued plates (lmpdem always glues them): unglued, the settled packing (V_I 0.9) "

@@ -49,8 +49,12 @@ ids = O.bodies.append([utils.sphere(tuple(map(float, x[k])), float(r[k]),
                        for k in range(n)])
 assert ids == list(range(n)), "YADE body ids must equal lmpdem's particle indices"
 v_top = P["velocity_top"]
+# the grains of one plate do not collide with each other (lmpdem: Hold/Move rigid=True): specimen
+# mask 1, plates 1|2 and 1|4, the collider avoids pairs of one mask sharing a bit with 2|4
+PLATE_MASK = {1: 0b011, 2: 0b101}
 for k in range(n):
     if role[k] > 0:
+        O.bodies[k].groupMask = PLATE_MASK[int(role[k])]
         st = O.bodies[k].state
         st.blockedDOFs = "xyzXYZ"
         st.vel = (0.0, 0.0, -v_top) if role[k] == 2 else (0.0, 0.0, 0.0)
@@ -61,7 +65,8 @@ law = Law2_ScGeom6D_CohFrictPhys_CohesionMoment()
 O.engines = [
     ForceResetter(),
     # bonds across a gap (a shrunk specimen) need a detection range beyond R_A + R_B
-    InsertionSortCollider([Bo1_Sphere_Aabb(aabbEnlargeFactor=P.get("detection_factor", 1.0))]),
+    InsertionSortCollider([Bo1_Sphere_Aabb(aabbEnlargeFactor=P.get("detection_factor", 1.0))],
+                          avoidSelfInteractionMask=0b110),
     InteractionLoop([Ig2_Sphere_Sphere_ScGeom6D(
         interactionDetectionFactor=P.get("detection_factor", 1.0))], [ip2], [law]),
     NewtonIntegrator(damping=P["damping"], gravity=(0, 0, 0)),

@@ -52,23 +52,35 @@ class Operation:
 class Move(Operation):
     """Constant velocity [m/s] of every particle of ``role``; a None component is left free.
 
-    Orientation is held (the particles leave time integration)."""
+    Orientation is held (the particles leave time integration).  ``rigid``: the role is one
+    rigid body of grains (every component prescribed), so contacts between its own grains act
+    on nothing and are not computed (neigh_modify exclude molecule/intra), for the rest of the
+    simulation: a grain-layer plate held or driven as YADE blocks its bodies."""
 
     velocity: tuple = (0.0, 0.0, 0.0)
+    rigid: bool = False
     kinematic = True
 
     def __post_init__(self):
         if len(self.velocity) != 3:
             raise ParameterError(f"Move.velocity must have 3 components, got {self.velocity!r}")
+        if self.rigid and any(c is None for c in self.velocity):
+            raise ParameterError(f"Move(rigid=True) needs every velocity component (a free one lets the "
+                                 f"grains of {self.role!r} push each other), got {self.velocity!r}")
+
+    @property
+    def separates(self) -> bool:
+        return self.rigid
 
     def commands(self, fix_id, step0):
         v = " ".join(_num(c) for c in self.velocity)
-        return [f"fix {fix_id} {self.role} move linear {v} units box"]
+        exclude = [f"neigh_modify exclude molecule/intra {self.role}"] if self.rigid else []
+        return exclude + [f"fix {fix_id} {self.role} move linear {v} units box"]
 
 
-def Hold(role: str) -> Move:
-    """Particles of ``role`` fixed in place and orientation."""
-    return Move(role, (0.0, 0.0, 0.0))
+def Hold(role: str, rigid: bool = False) -> Move:
+    """Particles of ``role`` fixed in place and orientation (``rigid``: as for ``Move``)."""
+    return Move(role, (0.0, 0.0, 0.0), rigid)
 
 
 @dataclass(frozen=True)

@@ -68,3 +68,24 @@ def test_bad_operations():
         run(two_apart(), {"m": Move("nobody", (0, 0, 0))})
     with pytest.raises(ParameterError, match="identifier"):
         Stage(1, {"not a name": Hold("a")})
+
+
+@pytest.mark.parametrize("rigid", [False, True])
+def test_a_rigid_hold_does_not_compute_the_contacts_inside_its_role(rigid):
+    """Two overlapping grains of one held role: with rigid=True their contact acts on nothing
+    and is not computed (no contact, no force, no elastic energy); a grain of another role
+    still touches them."""
+    sc = Scene([[0, 0, 0], [1.9e-3, 0, 0], [0, 1.99e-3, 0]], [1e-3, 1e-3, 1e-3], roles=("p", "s"),
+               role=[0, 0, 1])
+    with Simulation(sc, MODEL, [Stage(10, {"hold": Hold("p", rigid=rigid), "fix": Hold("s")})]) as sim:
+        sim.run()
+        n_contacts = sim.engine.global_vector("lmpdem_contact_tally")[3]
+        f = sim.engine.snapshot("f")["f"]
+    assert n_contacts == (2 if not rigid else 1)
+    # the p-p overlap (0.1 mm) pushes the two p grains apart only when it is computed
+    assert (abs(f[1][0]) > 1e3) == (not rigid)
+
+
+def test_rigid_move_needs_every_component():
+    with pytest.raises(ParameterError, match="rigid=True"):
+        Move("p", (0.0, None, 0.0), rigid=True)
