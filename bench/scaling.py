@@ -43,9 +43,9 @@ def scale_for(n: int) -> float:
 
 
 def pack(scale: float) -> dict:
-    """The packing record of the cube at ``scale`` (the full size: bench/pack_one.py's record of
-    the paper's cube); packed and timed only once."""
-    rec = HERE / "results" / "pack_cube_10cm.json" if scale == 1 else OUT / f"pack_s{scale:g}.json"
+    """The packing record of the cube at ``scale`` (bench/pack_one.py's); packed and timed only
+    once."""
+    rec = OUT / f"pack_s{scale:g}.json"
     if not rec.exists():
         subprocess.run([sys.executable, str(HERE / "pack_one.py"), ranks.SCENE, "--set", f"specimen.scale={scale:g}",
                         "--out", str(rec)], cwd=ROOT, env=ENV, check=True)
