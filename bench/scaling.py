@@ -6,7 +6,8 @@ fitted to them, and a projection of the paper's 3D case (291 577 spheres) on a 6
 
 Each size is packed once in its own process (bench/pack_one.py: wall, CPU and peak memory of the
 build; a size whose packing was timed before keeps that record) and its exported deck runs
-``--steps`` steps of the 1 /s compression under ``lmp`` on one rank (timed: LAMMPS' loop time;
+``--steps`` steps of the 1 /s compression under ``lmp`` on one rank, output every 100 steps
+(timed: LAMMPS' loop time;
 memory: the process's peak resident size).  Writes bench/results/scaling.json.
 
     LMPDEM_CACHE=out/cache .venv/bin/python bench/scaling.py [--sizes 6000,16000,64000,124837] [--steps 1000]
@@ -36,6 +37,9 @@ PAPER = 291577         # the paper's 3D compression cube
 PAPER_RATE = 1e-3      # the scene file's (the paper's) strain rate [1/s] and final strain
 FINAL_STRAIN = 4e-3
 NODE = 64
+# outputs as often as the full run's default (about 400 over its 62 878 steps at 1 /s); a short
+# deck's default would be every step, and every output step evaluates the energies
+OUTPUT = "output.every=100"
 
 
 def scale_for(n: int) -> float:
@@ -78,7 +82,7 @@ def main() -> None:
     for n in (int(x) for x in a.sizes.split(",")):
         s = scale_for(n)
         packed = pack(s)
-        sets = [x for x in ranks.SETS if not x.startswith("specimen.scale=")] + [f"specimen.scale={s:g}"]
+        sets = [x for x in ranks.SETS if not x.startswith("specimen.scale=")] + [f"specimen.scale={s:g}", OUTPUT]
         deck = ranks.export(a.steps, sets, OUT / f"s{s:g}")
         timed = ranks.run(deck, 1, False)
         row = {"scale": s, "spheres": packed["n_particles"], "bonds": packed["n_bonds"],
@@ -106,7 +110,7 @@ def write(rows: list[dict], nsteps: int, load) -> None:
     # the fit runs through the cache cliff between 16k and 64k (bench/plugin_speed.md); the
     # largest size's throughput held constant is the other bound
     flat_h = PAPER / rows[-1]["particle_steps_per_s"] * steps / 3600.0
-    data = {"case": {"scene": ranks.SCENE, "overrides": ranks.SETS[1:], "steps": nsteps},
+    data = {"case": {"scene": ranks.SCENE, "overrides": ranks.SETS[1:] + [OUTPUT], "steps": nsteps},
             "load_average": list(load), "sizes": rows, "fits": fits,
             "projection": {
                 "spheres": PAPER, "strain_rate": PAPER_RATE, "final_strain": FINAL_STRAIN,

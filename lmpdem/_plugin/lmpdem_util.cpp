@@ -102,8 +102,16 @@ void remove_special(LAMMPS *lmp, int i, tagint partner)
     if (p < ns[k]) ns[k]--;
 }
 
+static long epoch = 0;
+
+long special_epoch()
+{
+  return epoch;
+}
+
 void clear_neighbor_special(LAMMPS *lmp, int i, tagint partner)
 {
+  epoch++;
   Neighbor *neighbor = lmp->neighbor;
   const tagint *tag = lmp->atom->tag;
   for (int l = 0; l < neighbor->nlist; l++) {

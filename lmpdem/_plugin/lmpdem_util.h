@@ -32,6 +32,10 @@ void remove_special(LAMMPS_NS::LAMMPS *lmp, int i, LAMMPS_NS::tagint partner);
 // perpetual pairwise neighbour list, so the pair style sees the pair as unbonded at once.
 void clear_neighbor_special(LAMMPS_NS::LAMMPS *lmp, int i, LAMMPS_NS::tagint partner);
 
+// Changes whenever clear_neighbor_special() has run (in this process): a copy of a neighbour
+// list without its bonded entries is stale once it changed.
+long special_epoch();
+
 // Whether a force evaluation tallies the current elastic energies of its interactions: when
 // LAMMPS asks for energy on this step (eflag_global: a thermo, fix ave/time, variable or dump
 // request of compute lmpdem/bond or lmpdem/contact, which are energy computes), in the setup

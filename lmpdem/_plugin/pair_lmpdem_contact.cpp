@@ -26,7 +26,7 @@ static const char *ACC_NAME = "lmpdem_contact_acc";
 
 PairLmpdemContact::PairLmpdemContact(LAMMPS *_lmp) :
     Pair(_lmp), Ec(nullptr), nuc(nullptr), tanmu(nullptr), maxrad(nullptr), maxslots(24),
-    idx_hist(-1), idx_acc(-1), energy_step(-1), ncount_stamp(-1)
+    idx_hist(-1), idx_acc(-1), energy_step(-1), ncount_stamp(-1), cand_stamp(-1), cand_epoch(-1)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -130,6 +130,28 @@ void PairLmpdemContact::init_style()
   idx_acc = idx[1];
   used.assign(maxslots + 1, 0);
   ncount_stamp = -1;
+  cand_stamp = -1;
+}
+
+void PairLmpdemContact::build_candidates()
+{
+  const double *special_lj = force->special_lj;
+  const int inum = list->inum;
+  cand_off.resize(inum + 1);
+  cand.clear();
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    cand_off[ii] = (int) cand.size();
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj];
+      if (special_lj[sbmask(j)] == 0.0) continue;    // bonded: the bond style owns the pair
+      cand.push_back(j & NEIGHMASK);
+    }
+  }
+  cand_off[inum] = (int) cand.size();
+  cand_stamp = neighbor->ncalls;
+  cand_epoch = special_epoch();
 }
 
 double PairLmpdemContact::init_one(int i, int j)
@@ -161,7 +183,6 @@ void PairLmpdemContact::compute(int eflag, int vflag)
   const double *radius = atom->radius;
   const int *type = atom->type;
   const tagint *tag = atom->tag;
-  const double *special_lj = force->special_lj;
   double **hist = atom->darray[idx_hist];
   double **acc = atom->darray[idx_acc];
   char *usedk = used.data();
@@ -173,8 +194,9 @@ void PairLmpdemContact::compute(int eflag, int vflag)
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
-  const int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
+  if (cand_stamp != neighbor->ncalls || cand_epoch != special_epoch() ||
+      (int) cand_off.size() != inum + 1)
+    build_candidates();
 
   // Number of history slots in use per local atom, mirrored from column 0 of the (large,
   // 8 + 56 * slots bytes per atom) history array so that atoms without contacts never touch
@@ -194,17 +216,15 @@ void PairLmpdemContact::compute(int eflag, int vflag)
     const int nc0 = ncnt[i];
     int nc = nc0;
     for (int k = 0; k < nc; k++) usedk[k] = 0;
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
+    const int *jlist = cand.data() + cand_off[ii];
+    const int jnum = cand_off[ii + 1] - cand_off[ii];
     const double *xi = x[i];
     const double radi = radius[i];
     const tagint tagi = tag[i];
     int nseen = 0;
 
     for (int jj = 0; jj < jnum; jj++) {
-      int j = jlist[jj];
-      if (special_lj[sbmask(j)] == 0.0) continue;    // bonded: the bond style owns the pair
-      j &= NEIGHMASK;
+      const int j = jlist[jj];
       const double dx = x[j][0] - xi[0], dy = x[j][1] - xi[1], dz = x[j][2] - xi[2];
       const double radsum = radi + radius[j];
       if (dx * dx + dy * dy + dz * dz >= radsum * radsum) continue;

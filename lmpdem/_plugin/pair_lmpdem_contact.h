@@ -46,6 +46,12 @@ class PairLmpdemContact : public Pair {
   std::vector<char> used;
   std::vector<int> ncount;    // slots in use per local atom (mirror of history column 0)
   bigint ncount_stamp;        // neighbor->ncalls when ncount was filled
+  // The neighbour list without its bonded entries (most of it in a bonded packing), in list
+  // order: cand[cand_off[ii] ..] for ilist[ii].  Rebuilt after a list build or a bond removal.
+  std::vector<int> cand, cand_off;
+  bigint cand_stamp;
+  long cand_epoch;
+  void build_candidates();
 
   void allocate();
 };
