@@ -16,6 +16,9 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 /* ----------------------------------------------------------------------
+   fix lmpdem/damping: the damping of fix damping/cundall (f' = f (1 - gamma sgn(f v)), the same
+   operations, so the same bits) and the tally below in one pass over the atoms; as
+   damping/cundall it also damps the setup force evaluation of a run, which is not tallied.
    fix lmpdem/damping/tally: work of the force removed by fix damping/cundall.
    damping/cundall (same group and coefficients, defined just BEFORE this fix, so that post_force
    sees the damped values) replaced each component f by f' = f (1 - gamma sgn(f v)), v the
@@ -26,31 +29,30 @@ using namespace FixConst;
 ------------------------------------------------------------------------- */
 
 FixLmpdemDampingTally::FixLmpdemDampingTally(LAMMPS *_lmp, int narg, char **arg) :
-    Fix(_lmp, narg, arg), dlin(0.0), dang(0.0)
+    Fix(_lmp, narg, arg), apply(strcmp(style, "lmpdem/damping") == 0), dlin(0.0), dang(0.0)
 {
   if (narg < 5)
-    error->all(FLERR, "Illegal fix lmpdem/damping/tally command: gamma_lin gamma_ang [disc] "
-                      "[driven x|y|z]");
+    error->all(FLERR, "Illegal fix {} command: gamma_lin gamma_ang [disc] [driven x|y|z]", style);
   gamma_lin = utils::numeric(FLERR, arg[3], false, lmp);
   gamma_ang = utils::numeric(FLERR, arg[4], false, lmp);
   if (gamma_lin < 0.0 || gamma_lin >= 1.0 || gamma_ang < 0.0 || gamma_ang >= 1.0)
-    error->all(FLERR, "fix lmpdem/damping/tally: damping coefficients must be in [0, 1)");
+    error->all(FLERR, "fix {}: damping coefficients must be in [0, 1)", style);
   inertia = 0.4;
   driven = -1;
   for (int a = 5; a < narg; a++) {
     if (strcmp(arg[a], "disc") == 0) {
-      if (domain->dimension != 2) error->all(FLERR, "fix lmpdem/damping/tally disc requires 2d");
+      if (domain->dimension != 2) error->all(FLERR, "fix {} disc requires 2d", style);
       inertia = 0.5;
     } else if (strcmp(arg[a], "driven") == 0 && a + 1 < narg) {
       // a component whose motion is prescribed (fix move): the force removed there does no work
       const char *d = arg[++a];
       driven = (strcmp(d, "x") == 0) ? 0 : (strcmp(d, "y") == 0) ? 1 : (strcmp(d, "z") == 0) ? 2 : -2;
-      if (driven < 0) error->all(FLERR, "fix lmpdem/damping/tally: driven needs x, y or z");
+      if (driven < 0) error->all(FLERR, "fix {}: driven needs x, y or z", style);
     } else
-      error->all(FLERR, "fix lmpdem/damping/tally: unknown keyword {}", arg[a]);
+      error->all(FLERR, "fix {}: unknown keyword {}", style, arg[a]);
   }
   if (!atom->omega_flag || !atom->torque_flag || !atom->radius_flag || !atom->rmass_flag)
-    error->all(FLERR, "fix lmpdem/damping/tally requires finite-size particles (sphere, bpm/sphere)");
+    error->all(FLERR, "fix {} requires finite-size particles (sphere, bpm/sphere)", style);
   scalar_flag = 1;
   vector_flag = 1;
   size_vector = 2;
@@ -67,6 +69,7 @@ int FixLmpdemDampingTally::setmask()
 
 void FixLmpdemDampingTally::init()
 {
+  if (apply) return;
   // post_force runs in definition order: the matching damping/cundall must come before us
   bool found = false;
   for (auto &ifix : modify->get_fix_list()) {
@@ -80,7 +83,20 @@ void FixLmpdemDampingTally::init()
                    id);
 }
 
+void FixLmpdemDampingTally::setup(int)
+{
+  if (apply) pass<true, false>();
+}
+
 void FixLmpdemDampingTally::post_force(int)
+{
+  if (apply)
+    pass<true, true>();
+  else
+    pass<false, true>();
+}
+
+template <bool DAMP, bool TALLY> void FixLmpdemDampingTally::pass()
 {
   double **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
   double *rmass = atom->rmass, *radius = atom->radius;
@@ -95,13 +111,23 @@ void FixLmpdemDampingTally::post_force(int)
   const double cl[2] = {1.0 / (1.0 + gamma_lin) - 1.0, 1.0 / (1.0 - gamma_lin) - 1.0};
   const double ca[2] = {1.0 / (1.0 + gamma_ang) - 1.0, 1.0 / (1.0 - gamma_ang) - 1.0};
 
+  // damping factors 1 - gamma sgn, indexed by sgn >= 0 (damping/cundall's 1.0 - gamma * sign)
+  const double dl[2] = {1.0 - gamma_lin * -1.0, 1.0 - gamma_lin * 1.0};
+  const double da[2] = {1.0 - gamma_ang * -1.0, 1.0 - gamma_ang * 1.0};
+
   double sl = 0.0, sa = 0.0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
+    double *fi = f[i], *ti = torque[i];
+    const double *vi = v[i], *wi = omega[i];
+    if (DAMP) {
+      for (int k = 0; k < 3; k++) fi[k] *= dl[fi[k] * vi[k] >= 0.0];
+      for (int k = 0; k < 3; k++) ti[k] *= da[ti[k] * wi[k] >= 0.0];
+    }
+    if (!TALLY) continue;
     const double m = rmass[i];
     const double hm = dth / m;
     const double hI = dth / (inertia * m * radius[i] * radius[i]);
-    const double *fi = f[i], *vi = v[i], *ti = torque[i], *wi = omega[i];
     for (int k = 0; k < kf_end; k++) {
       if (k == driven) continue;
       const double fp = fi[k];
@@ -113,8 +139,10 @@ void FixLmpdemDampingTally::post_force(int)
       sa += tp * ca[tp * wi[k] >= 0.0] * (wi[k] + hI * tp);
     }
   }
-  dlin += sl * dt;
-  dang += sa * dt;
+  if (TALLY) {
+    dlin += sl * dt;
+    dang += sa * dt;
+  }
 }
 
 double FixLmpdemDampingTally::compute_scalar()

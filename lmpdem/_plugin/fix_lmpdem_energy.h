@@ -1,6 +1,9 @@
-// Energy-tally fixes (pure observers, they never change forces or velocities):
+// Energy-tally fixes:
+//   fix ID group lmpdem/damping gamma_lin gamma_ang [disc] [driven x|y|z]
+//     Cundall's local damping (as fix damping/cundall) and its dissipation, in one pass
 //   fix ID group lmpdem/damping/tally gamma_lin gamma_ang [disc] [driven x|y|z]
-//   fix ID group lmpdem/work x|y|z
+//     the dissipation of a fix damping/cundall defined just before it (observer)
+//   fix ID group lmpdem/work x|y|z (observer)
 #ifndef LMPDEM_FIX_ENERGY_H
 #define LMPDEM_FIX_ENERGY_H
 
@@ -13,6 +16,7 @@ class FixLmpdemDampingTally : public Fix {
   FixLmpdemDampingTally(class LAMMPS *, int, char **);
   int setmask() override;
   void init() override;
+  void setup(int) override;
   void post_force(int) override;
   double compute_scalar() override;
   double compute_vector(int) override;
@@ -20,9 +24,11 @@ class FixLmpdemDampingTally : public Fix {
   void restart(char *) override;
 
  protected:
+  bool apply;    // style lmpdem/damping: damp the forces too
   double gamma_lin, gamma_ang, inertia;
   int driven;           // force component not tallied (prescribed motion), -1: none
   double dlin, dang;    // this rank's share of the cumulative dissipation (J)
+  template <bool DAMP, bool TALLY> void pass();
 };
 
 class FixLmpdemWork : public Fix {

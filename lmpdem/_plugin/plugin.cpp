@@ -46,6 +46,8 @@ const Style STYLES[] = {
      nullptr, &make2<ComputeLmpdemContactLocal>},
     {"fix", "lmpdem/nve/sphere", "velocity Verlet of spheres without the orientation", nullptr,
      &make2<FixLmpdemNVESphere>},
+    {"fix", "lmpdem/damping", "Cundall's local damping and its dissipation", nullptr,
+     &make2<FixLmpdemDampingTally>},
     {"fix", "lmpdem/damping/tally", "dissipation of fix damping/cundall", nullptr,
      &make2<FixLmpdemDampingTally>},
     {"fix", "lmpdem/work", "external work of a driven group", nullptr, &make2<FixLmpdemWork>},

@@ -189,8 +189,8 @@ def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | 
         e.append("fix lmpdem_2d all enforce2d")
     if model.damping > 0 or model.alpha_angular > 0:
         a, b = _g(model.damping), _g(model.alpha_angular)
-        e += [f"fix lmpdem_damp lmpdem_mobile damping/cundall {a} {b}",
-              f"fix lmpdem_damp_tally lmpdem_mobile lmpdem/damping/tally {a} {b}" + (" disc" if disc else "")]
+        # damping/cundall and its dissipation in one pass (same bits as the two fixes)
+        e.append(f"fix lmpdem_damp lmpdem_mobile lmpdem/damping {a} {b}" + (" disc" if disc else ""))
     if resume is not None:
         e = resumed_header(e, resume.restart)
     steps = _program(e, scene, stages, resume)

@@ -228,8 +228,8 @@ class PlateGrains(Operation):
     it, each on its own, without rotating; particles of the role do not interact with each other.
 
     The paper's smooth, horizontally free plate of grains (see ``plates``).  The free components
-    get Cundall damping ``damping`` like every other grain (its dissipation tallied in fix
-    ``<id>_damp_tally``).  The axial velocity is set at the start, so the kinetic energy of the
+    get Cundall damping ``damping`` like every other grain (fix ``<id>_damp``, lmpdem/damping,
+    which tallies its dissipation).  The axial velocity is set at the start, so the kinetic energy of the
     driven plate is there from step 0."""
 
     velocity: float = 0.0
@@ -241,7 +241,7 @@ class PlateGrains(Operation):
 
     @staticmethod
     def tally_id(fix_id: str) -> str:
-        return f"{fix_id}_damp_tally"
+        return f"{fix_id}_damp"
 
     def commands(self, fix_id, step0):
         v = ["NULL", "NULL", "NULL"]
@@ -256,11 +256,9 @@ class PlateGrains(Operation):
             cmds.append(f"fix {fix_id} {self.role} move linear {v} units box")
         if self.damping > 0:
             a = repr(float(self.damping))
-            cmds += [f"fix {fix_id}_damp {self.role} damping/cundall {a} 0.0",
-                     f"fix {self.tally_id(fix_id)} {self.role} lmpdem/damping/tally {a} 0.0 "
-                     f"driven {'xyz'[self.axis]}"]
+            cmds.append(f"fix {self.tally_id(fix_id)} {self.role} lmpdem/damping {a} 0.0 driven {'xyz'[self.axis]}")
         return cmds
 
     def release(self, fix_id):
-        extra = [f"unfix {self.tally_id(fix_id)}", f"unfix {fix_id}_damp"] if self.damping > 0 else []
+        extra = [f"unfix {self.tally_id(fix_id)}"] if self.damping > 0 else []
         return extra + [f"unfix {fix_id}"]

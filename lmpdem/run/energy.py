@@ -9,7 +9,7 @@ E_k      kinetic energy, translational and rotational (I = 2/5 m r^2; 2D discs 1
          kinetic energy of driven plate grains is left out where their speed changes
          (adaptive loading): the drive sets it, no force of the specimen does work for it
 D_*      cumulative dissipation: frictional sliding (sliding bonds and contacts), Cundall
-         damping (fix lmpdem/damping/tally), and energy released by broken bonds
+         damping (fix lmpdem/damping), and energy released by broken bonds
 The relative balance error is |W - (E_e + dE_k + D)| / max(|W|, E_e + dE_k + D).
 Each term comes from the law objects (``engine.laws``): with granular contacts the frictional
 dissipation of contacts is not tallied (NaN); with bond_law "bpm-python" the bond terms come
@@ -24,7 +24,7 @@ from .loading import PLATE_DAMP_TALLIES, PLATE_FIXES
 
 KE_COMPUTE = "lmpdem_ke"
 EROT_COMPUTE = "lmpdem_erot"
-DAMP_TALLY = "lmpdem_damp_tally"
+DAMP_TALLY = "lmpdem_damp"
 TERMS = ("W", "E_n_bond", "E_s_bond", "E_n_contact", "E_s_contact", "E_wall", "E_kin_trans",
          "E_kin_rot", "D_friction", "D_damping", "D_broken")
 

@@ -126,3 +126,26 @@ def test_plate_work_equals_stored_energy(L, plate):
     balance = elastic + kinetic(L) + fix_scalar(L, "dtally")
     assert balance == pytest.approx(w, rel=2e-5)
     assert fix_scalar(L, "wbot") == 0.0                                      # fixed plate
+
+
+@pytest.mark.parametrize("driven", ["", " driven y"])
+def test_fused_damping_is_damping_cundall_and_its_tally_bit_for_bit(driven):
+    """fix lmpdem/damping (one pass) against damping/cundall + lmpdem/damping/tally: the same
+    trajectory and the same dissipation, bit for bit, over 3 000 steps of a damped, spinning,
+    bonded pair (setup force evaluations included)."""
+    out = []
+    for fixes in (["fix damp all damping/cundall 0.1 0.05", f"fix dt all lmpdem/damping/tally 0.1 0.05{driven}"],
+                  [f"fix dt all lmpdem/damping 0.1 0.05{driven}"]):
+        L = new_lammps()
+        try:
+            two_spheres(L, dt=1e-8)
+            L.commands_list(["velocity a set 0.01 -0.02 0.005 units box", "velocity b set -0.03 0.01 0.02 units box",
+                             "set atom 1 omega 2000 0 300", "set atom 2 omega 0 -400 500",
+                             "fix integ all nve/bpm/sphere", *fixes, "run 1000", "run 2000"])
+            out.append((np.concatenate([per_atom(L, k).ravel() for k in ("x", "v", "omega", "f")]),
+                        fix_vector(L, "dt", 0), fix_vector(L, "dt", 1)))
+        finally:
+            L.close()
+    (a, la, aa), (b, lb, ab) = out
+    assert np.array_equal(a, b)
+    assert la == lb and aa == ab and la > 0.0 and aa > 0.0
