@@ -36,8 +36,8 @@ static inline int find_slot(const tagint *bond_atom, int nbond, tagint partner)
 }
 
 // The fix that calls sync_history() before atoms migrate and at the end of runs.  Created with
-// the first bond_coeff (the bond_style's place in the input, where the box exists) so that it
-// precedes fixes defined later; init_style() creates it after a read_restart.
+// the first bond_coeff (the bond_style's place in the input, where the box exists) or by
+// read_restart, so that it precedes fixes defined later; init_style() makes sure it exists.
 static void ensure_sync_fix(LAMMPS *lmp)
 {
   if (!lmp->modify->get_fix_by_id(SYNC_ID))
@@ -644,6 +644,7 @@ void BondLmpdemCohFrict::write_restart(FILE *fp)
 void BondLmpdemCohFrict::read_restart(FILE *fp)
 {
   allocate();
+  ensure_sync_fix(lmp);
   const int n = atom->nbondtypes;
   if (comm->me == 0) {
     utils::sfread(FLERR, &Ec[1], sizeof(double), n, fp, nullptr, error);
