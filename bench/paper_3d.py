@@ -36,8 +36,9 @@ from lmpdem.studies.metrics import curves, run_metrics  # noqa: E402
 OUT = ROOT / "out" / "cube3d"
 RATE = "loading.strain_rate=1"
 CASES = {
+    # ended at 0.3 % strain, past the peak (about 0.19 %), instead of the scene's 0.4 %
     "3d": ("mpiexec -n 2 lmpdem run inputs/compression_3d.toml -o out/cube3d/compression_3d_rate1.h5 --json "
-           f"--set {RATE}"),
+           f"--set {RATE} --set loading.final_strain=0.003"),
     "2d": ("lmpdem run inputs/compression_2d.toml -o out/cube3d/compression_2dL_rate1.h5 --json "
            f"--set {RATE} " + " ".join(f"--set {s}" for s in LAYER)),
 }
