@@ -31,7 +31,7 @@ struct BondLmpdemCohFrict::Ctx {
 
 // Bonds n .. n+N-1 (N = lanes of T) in one vector evaluation of the law.  Used in regular
 // steps without energy/virial tallies; a bond that is not intact is left to bond_scalar(), and
-// so is a bond that breaks in this step (its vector results are dropped; nothing was written).
+// so is a bond that breaks in this step (their vector results are dropped; nothing was written).
 // Results are committed in bond order, so forces and tallies are summed in the same order as
 // by bond_scalar() alone.
 template <class T> void BondLmpdemCohFrict::bond_lanes(Ctx &c, int n)
@@ -42,19 +42,26 @@ template <class T> void BondLmpdemCohFrict::bond_lanes(Ctx &c, int n)
   const BondSlots *bs = c.slots + n;
   int type[N], iA[N], iB[N];
   double *h[N];
-  bool ok = true;
+  bool intact[N];
+  int nintact = 0;
 #pragma GCC unroll 4
   for (int l = 0; l < N; l++) {
     type[l] = c.bondlist[n + l][2];
     iA[l] = bs[l].iA;
     iB[l] = bs[l].iB;
     h[l] = c.store + NH * (n + l);
-    ok = ok && type[l] > 0 && h[l][H_STATE] == (double) INTACT;
+    intact[l] = type[l] > 0 && h[l][H_STATE] == (double) INTACT;
+    nintact += intact[l];
   }
-  if (!ok) {
+  if (nintact == 0) {
     for (int l = 0; l < N; l++) bond_scalar(c, n + l);
     return;
   }
+  // lanes of other bonds (sliding, removed) compute values that are not used: their type may
+  // be 0, so parameters are read at index 1
+#pragma GCC unroll 4
+  for (int l = 0; l < N; l++)
+    if (!intact[l]) type[l] = 1;
 
   const V3T<T> xA = gather3_row<T>(c.x, iA), xB = gather3_row<T>(c.x, iB);
   const T RA = G::vec(c.radius, iA), RB = G::vec(c.radius, iB);
@@ -87,8 +94,8 @@ template <class T> void BondLmpdemCohFrict::bond_lanes(Ctx &c, int n)
   const int nlocal = c.nlocal;
 #pragma GCC unroll 4
   for (int l = 0; l < N; l++) {
-    // a break: the reference path
-    if (L::lane(brk, l)) {
+    // not intact, or a break: the reference path
+    if (!intact[l] || L::lane(brk, l)) {
       bond_scalar(c, n + l);
       continue;
     }
