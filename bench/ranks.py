@@ -103,7 +103,7 @@ def main() -> None:
                      "steps": times["1 rank"][0]["steps"]}, "load_average": os.getloadavg(), "variants": rows}
     (HERE / "results").mkdir(exist_ok=True)
     (HERE / "results" / "ranks.json").write_text(compact_json.dumps(data))
-    goals.record("two_ranks_efficiency", best * 100, "%", "> 80", best > 0.8,
+    goals.record("two_ranks_efficiency", best * 100, "%", ">= 85", best >= 0.85,
                  f"python bench/ranks.py --steps {a.steps} --repeats {a.repeats}",
                  f"{data['case']['atoms']} spheres, loop time, median of {a.repeats}; best of plain and balanced "
                  "(the target, 2 ranks that pay: a speed-up of 1.6 or more)",
