@@ -106,7 +106,7 @@ def main() -> None:
     goals.record("two_ranks_efficiency", best * 100, "%", ">= 85", best >= 0.85,
                  f"python bench/ranks.py --steps {a.steps} --repeats {a.repeats}",
                  f"{data['case']['atoms']} spheres, loop time, median of {a.repeats}; best of plain and balanced "
-                 "(the target, 2 ranks that pay: a speed-up of 1.6 or more)",
+                 "(issue 12's goal: 85 % or better)",
                  speedup=max(rows[v]["speedup"] for v in rows if variants[v][0] == 2))
     for v, r in rows.items():
         print(f"{v:18s} {r['median_s']:7.2f} s  speed-up {r['speedup']:.2f}  efficiency {r['efficiency'] * 100:.0f} %  "

@@ -107,8 +107,8 @@ def write(rows: list[dict], nsteps: int, load) -> None:
     steps = FINAL_STRAIN / (PAPER_RATE * dt)
     step_paper = fits["step_s"]["prefactor"] * PAPER ** fits["step_s"]["exponent"]
     one_core_h = step_paper * steps / 3600.0
-    # the fit runs through the cache cliff between 16k and 64k (bench/plugin_speed.md); the
-    # largest size's throughput held constant is the other bound
+    # the time per step is not a clean power law (bench/plugin_speed.md); the largest size's
+    # throughput held constant is the other bound
     flat_h = PAPER / rows[-1]["particle_steps_per_s"] * steps / 3600.0
     data = {"case": {"scene": ranks.SCENE, "overrides": ranks.SETS[1:] + [OUTPUT], "steps": nsteps},
             "load_average": list(load), "sizes": rows, "fits": fits,

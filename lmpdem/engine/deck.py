@@ -218,7 +218,7 @@ def _program(e: list, scene: Scene, stages: list[Stage], resume: Resume | None =
             for role in op.roles:
                 check_choice(f"stage {s_index} operation {name!r} role", role, scene.roles)
             if s_index > first or resume is None:
-                e += op.commands(name, step)
+                e += op.separation() + op.commands(name, step)
             if op.release(name):
                 active[name] = (op, step)
             elif s_index == first and resume is not None:

@@ -35,8 +35,13 @@ class Operation:
         return (self.role,)
 
     def commands(self, fix_id: str, step0: int) -> list[str]:
-        """Commands that start the operation at time step ``step0``."""
+        """Commands that start the operation at time step ``step0`` (its ``separation`` aside)."""
         raise NotImplementedError
+
+    def separation(self) -> list[str]:
+        """With ``separates``: the grains of each role are left out of each other's neighbour
+        lists (molecule id = role); LAMMPS keeps exclusions for the rest of the simulation."""
+        return [f"neigh_modify exclude molecule/intra {r}" for r in self.roles] if self.separates else []
 
     def release(self, fix_id: str) -> list[str]:
         return [f"unfix {fix_id}"]
@@ -45,7 +50,7 @@ class Operation:
         """The commands that re-create the operation on a run restarted from a restart file:
         ``commands`` without those that set the state (velocities, displacements), which the
         restart file holds; fixes of the same id take their state back from it."""
-        return [c for c in self.commands(fix_id, step0) if not c.startswith(STATE_SETTING)]
+        return self.separation() + [c for c in self.commands(fix_id, step0) if not c.startswith(STATE_SETTING)]
 
 
 @dataclass(frozen=True)
@@ -74,8 +79,7 @@ class Move(Operation):
 
     def commands(self, fix_id, step0):
         v = " ".join(_num(c) for c in self.velocity)
-        exclude = [f"neigh_modify exclude molecule/intra {self.role}"] if self.rigid else []
-        return exclude + [f"fix {fix_id} {self.role} move linear {v} units box"]
+        return [f"fix {fix_id} {self.role} move linear {v} units box"]
 
 
 def Hold(role: str, rigid: bool = False) -> Move:
@@ -214,9 +218,7 @@ class RigidPlates(Operation):
         for role, vel in zip(self.roles, self.velocities):
             v = ["0.0", "0.0", "0.0"]
             v[self.axis] = repr(float(vel))
-            # grains of one rigid plate do not interact with each other (molecule id = role)
-            cmds += [f"neigh_modify exclude molecule/intra {role}",
-                     f"velocity {role} set {' '.join(v)} units box"]
+            cmds.append(f"velocity {role} set {' '.join(v)} units box")
         cmds.append(f"fix {fix_id} {group} rigid molecule force * {' '.join(flags)} "
                     "torque * off off off")
         return cmds
@@ -247,8 +249,7 @@ class PlateGrains(Operation):
         v = ["NULL", "NULL", "NULL"]
         v[self.axis] = repr(float(self.velocity))
         v = " ".join(v)
-        cmds = [f"neigh_modify exclude molecule/intra {self.role}",
-                f"velocity {self.role} set {v} units box"]
+        cmds = [f"velocity {self.role} set {v} units box"]
         if self.velocity_fix:
             # not fix move variable: that re-arms every compute on every step (docs/plugin.md)
             cmds.append(f"fix {fix_id} {self.role} lmpdem/move {'xyz'[self.axis]} {self.velocity_fix}")
