@@ -33,6 +33,11 @@ Fix *ensure_property_fix(LAMMPS *lmp, const std::string &fix_id, const std::stri
     fresh = !fix->restart_reset;
     fix->restart_reset = 0;
   }
+  // fix property/atom does not declare its exchange size (its Kokkos variant does); the
+  // buffers of Comm::exchange and Irregular::migrate_atoms are sized by it.  One undeclared row
+  // of bond history (8 x bond_per_atom doubles) overran a fresh Irregular buffer (`balance`).
+  fix->maxexchange = 0;
+  for (int k = 0; k < narrays; k++) fix->maxexchange += ncols[k];
   for (int k = 0; k < narrays; k++) {
     int flag, cols;
     indices[k] = lmp->atom->find_custom(names[k].c_str(), flag, cols);

@@ -5,6 +5,7 @@ Both styles compute every interaction in the lower-tag-first orientation on each
 one of its atoms, so decisions agree across ranks; only the summation order of forces on an atom
 may differ.  Tolerances: positions 1e-13 m (displacements are ~1e-5 m), velocities, spins and
 forces 1e-7 relative to the largest value, tallies 1e-9 relative; break logs identical."""
+import re
 import shutil
 
 import numpy as np
@@ -173,3 +174,26 @@ def test_history_migrates_across_ranks(tmp_path):
         # bonded pair, r = r0 = R_A + R_B
         assert a[3, 5] == pytest.approx(KS * (RA + RB) * w * dt * nsteps, rel=1e-9)
     assert np.abs(out[1] - out[2]).max() < 1e-12
+
+
+@pytest.mark.mpi
+def test_history_survives_irregular_migration(tmp_path):
+    """`balance` with a fresh cut moves many atoms at once (Irregular::migrate_atoms, whose send
+    buffer is sized by the fixes' declared per-atom exchange size); with bond slots as long as
+    the paper's grading needs (bond_per_atom ~170) an undeclared history row overran it and
+    crashed the run.  The rebalanced 2-rank run matches 1 rank like the plain one."""
+    runs = {}
+    for n in (1, 2):
+        w = tmp_path / f"np{n}"
+        w.mkdir()
+        write_cluster(w / "cluster.data")
+        cut = "balance 1.0 x 0.3\n" if n == 2 else ""       # the cut from x = 5 mm to 0.6 mm
+        deck = cluster_deck(nsteps=300, processors="2 1 1" if n == 2 else None,
+                            extra_end=cut + "run 1200\n" + DUMP_FINAL)
+        run_lmp(deck.replace("extra/bond/per/atom 4 ", "extra/bond/per/atom 300 "), w, nprocs=n)
+        runs[n] = w
+    log = (runs[2] / "log.lammps").read_text()
+    assert "extra/bond/per/atom 300" in log
+    assert re.search(r"Balancing \.\.\.", log) and "Dangerous builds = 0" in log
+    compare_dumps(read_dump(runs[1] / "final.dump"), read_dump(runs[2] / "final.dump"))
+    assert break_keys(runs[1] / "breaks.txt") == break_keys(runs[2] / "breaks.txt")
