@@ -8,13 +8,12 @@ SI units (``units si``).
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import ParameterError, check_choice
-from ..model.scene import Scene
+from ..model.scene import Scene, sphere_volume
 from .laws import AtomTypes, Laws, pick
 from .laws.records import _g
 from .operations import Operation, Stage
@@ -104,7 +103,7 @@ def _data_file(scene: Scene, types: AtomTypes, bond_types: np.ndarray, box_lo, b
              f"{_g(box_lo[1])} {_g(box_hi[1])} ylo yhi",
              f"{_g(box_lo[2])} {_g(box_hi[2])} zlo zhi", ""]
     # LAMMPS turns the density column into mass with the sphere volume, also in 2D
-    rho = scene.masses() / (4.0 / 3.0 * math.pi * scene.radii**3)
+    rho = scene.masses() / sphere_volume(scene.radii)
     lines += ["Atoms # bpm/sphere", ""]
     x = scene.positions
     for k in range(n):

@@ -10,12 +10,12 @@ Numbers are written with ``repr``: reading a file back gives the same doubles.  
 """
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import ParameterError
+from ..model.scene import sphere_volume
 
 FORMATS = ("text", "lammps")
 LAMMPS_SUFFIXES = (".data", ".lmp", ".lammps")
@@ -59,7 +59,7 @@ def write_lammps(path, scene, style: str = "bpm/sphere", note: str = "") -> Path
     x, r = scene.positions, scene.radii
     n = len(r)
     bonds = scene.bonds if style == "bpm/sphere" else np.zeros((0, 2), dtype=np.int64)
-    rho = scene.masses() / (4.0 / 3.0 * math.pi * r**3)
+    rho = scene.masses() / sphere_volume(r)
     margin = 2.0 * float(r.max())
     lo, hi = x.min(axis=0) - margin, x.max(axis=0) + margin
     lines = [f"lmpdem packing (units si){': ' + note if note else ''}", "", f"{n} atoms",

@@ -12,6 +12,7 @@ import numpy as np
 
 from .contact import Interaction
 from ..errors import ParameterError, check_choice, check_int, check_positive
+from ..portable import cube
 from .material import Material
 
 #: 2D mass conventions: an element is a cylinder as long as its diameter (the paper's 2D runs are
@@ -19,12 +20,16 @@ from .material import Material
 MASS_2D = ("cylinder", "sphere")
 
 
+def sphere_volume(r):
+    """4/3 pi r^3 [m^3], the same bits on every CPU (lmpdem.portable)."""
+    return 4.0 / 3.0 * np.pi * cube(r)
+
+
 def element_mass(radii, density, dimension: int, mass_2d: str = "cylinder"):
     """Mass of each element [kg]: spheres 4/3 pi r^3 rho; 2D cylinders of length 2r: 2 pi r^3 rho."""
-    r = np.asarray(radii, dtype=float)
     if dimension == 3 or mass_2d == "sphere":
-        return 4.0 / 3.0 * np.pi * r**3 * density
-    return 2.0 * np.pi * r**3 * density
+        return sphere_volume(radii) * density
+    return 2.0 * np.pi * cube(radii) * density
 
 
 def inertia_factor(dimension: int, mass_2d: str = "cylinder") -> float:

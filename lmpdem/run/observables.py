@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+from ..model.scene import sphere_volume
 from .energy import EnergyMeter, energy_commands
 from .loading import PLATE_FIXES
 
@@ -134,7 +135,7 @@ class QuasiStatic(Observable):
     energy stored."""
 
     def __init__(self, scene, strain_rate: float, d50: float):
-        self.rho = float(np.mean(scene.masses() / (4 / 3 * np.pi * scene.radii**3)))
+        self.rho = float(np.mean(scene.masses() / sphere_volume(scene.radii)))
         self.strain_rate = strain_rate
         self.d50 = d50
         self.dimension = scene.dimension

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import portable
 from ..errors import ParameterError, check_range
 from ..params import check, param
 from .geometry import Outline
@@ -144,7 +145,7 @@ def specimen_stats(spec: SpecimenSpec, scene: Scene, pk: Packing) -> dict:
         "n_bonds": int(scene.n_bonds),
         "coordination": float(2 * len(contacts) / scene.n_particles),
         "coordination_bonds_specimen": float(2 * len(inner_bonds) / max(inner.sum(), 1)),
-        "volume_ratio": float(np.sum(c * d**p) / o.measure()),
+        "volume_ratio": float(np.sum(c * portable.power(d, p)) / o.measure()),
         "unbalanced_force": float(pk.unbalanced),
         "settle_steps": int(pk.steps),
         "packing_cached": bool(pk.cached),

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import portable
 from ..errors import ParameterError, check_range
 from ..params import check, param
 
@@ -42,8 +43,8 @@ def _pint(q: float, a: float, b: float) -> float:
 def _pint_inv(q: float, b: float, value: np.ndarray) -> np.ndarray:
     """d such that the integral of s^q over [d, b] equals value (decreasing in d)."""
     if abs(q + 1) < 1e-12:
-        return b * np.exp(-value)
-    return (b ** (q + 1) - (q + 1) * value) ** (1.0 / (q + 1))
+        return b * portable.exp(-value)
+    return portable.power(b ** (q + 1) - (q + 1) * value, 1.0 / (q + 1))
 
 
 @dataclass(frozen=True)
@@ -72,8 +73,8 @@ class GradingCurve:
             lo = 0.5 * (d - self.d_min) / (self.d50 - self.d_min)
             hi = 0.5 + 0.5 * (d - self.d50) / (self.d_max - self.d50)
         else:
-            lo = 0.5 * np.log(d / self.d_min) / math.log(self.d50 / self.d_min)
-            hi = 0.5 + 0.5 * np.log(d / self.d50) / math.log(self.d_max / self.d50)
+            lo = 0.5 * portable.log(d / self.d_min) / math.log(self.d50 / self.d_min)
+            hi = 0.5 + 0.5 * portable.log(d / self.d50) / math.log(self.d_max / self.d50)
         return np.where(d <= self.d50, lo, hi)
 
     def _exponent(self, dimension: int) -> float:
@@ -104,7 +105,7 @@ class GradingCurve:
         pos = np.minimum(k + rng.random(len(k)), n_exp)
         d = np.clip(_pint_inv(q, hi, pos / norm), lo, hi)
         # the last stratum is partial: keep the total measure closest to the target
-        total = np.cumsum(c * d**p)
+        total = np.cumsum(c * portable.power(d, p))
         keep = int(np.argmin(np.abs(total - measure))) + 1
         return d[:keep]
 
@@ -197,7 +198,7 @@ def cumulative_volume(diameters, sizes, dimension: int) -> np.ndarray:
     """Cumulative measure fraction of the sample below each of ``sizes``."""
     c, p = measure_coeff(dimension)
     d = np.sort(np.asarray(diameters, float))
-    m = np.cumsum(c * d**p)
+    m = np.cumsum(c * portable.power(d, p))
     idx = np.searchsorted(d, sizes, side="right")
     return np.where(idx > 0, m[np.maximum(idx - 1, 0)], 0.0) / m[-1]
 
@@ -210,4 +211,4 @@ def snap_to_classes(diameters, ratio: float) -> np.ndarray:
         return d.copy()
     check_range("size_class_ratio", ratio, 1.0, 2.0, lo_open=True)
     step = math.log(ratio)
-    return CLASS_ANCHOR * np.exp(np.round(np.log(d / CLASS_ANCHOR) / step) * step)
+    return CLASS_ANCHOR * portable.exp(np.round(portable.log(d / CLASS_ANCHOR) / step) * step)

@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import portable
 from ..engine.deck import Model
 from ..errors import LmpdemError, LmpdemWarning
 from ..params import check, param
@@ -195,7 +196,7 @@ def _settle(outline, diameters, material, settings, workdir, progress) -> Packin
     radii = 0.5 * diameters
     phi0 = settings.placement_ratio or (0.45 if dim == 2 else 0.30)
     c, p = measure_coeff(dim)
-    vi = float(np.sum(c * diameters**p)) / outline.measure()
+    vi = float(np.sum(c * portable.power(diameters, p))) / outline.measure()
     s0 = min(1.0, (phi0 / vi) ** (1.0 / dim))
     if progress:
         progress(f"placing {len(radii)} particles at random, then settling them (a packing of this "

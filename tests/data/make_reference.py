@@ -8,8 +8,12 @@ from a packing generated at test time: the first reference, written on an Intel 
 architecture renovation (issue 10), failed on an AMD EPYC (no AVX-512) with the code unchanged,
 its first difference at step 0 of the run, so in the generated packing (suspected, not
 confirmed: NumPy's vectorised power/exp/log, which the grading uses, differ in the last bits
-between CPU feature levels).  The present reference was written by main at 4a1b548 from those
-files.
+between CPU feature levels).  That was confirmed on 2026-12-21 on an AMD EPYC with AVX-512,
+where this reference (written by main at 4a1b548 from those files, on an EPYC without AVX-512)
+failed as well and passed with NumPy's AVX-512 kernels switched off
+(NPY_DISABLE_CPU_FEATURES="X86_V4 AVX512_ICL"): the masses, r**3 through NumPy's power, differed
+in the last bit.  They now go through lmpdem.portable (the C library's pow, what NumPy uses
+without AVX-512), and the reference passes on both CPUs unchanged.
 
     .venv/bin/python tests/data/make_reference.py [--freeze]   (--freeze: new packings first)
 """

@@ -1,0 +1,56 @@
+"""lmpdem.portable: the per-particle inputs of a run (grading, packing scale, masses) have the
+same bits with and without NumPy's AVX-512 kernels.  With them, a generated packing's radii
+and the data file's densities differed in the last bits on an AVX-512 CPU, and the reference
+runs failed there.  On a CPU without AVX-512 both processes below use the same kernels and the
+test checks only the values against the C library (which NumPy's kernels there are)."""
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+from lmpdem import portable
+
+INPUTS = ("import sys, numpy as np; from lmpdem.model.scene import element_mass; "
+          "from lmpdem.specimen.grading import GradingCurve; "
+          "r = np.random.default_rng(3).uniform(5e-4, 6e-3, 4096); "
+          "d = GradingCurve(1e-3, 2e-3, 12e-3).sample(1e-4, 3, np.random.default_rng(5)); "
+          "sys.stdout.write(element_mass(r, 2500.0, 3).tobytes().hex() + ' ' + d.tobytes().hex())")
+
+
+def test_the_same_bits_with_and_without_numpys_avx512_kernels():
+    out = {}
+    for name, env in (("native", {}), ("no_avx512", {"NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL"})):
+        proc = subprocess.run([sys.executable, "-c", INPUTS], env=dict(os.environ, **env),
+                              capture_output=True, text=True, check=True)
+        out[name] = proc.stdout
+    assert out["native"] == out["no_avx512"]
+    masses, diameters = (bytes.fromhex(h) for h in out["native"].split())
+    r = np.random.default_rng(3).uniform(5e-4, 6e-3, 4096)
+    assert masses == (4.0 / 3.0 * np.pi * np.array([math.pow(v, 3) for v in r]) * 2500.0).tobytes()
+    assert len(diameters) > 8 * 100
+
+
+def test_values_are_the_c_librarys():
+    x = np.array([[1e-3, 2.5e-3], [0.7, 3.0]])
+    assert portable.power(x, 1 / 3).shape == x.shape
+    assert portable.power(x, 1 / 3)[1, 1] == math.pow(3.0, 1 / 3)
+    assert portable.exp(-x)[0, 1] == math.exp(-2.5e-3)
+    assert portable.log(x)[1, 0] == math.log(0.7)
+    assert portable.cube(x)[0, 1] == math.pow(2.5e-3, 3)
+
+
+PACKING = ("import hashlib, os, sys, tempfile; os.environ['LMPDEM_CACHE'] = tempfile.mkdtemp(); "
+           "sys.path.insert(0, {tests!r}); from helpers import small_spec; from lmpdem import build_specimen; "
+           "sc = build_specimen(small_spec('tension', dimension=2)).scene; "
+           "sys.stdout.write(hashlib.sha256(sc.positions.tobytes() + sc.radii.tobytes()).hexdigest())")
+
+
+def test_a_generated_packing_is_the_same_with_and_without_numpys_avx512_kernels():
+    from helpers import ROOT
+    code = PACKING.format(tests=str(ROOT / "tests"))
+    out = [subprocess.run([sys.executable, "-c", code], env=dict(os.environ, **env), capture_output=True,
+                          text=True, check=True).stdout
+           for env in ({}, {"NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL"})]
+    assert len(out[0]) == 64 and out[0] == out[1]
