@@ -152,7 +152,7 @@ def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | 
         "boundary m m m" if dim == 3 else "boundary m m p",
         "atom_style bpm/sphere 1" if model.dynamic_radius else "atom_style bpm/sphere",
         "atom_modify map array",
-        "newton on off",
+        f"newton {laws.contact.newton_pair} off",   # newton_bond off: every rank sees all bonds of its atoms
         # ghost atoms must carry velocities (contacts, damping) and reach across any bond
         f"comm_modify vel yes cutoff {_g(2.2 * rmax + skin)}",
         f"neighbor {_g(skin)} bin",

@@ -28,6 +28,9 @@ class AtomTypes:
 
 class ContactLaw:
     name = ""
+    #: LAMMPS' newton_pair: "on" where the pair style adds forces to ghost atoms, which the
+    #: reverse communication of every step then sends to their owners
+    newton_pair = "on"
 
     def __init__(self, scene, model):
         self.scene = scene
@@ -74,6 +77,9 @@ class PluginContact(ContactLaw):
     """lmpdem/contact: K_n from the actual radii, the bond's tangential law, Coulomb friction."""
 
     name = "plugin"
+    # full neighbour list, forces on owned atoms only: nothing to send back, and with newton_bond
+    # off too LAMMPS skips the reverse communication (one exchange and one wait per step)
+    newton_pair = "off"
 
     def pair_style(self, stages):
         return f"pair_style lmpdem/contact slots {self.model.contact_slots or contact_slots_for(self.scene, stages)}"
