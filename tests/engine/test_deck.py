@@ -33,6 +33,16 @@ def test_granular_types_one_per_radius_and_mass_from_density_column():
         assert np.allclose(m, scene.masses(), rtol=1e-14)
 
 
+def test_newton_pair_off_only_where_no_force_goes_to_ghost_atoms():
+    """pair lmpdem/contact (full list) adds forces to owned atoms only, so its decks skip the
+    reverse communication; pair_style granular (half list) needs it."""
+    scene = pair_scene()
+    plugin = build(scene, Model(), [Stage(1)]).entries
+    granular = build(scene, Model(bond_law="bpm-python"), [Stage(1)]).entries
+    assert "newton off off" in plugin and "newton on off" not in plugin
+    assert "newton on off" in granular
+
+
 def _flower(n_petals=30, bonded=(), roles=None):
     """A 5 mm sphere with n small spheres overlapping it all around (a dense 3D packing where a
     grain meets an unbonded plate), the petals apart from each other."""
