@@ -215,6 +215,23 @@ def knobs_section(validation: dict | None) -> list[str]:
     return out + [""]
 
 
+def _ranks_table(r: dict) -> list[str]:
+    """The variants of a bench/ranks.py result as table rows."""
+    out = ["| variant | loop time [s] (median) | speed-up | efficiency | runs | Bond / Modify / Comm / Pair [s] "
+           "| particle-steps/s |", "|---|---|---|---|---|---|---|"]
+    for v, row in r["variants"].items():
+        runs = f"{min(row['efficiency_paired']) * 100:.0f}-{max(row['efficiency_paired']) * 100:.0f} %"
+        if "sections_median_s" not in row:     # the two 1-rank runs at once
+            out.append(f"| {v} (the slower one) | {row['median_s']:.2f} | | {row['efficiency'] * 100:.1f} % "
+                       f"(this machine's bound) | {runs} | | |")
+            continue
+        sec = row["sections_median_s"]
+        out.append(f"| {v} | {row['median_s']:.2f} | {row['speedup']:.2f} | {row['efficiency'] * 100:.1f} % | {runs} | "
+                   f"{sec['Bond']:.2f} / {sec['Modify']:.2f} / {sec['Comm']:.2f} / {sec['Pair']:.2f} | "
+                   f"{row['particle_steps_per_s'] / 1e6:.2f} M |")
+    return out
+
+
 def throughput_section(results: Path) -> list[str]:
     """MPI ranks on a 34 000-sphere 3D specimen (bench/ranks.py) and packing at scale
     (bench/pack_one.py): issue 12."""
@@ -223,16 +240,16 @@ def throughput_section(results: Path) -> list[str]:
     if r:
         c = r["case"]
         out += [f"`python bench/ranks.py`: `{c['scene']}` with {', '.join(c['overrides'])}: {c['atoms']} spheres, "
-                f"{c['steps']} steps, the exported deck under `mpiexec -n N lmp`, loop time, interleaved "
-                f"(load average at the end {', '.join(f'{x:.1f}' for x in r['load_average'])}).", "",
-                "| variant | loop time [s] (median) | speed-up | efficiency | particle-steps/s |", "|---|---|---|---|---|"]
-        for v, row in r["variants"].items():
-            out.append(f"| {v} | {row['median_s']:.2f} | {row['speedup']:.2f} | {row['efficiency'] * 100:.0f} % | "
-                       f"{row['particle_steps_per_s'] / 1e6:.2f} M |")
-        if max(row["efficiency"] for row in r["variants"].values()) > 1.0:
-            out.append("\nAn efficiency above 100 % (a speed-up above the rank count) is measured, not explained: "
-                       "cache effects of the halved per-rank data are suspected, not tested.")
-        out.append("")
+                f"{c['steps']} steps, the exported deck under `mpiexec -n N lmp`, loop time, the variants one "
+                f"after the other, {len(r['variants']['2 ranks']['loop_s'])} rounds, a 1-rank run between any "
+                f"two (load average at the end {', '.join(f'{x:.1f}' for x in r['load_average'])}); efficiency: "
+                "the median over the runs of the mean 1-rank loop time just before and after / (N x this one); "
+                "LAMMPS' timer sections averaged over the ranks.", ""] + _ranks_table(r) + [""]
+    p = load(results, "ranks_probes")
+    if p:
+        rounds = max(len(row["loop_s"]) for v, row in p["variants"].items() if v != "1 rank")
+        out += [f"Probes (`python bench/ranks.py --probes`, {rounds} rounds, "
+                "measured the same way): variants of the deck that did not pay.", ""] + _ranks_table(p) + [""]
     packs = sorted(results.glob("pack_*.json"))
     if packs:
         out += ["Packing, bonding and caching one specimen (`python bench/pack_one.py SCENE [--set ...] --out "

@@ -81,7 +81,7 @@ def yade_goal(d: dict) -> None:
 
 
 def part_ranks(quick: bool, jobs: int) -> None:
-    sh([PY, "bench/ranks.py", "--steps", "2000", "--repeats", "2"])
+    sh([PY, "bench/ranks.py", "--steps", "2000", "--repeats", "4"])
 
 
 def part_scaling(quick: bool, jobs: int) -> None:

@@ -37,9 +37,6 @@ PAPER = 291577         # the paper's 3D compression cube
 PAPER_RATE = 1e-3      # the scene file's (the paper's) strain rate [1/s] and final strain
 FINAL_STRAIN = 4e-3
 NODE = 64
-# outputs as often as the full run's default (about 400 over its 62 878 steps at 1 /s); a short
-# deck's default would be every step, and every output step evaluates the energies
-OUTPUT = "output.every=100"
 
 
 def scale_for(n: int) -> float:
@@ -82,9 +79,9 @@ def main() -> None:
     for n in (int(x) for x in a.sizes.split(",")):
         s = scale_for(n)
         packed = pack(s)
-        sets = [x for x in ranks.SETS if not x.startswith("specimen.scale=")] + [f"specimen.scale={s:g}", OUTPUT]
+        sets = [x for x in ranks.SETS if not x.startswith("specimen.scale=")] + [f"specimen.scale={s:g}"]
         deck = ranks.export(a.steps, sets, OUT / f"s{s:g}")
-        timed = ranks.run(deck, 1, False)
+        timed = ranks.run(deck, 1)
         row = {"scale": s, "spheres": packed["n_particles"], "bonds": packed["n_bonds"],
                "coordination": packed["coordination"], "pack_wall_s": packed["wall_s"], "pack_cpu_s": packed["cpu_s"],
                "pack_peak_rss_MB": packed["peak_rss_MB"], "steps": timed["steps"], "loop_s": timed["loop_s"],
@@ -110,7 +107,7 @@ def write(rows: list[dict], nsteps: int, load) -> None:
     # the time per step is not a clean power law (bench/plugin_speed.md); the largest size's
     # throughput held constant is the other bound
     flat_h = PAPER / rows[-1]["particle_steps_per_s"] * steps / 3600.0
-    data = {"case": {"scene": ranks.SCENE, "overrides": ranks.SETS[1:] + [OUTPUT], "steps": nsteps},
+    data = {"case": {"scene": ranks.SCENE, "overrides": ranks.SETS[1:], "steps": nsteps},
             "load_average": list(load), "sizes": rows, "fits": fits,
             "projection": {
                 "spheres": PAPER, "strain_rate": PAPER_RATE, "final_strain": FINAL_STRAIN,
