@@ -13,6 +13,12 @@ import math
 import numpy as np
 
 
+def _each(f, x) -> np.ndarray:
+    """f applied to every element of x (same shape)."""
+    x = np.asarray(x, dtype=float)
+    return np.array([f(v) for v in x.ravel().tolist()], dtype=float).reshape(x.shape)
+
+
 def cube(x) -> np.ndarray:
     """x^3 (the C library's pow: what NumPy gives without AVX-512)."""
     return power(x, 3.0)
@@ -20,15 +26,12 @@ def cube(x) -> np.ndarray:
 
 def power(x, y: float) -> np.ndarray:
     """x^y elementwise (y a scalar)."""
-    x = np.asarray(x, dtype=float)
-    return np.array([math.pow(v, y) for v in x.ravel().tolist()], dtype=float).reshape(x.shape)
+    return _each(lambda v: math.pow(v, y), x)
 
 
 def exp(x) -> np.ndarray:
-    x = np.asarray(x, dtype=float)
-    return np.array([math.exp(v) for v in x.ravel().tolist()], dtype=float).reshape(x.shape)
+    return _each(math.exp, x)
 
 
 def log(x) -> np.ndarray:
-    x = np.asarray(x, dtype=float)
-    return np.array([math.log(v) for v in x.ravel().tolist()], dtype=float).reshape(x.shape)
+    return _each(math.log, x)

@@ -19,14 +19,18 @@ INPUTS = ("import sys, numpy as np; from lmpdem.model.scene import element_mass;
           "sys.stdout.write(element_mass(r, 2500.0, 3).tobytes().hex() + ' ' + d.tobytes().hex())")
 
 
+def both_ways(code: str) -> tuple[str, str]:
+    """What ``code`` prints in a fresh interpreter, with NumPy's native kernels and with its
+    AVX-512 ones switched off."""
+    return tuple(subprocess.run([sys.executable, "-c", code], env=dict(os.environ, **env), capture_output=True,
+                                text=True, check=True).stdout
+                 for env in ({}, {"NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL"}))
+
+
 def test_the_same_bits_with_and_without_numpys_avx512_kernels():
-    out = {}
-    for name, env in (("native", {}), ("no_avx512", {"NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL"})):
-        proc = subprocess.run([sys.executable, "-c", INPUTS], env=dict(os.environ, **env),
-                              capture_output=True, text=True, check=True)
-        out[name] = proc.stdout
-    assert out["native"] == out["no_avx512"]
-    masses, diameters = (bytes.fromhex(h) for h in out["native"].split())
+    native, no_avx512 = both_ways(INPUTS)
+    assert native == no_avx512
+    masses, diameters = (bytes.fromhex(h) for h in native.split())
     r = np.random.default_rng(3).uniform(5e-4, 6e-3, 4096)
     assert masses == (4.0 / 3.0 * np.pi * np.array([math.pow(v, 3) for v in r]) * 2500.0).tobytes()
     assert len(diameters) > 8 * 100
@@ -49,8 +53,5 @@ PACKING = ("import hashlib, os, sys, tempfile; os.environ['LMPDEM_CACHE'] = temp
 
 def test_a_generated_packing_is_the_same_with_and_without_numpys_avx512_kernels():
     from helpers import ROOT
-    code = PACKING.format(tests=str(ROOT / "tests"))
-    out = [subprocess.run([sys.executable, "-c", code], env=dict(os.environ, **env), capture_output=True,
-                          text=True, check=True).stdout
-           for env in ({}, {"NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL"})]
-    assert len(out[0]) == 64 and out[0] == out[1]
+    native, no_avx512 = both_ways(PACKING.format(tests=str(ROOT / "tests")))
+    assert len(native) == 64 and native == no_avx512
