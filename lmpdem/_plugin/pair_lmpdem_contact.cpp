@@ -20,6 +20,20 @@
 using namespace LAMMPS_NS;
 using namespace LMPDEM;
 
+static inline void add3(double *a, const V3 &b)
+{
+  a[0] += b.x;
+  a[1] += b.y;
+  a[2] += b.z;
+}
+
+static inline void sub3(double *a, const V3 &b)
+{
+  a[0] -= b.x;
+  a[1] -= b.y;
+  a[2] -= b.z;
+}
+
 static const char *FIX_ID = "LMPDEM_CONTACT_HISTORY";
 static const char *HIST_NAME = "lmpdem_contact_hist";
 static const char *ACC_NAME = "lmpdem_contact_acc";
@@ -32,7 +46,7 @@ PairLmpdemContact::PairLmpdemContact(LAMMPS *_lmp) :
   restartinfo = 1;
   writedata = 1;
   finitecutflag = 1;
-  // forces go to owned atoms only (full list); f.r over ghosts would be wrong across
+  // forces go to owned atoms only (newton off); f.r over ghosts would be wrong across
   // periodic images, so the virial is tallied pair by pair
   no_virial_fdotr_compute = 1;
   for (double &c : cur) c = 0.0;
@@ -108,11 +122,11 @@ void PairLmpdemContact::init_style()
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "pair_style lmpdem/contact requires atom attributes radius, omega, torque");
   if (!comm->ghost_velocity) error->all(FLERR, "pair_style lmpdem/contact requires comm_modify vel yes");
-
-  // Full size-based list: every owned atom sees all its neighbours and keeps its own copy of
-  // each contact's history, so nothing has to be communicated and both owners of a contact
-  // across ranks compute it identically (in the lower-tag-first orientation).
-  neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_SIZE);
+  // Half size-based list without newton (whatever newton_pair says): every owned atom keeps
+  // its own copy of each contact's history, so nothing has to be communicated, and both owners
+  // of a contact across ranks compute it identically (in the lower-tag-first orientation).
+  // No force goes to ghost atoms, so with newton_pair on LAMMPS sends zeros back each step.
+  neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_NEWTON_OFF);
 
   // largest radius per type sets the type-pair cutoff (size lists then prune by R_i + R_j)
   const int n = atom->ntypes + 1;
@@ -128,7 +142,6 @@ void PairLmpdemContact::init_style()
   ensure_property_fix(lmp, FIX_ID, names, ncols, 2, idx, fresh);
   idx_hist = idx[0];
   idx_acc = idx[1];
-  used.assign(maxslots + 1, 0);
   ncount_stamp = -1;
   cand_stamp = -1;
 }
@@ -185,7 +198,6 @@ void PairLmpdemContact::compute(int eflag, int vflag)
   const tagint *tag = atom->tag;
   double **hist = atom->darray[idx_hist];
   double **acc = atom->darray[idx_acc];
-  char *usedk = used.data();
 
   const bool advance = !update->setupflag;
   const bool energy = energy_wanted(lmp, eflag_global);
@@ -209,19 +221,27 @@ void PairLmpdemContact::compute(int eflag, int vflag)
     ncount_stamp = neighbor->ncalls;
   }
   int *ncnt = ncount.data();
+  // which slots this call saw touching (per local atom), to erase the others afterwards
+  if ((int) nseen.size() < nlocal) {
+    nseen.resize(ncount.size());
+    seen.resize(ncount.size() * (size_t) maxslots);
+  }
+  int *nsn = nseen.data();
+  for (int i = 0; i < nlocal; i++) {
+    nsn[i] = 0;
+    if (ncnt[i]) memset(&seen[(size_t) i * maxslots], 0, ncnt[i]);
+  }
 
+  // Half list without newton: a pair of two owned atoms is listed once, a pair with a ghost on
+  // each rank that owns one of them.  One evaluation serves both atoms' copies of the history
+  // and both forces where both are owned here; with a ghost, only the owned side.
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    double *h = hist[i];
-    const int nc0 = ncnt[i];
-    int nc = nc0;
-    for (int k = 0; k < nc; k++) usedk[k] = 0;
     const int *jlist = cand.data() + cand_off[ii];
     const int jnum = cand_off[ii + 1] - cand_off[ii];
     const double *xi = x[i];
     const double radi = radius[i];
     const tagint tagi = tag[i];
-    int nseen = 0;
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj];
@@ -229,40 +249,22 @@ void PairLmpdemContact::compute(int eflag, int vflag)
       const double radsum = radi + radius[j];
       if (dx * dx + dy * dy + dz * dz >= radsum * radsum) continue;
 
-      const double tj = static_cast<double>(tag[j]);
-      int s = -1;
-      for (int k = 0; k < nc; k++)
-        if (h[1 + NS * k + S_TAG] == tj) {
-          s = k;
-          break;
-        }
-
+      const bool j_owned = j < nlocal;
       const bool i_is_A = tagi < tag[j];
       const int iA = i_is_A ? i : j, iB = i_is_A ? j : i;
       Geometry g;
       geometry(x[iA], x[iB], radius[iA], radius[iB], g);
 
-      double *hs;
+      bool fresh, fresh_j;    // both copies hold the same history: i's is read
+      double *hi = contact_slot(i, tag[j], hist[i], fresh);
+      double *hj = j_owned ? contact_slot(j, tagi, hist[j], fresh_j) : nullptr;
       V3 fs, np;
-      if (s < 0) {
-        if (nc == maxslots)
-          error->one(FLERR,
-                     "pair lmpdem/contact: atom {} has more than {} contacts; raise "
-                     "'pair_style lmpdem/contact slots N'",
-                     tag[i], maxslots);
-        s = nc++;
-        hs = h + 1 + NS * s;
-        hs[S_TAG] = tj;
+      if (fresh) {
         fs = {0.0, 0.0, 0.0};
         np = g.n;
       } else {
-        hs = h + 1 + NS * s;
-        fs = load3(hs + S_FS);
-        np = load3(hs + S_NPREV);
-      }
-      if (!usedk[s]) {    // (a periodic image of the same partner reuses its slot)
-        usedk[s] = 1;
-        nseen++;
+        fs = load3(hi + S_FS);
+        np = load3(hi + S_NPREV);
       }
 
       const int ti = type[iA], tjj = type[iB];
@@ -275,52 +277,51 @@ void PairLmpdemContact::compute(int eflag, int vflag)
         advance_shear(g, v[iA], v[iB], omega[iA], omega[iB], ks, dt, fs, np, &fprev);
         drop = cap_shear(fs, fn * tanmu[ti][tjj], ks, fprev);
       }
-      store3(hs + S_FS, fs);
-      store3(hs + S_NPREV, np);
+      store3(hi + S_FS, fs);
+      store3(hi + S_NPREV, np);
+      if (hj) {
+        store3(hj + S_FS, fs);
+        store3(hj + S_NPREV, np);
+      }
 
       V3 fB, tA, tB;
       contact_forces(g, fn, fs, fB, tA, tB);
-      V3 fi;
-      double *ti_ = torque[i];
-      if (i_is_A) {
-        fi = {-fB.x, -fB.y, -fB.z};
-        ti_[0] += tA.x;
-        ti_[1] += tA.y;
-        ti_[2] += tA.z;
-      } else {
-        fi = fB;
-        ti_[0] += tB.x;
-        ti_[1] += tB.y;
-        ti_[2] += tB.z;
+      const V3 fi = i_is_A ? V3{-fB.x, -fB.y, -fB.z} : fB;
+      const V3 &ti_ = i_is_A ? tA : tB;
+      add3(f[i], fi);
+      add3(torque[i], ti_);
+      if (j_owned) {
+        sub3(f[j], fi);
+        add3(torque[j], i_is_A ? tB : tA);
       }
-      double *fi_ = f[i];
-      fi_[0] += fi.x;
-      fi_[1] += fi.y;
-      fi_[2] += fi.z;
 
-      if (i_is_A) {    // each contact is tallied once, by the owner of its lower-tag atom
+      // each contact is tallied once: here if its lower-tag atom is owned here
+      const bool tally = j_owned || i_is_A;
+      if (tally) {
         cur_n += 1.0;
-        if (drop != 0.0) acc[i][0] += drop;
+        if (drop != 0.0) acc[iA][0] += drop;
       }
-      if ((i_is_A && energy) || evflag) {
+      if ((tally && energy) || evflag) {
         const double en = spring_energy(fn * fn, kn);
         const double es = spring_energy(dot(fs, fs), ks);
-        if (i_is_A && energy) {
+        if (tally && energy) {
           cur_en += en;
           cur_es += es;
         }
-        if (evflag) ev_tally_xyz_full(i, en + es, 0.0, fi.x, fi.y, fi.z, -dx, -dy, -dz);
+        if (evflag) ev_tally_xyz(i, j, nlocal, 0, en + es, 0.0, fi.x, fi.y, fi.z, -dx, -dy, -dz);
       }
     }
+  }
 
-    // contacts not seen in this call have opened (or their partner is gone): erase them
-    if (nseen == nc) {    // all slots in use were seen (the common case): nothing to erase
-      if (nc != nc0) h[0] = ncnt[i] = nc;
-      continue;
-    }
+  // contacts not seen in this call have opened (or their partner is gone): erase them
+  for (int i = 0; i < nlocal; i++) {
+    const int nc = ncnt[i];
+    if (nsn[i] == nc) continue;    // all slots in use were seen (the common case)
+    double *h = hist[i];
+    const char *sk = &seen[(size_t) i * maxslots];
     int keep = 0;
     for (int k = 0; k < nc; k++) {
-      if (!usedk[k]) continue;
+      if (!sk[k]) continue;
       if (k != keep) memcpy(h + 1 + NS * keep, h + 1 + NS * k, sizeof(double) * NS);
       keep++;
     }
@@ -333,6 +334,33 @@ void PairLmpdemContact::compute(int eflag, int vflag)
     energy_step = update->ntimestep;
   }
   cur[2] = cur_n;
+}
+
+// The history slot of local atom i for its contact with `partner`, marked as seen; a new
+// slot holding the partner's tag (fresh = true) when the contact is new.  (A periodic image of
+// the same partner shares the slot.)
+double *PairLmpdemContact::contact_slot(int i, tagint partner, double *h, bool &fresh)
+{
+  const double tj = static_cast<double>(partner);
+  const int nc = ncount[i];
+  int s = 0;
+  while (s < nc && h[1 + NS * s + S_TAG] != tj) s++;
+  fresh = s == nc;
+  if (fresh) {
+    if (nc == maxslots)
+      error->one(FLERR,
+                 "pair lmpdem/contact: atom {} has more than {} contacts; raise "
+                 "'pair_style lmpdem/contact slots N'",
+                 atom->tag[i], maxslots);
+    h[0] = ncount[i] = nc + 1;
+    h[1 + NS * s + S_TAG] = tj;
+  }
+  char &mark = seen[(size_t) i * maxslots + s];
+  if (!mark) {
+    mark = 1;
+    nseen[i]++;
+  }
+  return h + 1 + NS * s;
 }
 
 // One row per contact touching at the last force evaluation, each contact once (on the rank
@@ -449,5 +477,7 @@ void PairLmpdemContact::write_data_all(FILE *fp)
 
 double PairLmpdemContact::memory_usage()
 {
-  return Pair::memory_usage() + (double) maxslots * sizeof(char);
+  return Pair::memory_usage() + (double) seen.capacity() +
+         (double) sizeof(int) *
+             (ncount.capacity() + nseen.capacity() + cand.capacity() + cand_off.capacity());
 }

@@ -43,8 +43,9 @@ class PairLmpdemContact : public Pair {
   int idx_hist, idx_acc;
   double cur[3];
   bigint energy_step;    // step of the last evaluation that tallied cur[0], cur[1]
-  std::vector<char> used;
   std::vector<int> ncount;    // slots in use per local atom (mirror of history column 0)
+  std::vector<int> nseen;     // slots seen touching in this call, per local atom
+  std::vector<char> seen;     // per local atom and slot: seen touching in this call
   bigint ncount_stamp;        // neighbor->ncalls when ncount was filled
   // The neighbour list without its bonded entries (most of it in a bonded packing), in list
   // order: cand[cand_off[ii] ..] for ilist[ii].  Rebuilt after a list build or a bond removal.
@@ -52,6 +53,7 @@ class PairLmpdemContact : public Pair {
   bigint cand_stamp;
   long cand_epoch;
   void build_candidates();
+  double *contact_slot(int i, tagint partner, double *h, bool &fresh);
 
   void allocate();
 };

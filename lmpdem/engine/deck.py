@@ -46,9 +46,9 @@ class Resume:
 
 
 #: what a restart file holds, so a resumed deck does not say it again (LAMMPS refuses or
-#: warns otherwise): the system definition and the special-bond weights
-_RESTORED = ("units ", "dimension ", "boundary ", "atom_style ", "newton ", "special_bonds ",
-             "read_data ")
+#: warns otherwise): the system definition and the special-bond weights.  Not ``newton``:
+#: read_restart keeps the input's newton_pair (default on), so the resumed deck says it again.
+_RESTORED = ("units ", "dimension ", "boundary ", "atom_style ", "special_bonds ", "read_data ")
 
 
 def resumed_header(entries: list[str], restart: str) -> list[str]:

@@ -4,7 +4,7 @@ import pytest
 
 from lmpdem import Model
 from lmpdem import Hold, Move, Simulation, Stage
-from lmpdem.engine.deck import Run, build
+from lmpdem.engine.deck import Resume, Run, build
 from lmpdem.verify.two_spheres import pair_scene
 
 
@@ -34,13 +34,17 @@ def test_granular_types_one_per_radius_and_mass_from_density_column():
 
 
 def test_newton_pair_off_only_where_no_force_goes_to_ghost_atoms():
-    """pair lmpdem/contact (full list) adds forces to owned atoms only, so its decks skip the
-    reverse communication; pair_style granular (half list) needs it."""
+    """pair lmpdem/contact (its list without newton) adds forces to owned atoms only, so its
+    decks skip the reverse communication; pair_style granular (half list, newton) needs it.
+    read_restart keeps the input's newton_pair, so a resumed deck says it before the restart."""
     scene = pair_scene()
     plugin = build(scene, Model(), [Stage(1)]).entries
     granular = build(scene, Model(bond_law="bpm-python"), [Stage(1)]).entries
     assert "newton off off" in plugin and "newton on off" not in plugin
     assert "newton on off" in granular
+    resumed = [e for e in build(scene, Model(), [Stage(1)], resume=Resume("state.restart", 0, 0)).entries
+               if isinstance(e, str)]
+    assert resumed.index("newton off off") < resumed.index("read_restart state.restart")
 
 
 def _flower(n_petals=30, bonded=(), roles=None):

@@ -133,11 +133,11 @@ def run_lmp(deck: str, workdir: Path, nprocs=1, timeout=120):
 
 
 def cluster_data(path, n=(6, 6, 6), spacing=2.0e-3, seed_phase=12.9898, diagonals=True,
-                 rmean=0.995e-3, ramp=0.004e-3):
+                 rmean=0.995e-3, ramp=0.004e-3, bonded=True):
     """Write a LAMMPS data file of a bonded lattice cluster (deterministic, no RNG): radii
     rmean +- ramp on a 2 mm lattice (default 0.991-0.999 mm: bonded neighbours start with small
     gaps; rmean 1 mm gives overlaps and gaps).  Type 2 = bottom and top
-    layers (plates).  Returns (natoms, nbonds)."""
+    layers (plates).  bonded=False: no bonds.  Returns (natoms, nbonds)."""
     nx, ny, nz = n
     idx = {}
     atoms = []
@@ -149,8 +149,8 @@ def cluster_data(path, n=(6, 6, 6), spacing=2.0e-3, seed_phase=12.9898, diagonal
                 r = rmean + ramp * math.sin(seed_phase * tag)
                 typ = 2 if k in (0, nz - 1) else 1
                 atoms.append((tag, typ, 2 * r, RHO, i * spacing, j * spacing, k * spacing))
-    offsets = [(1, 0, 0), (0, 1, 0), (0, 0, 1)]
-    if diagonals:
+    offsets = [(1, 0, 0), (0, 1, 0), (0, 0, 1)] if bonded else []
+    if diagonals and bonded:
         offsets += [(1, 1, 0), (1, -1, 0), (1, 0, 1), (1, 0, -1), (0, 1, 1), (0, 1, -1)]
     bonds = []
     for (i, j, k), a in idx.items():
@@ -165,8 +165,9 @@ def cluster_data(path, n=(6, 6, 6), spacing=2.0e-3, seed_phase=12.9898, diagonal
              f"{lo} {hi[2]} zlo zhi", "", "Atoms # bpm/sphere", ""]
     # bpm/sphere data line: id molecule type diameter density x y z
     lines += [f"{t} 0 {ty} {d!r} {rho!r} {x!r} {y!r} {z!r}" for t, ty, d, rho, x, y, z in atoms]
-    lines += ["", "Bonds", ""]
-    lines += [f"{m + 1} 1 {a} {b}" for m, (a, b) in enumerate(bonds)]
+    if bonds:
+        lines += ["", "Bonds", ""]
+        lines += [f"{m + 1} 1 {a} {b}" for m, (a, b) in enumerate(bonds)]
     Path(path).write_text("\n".join(lines) + "\n")
     return len(atoms), len(bonds)
 

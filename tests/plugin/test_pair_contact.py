@@ -4,7 +4,8 @@ integrated): forces follow from the prescribed motion, tolerance 1e-9 relative (
 import numpy as np
 import pytest
 
-from plugin_helpers import KN, KS, RA, RB, TANMU, new_lammps, per_atom, tallies, two_spheres
+from plugin_helpers import (EC, KN, KS, NUC, RA, RB, TANMU, header, new_lammps, per_atom, tallies,
+                            two_spheres)
 
 RTOL = 1e-9
 
@@ -109,3 +110,81 @@ def test_contact_local_is_empty_for_a_bonded_pair(L):
     L.commands_list(["compute cl all lmpdem/contact/local",
                      "fix ma all move linear 0 0 0 units box", "run 1"])
     assert _contact_rows(L).shape == (0, 4)
+
+
+def spreading_pack(L, newton="on off"):
+    """125 unbonded spheres (diameters 2 mm +- 1 %) on a 2 mm lattice, spinning: the
+    overlapping pairs push apart, contacts slide, open and new ones close; neighbour lists
+    are rebuilt and atoms sorted every step."""
+    L.commands_list([c if not c.startswith("newton") else f"newton {newton}"
+                     for c in header(dim=3, half_box=0.01, ntypes=1)])
+    L.commands_list([
+        "lattice sc 0.002 origin 0.5 0.5 0.5",
+        "region pack block -2 3 -2 3 -2 3 units lattice",
+        "create_atoms 1 region pack",
+        "variable d atom 2e-3*(1+0.01*sin(7.1*id))",
+        "set group all diameter v_d",
+        "set group all density 2500",
+        "variable wx atom 2e4*sin(id*3.3)",
+        "variable wy atom 2e4*sin(id*5.7)",
+        "variable wz atom 2e4*sin(id*1.9)",
+        "set group all omega v_wx v_wy v_wz",
+        "pair_style lmpdem/contact",
+        f"pair_coeff * * {EC} {NUC} {TANMU}",
+        "compute cc all lmpdem/contact",
+        "neigh_modify every 1 delay 0 check no",
+        "atom_modify sort 1 0.002",
+        "timestep 1e-8",
+        "fix integ all nve/sphere",
+        "thermo_style custom step c_cc[4]",
+        "run 0",
+    ])
+
+
+def contact_history(L):
+    """{(tag, partner tag): (F_s, previous normal)} from every atom's slots, as stored."""
+    h = per_atom(L, "d2_lmpdem_contact_hist")
+    out = {}
+    for i, row in enumerate(h):
+        nc = int(row[0])
+        assert not row[1 + 7 * nc:].any()                   # slots past the count are clear
+        for k in range(nc):
+            s = row[1 + 7 * k: 8 + 7 * k]
+            key = (i + 1, int(s[0]))
+            assert key not in out                           # one slot per partner
+            out[key] = tuple(s[1:])
+    return out
+
+
+def test_each_contact_once_for_both_atoms(L):
+    """The list holds each pair once and one evaluation acts on both atoms: the forces sum to
+    zero and so do the moments (torque + x cross f: both lever arms end at one contact point),
+    every contact's two history copies are identical, and it is counted once."""
+    spreading_pack(L)
+    n0 = tallies(L, "cc")["n_contacts"]
+    L.command("run 400")
+    t = tallies(L, "cc")
+    assert n0 > 150 and 0 < t["n_contacts"] < n0           # contacts opened, some remain
+    assert t["D_friction"] > 0.0                            # and slid
+    x, f, tq = per_atom(L, "x"), per_atom(L, "f"), per_atom(L, "torque")
+    assert np.abs(f.sum(axis=0)).max() <= 1e-12 * np.abs(f).sum()
+    moment = tq + np.cross(x, f)
+    assert np.abs(moment.sum(axis=0)).max() <= 1e-12 * np.abs(moment).sum()
+    hist = contact_history(L)
+    assert len(hist) == 2 * t["n_contacts"]
+    for (a, b), values in hist.items():
+        assert hist[(b, a)] == values
+
+
+def test_newton_pair_setting_changes_nothing():
+    """The style asks for its list without newton whatever newton_pair says: on or off, the
+    same bits."""
+    runs = []
+    for newton in ("on off", "off off"):
+        L = new_lammps()
+        spreading_pack(L, newton)
+        L.command("run 300")
+        runs.append([per_atom(L, k) for k in ("x", "v", "omega", "f", "torque")])
+        L.close()
+    for a, b in zip(*runs):
+        assert np.array_equal(a, b)

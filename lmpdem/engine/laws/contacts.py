@@ -77,8 +77,8 @@ class PluginContact(ContactLaw):
     """lmpdem/contact: K_n from the actual radii, the bond's tangential law, Coulomb friction."""
 
     name = "plugin"
-    # full neighbour list, forces on owned atoms only: nothing to send back, and with newton_bond
-    # off too LAMMPS skips the reverse communication (one exchange and one wait per step)
+    # required by the style (half list without newton: forces on owned atoms only, nothing to
+    # send back; with newton_bond off too LAMMPS skips the reverse communication of every step)
     newton_pair = "off"
 
     def pair_style(self, stages):
