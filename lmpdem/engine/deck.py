@@ -14,6 +14,7 @@ import numpy as np
 
 from ..errors import ParameterError, check_choice
 from ..model.scene import Scene, sphere_volume
+from . import ghosts
 from .laws import AtomTypes, Laws, pick
 from .laws.records import _g
 from .operations import Operation, Stage
@@ -145,6 +146,8 @@ def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | 
     bond_types, bond_coeffs, files = laws.bond.types_and_coeffs()
     n_bond_types = int(bond_types.max()) if scene.n_bonds else 0
     data = _data_file(scene, types, bond_types, lo, hi, n_bond_types)
+    ghost_setup, ghost_reach = ghosts.commands(scene.positions, scene.radii, scene.bonds, skin,
+                                               fixed_radii=not model.dynamic_radius, fmt=_g)
 
     e: list = [
         "units si",
@@ -154,15 +157,14 @@ def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | 
         "atom_modify map array",
         f"newton {laws.contact.newton_pair} off",   # newton_bond off: every rank sees all bonds of its atoms
         # ghost atoms must carry velocities (contacts, damping) and reach across any bond
-        f"comm_modify vel yes cutoff {_g(2.2 * rmax + skin)}",
-        f"neighbor {_g(skin)} bin",
-        "neigh_modify every 1 delay 0 check yes",
+        *ghost_setup,
         # bonded pairs: no pair force while bonded (the bond carries compression and tension)
         "special_bonds lj 0 1 1 coul 1 1 1",
         # lmpdem's styles and energy tallies (the file sits next to the deck)
         f"plugin load ./{PLUGIN_FILE}",  # dlopen() searches no folder for a bare name
         laws.contact.pair_style(stages),
         f"read_data {DATA_NAME}",
+        *ghost_reach,
     ]
     if scene.n_bonds:
         # bond styles with history create their fix at bond_style time: the box must exist

@@ -45,12 +45,15 @@ def thermo(log):
 
 
 @pytest.mark.mpi
-def test_one_and_two_ranks_agree_before_the_first_break(tmp_path):
+@pytest.mark.parametrize("sets", [(), ("specimen.bond_range=1.8",)], ids=["touching", "bond_range_1.8"])
+def test_one_and_two_ranks_agree_before_the_first_break(tmp_path, sets):
+    """Also with bonds up to 1.8 (R_A + R_B) long, which the ghost atoms must reach (a reach
+    set by the radii alone stopped the 2-rank run with 'Bond atoms missing')."""
     scene = tmp_path / "s.toml"
     scene.write_text(SCENE)
     deck = tmp_path / "deck"
-    subprocess.run([sys.executable, "-m", "lmpdem.cli", "export", str(scene), "-o", str(deck)],
-                   check=True, capture_output=True)
+    subprocess.run([sys.executable, "-m", "lmpdem.cli", "export", str(scene), "-o", str(deck),
+                    *(x for s in sets for x in ("--set", s))], check=True, capture_output=True)
     lmp, mpiexec = runtime.lmp_executable(), runtime.mpiexec_executable()
     out = {}
     for n in (1, 2):
