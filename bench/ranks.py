@@ -1,6 +1,7 @@
 """1 against 2 MPI ranks on one 3D specimen of 30 000+ spheres (issue 12): parallel efficiency
-of the exported deck under `mpiexec -n N lmp`, with and without `balance`, and with the
-`newton on off` of earlier decks (forces sent back from ghost atoms every step).
+of the exported deck under `mpiexec -n N lmp`, with and without `balance`, and with what earlier
+decks did: one ghost reach for every grain (now one per size collection) and `newton on off`
+(forces sent back from ghost atoms every step).
 
 Specimen: the paper's 3D compression cube scaled to 65 mm (inputs/compression_3d.toml,
 specimen.scale 0.65: about 34 000 spheres, d 1/2/12 mm), packed once (cached), compressed at
@@ -57,19 +58,29 @@ def _before_loading(text: str, line: str) -> str:
     return head + f"\n{line}" + sep + tail
 
 
+def _one_reach(text: str) -> str:
+    """The deck with one ghost reach for every grain (its largest collection's) and bin-sorted
+    lists, as lmpdem's decks were before the collections of lmpdem/engine/ghosts.py."""
+    reach = max(float(v) for v in re.findall(r"cutoff/multi \d+ (\S+)", text))
+    text = re.sub(r"^comm_modify cutoff/multi .*\n", "", text, flags=re.M)
+    text = re.sub(r"^(neighbor \S+) multi$", r"\1 bin", text, flags=re.M)
+    text = re.sub(r" collection/interval .*$", "", text, flags=re.M)
+    return text.replace("comm_modify mode multi vel yes", f"comm_modify vel yes cutoff {reach!r}")
+
+
 # what each variant changes in the exported deck
 EDITS = {"balance": lambda t: _before_loading(t, BALANCE),
          "newton on off": lambda t: re.sub(r"^newton .*$", "newton on off", t, count=1, flags=re.M),
-         # probes: a ghost cutoff 8 % shorter (the neighbour cutoff 2 R_max + skin), the cut across
-         # the loading axis, the cut balanced by neighbour counts instead of atom counts
-         "comm cutoff 12.2 mm": lambda t: re.sub(r"^comm_modify vel yes cutoff \S+", "comm_modify vel yes cutoff 0.0122",
-                                                 t, count=1, flags=re.M),
+         "one ghost reach": _one_reach,
+         # probes: the cut across the loading axis, the cut balanced by neighbour counts instead
+         # of atom counts
          "processors 1 1 2": lambda t: re.sub(r"^(newton .*)$", r"\1\nprocessors 1 1 2", t, count=1, flags=re.M),
          "balance weight neigh": lambda t: _before_loading(t, "balance 1.0 shift xyz 20 1.0 weight neigh 1.0")}
 VARIANTS = {"1 rank": (1, ()), "2 ranks": (2, ()), "2 ranks + balance": (2, ("balance",)),
+            "2 ranks, one ghost reach": (2, ("one ghost reach",)),
             "2 ranks, newton on off": (2, ("newton on off",))}
 PAIR = "two 1-rank runs at once"
-PROBES = {f"2 ranks, {e}": (2, (e,)) for e in ("comm cutoff 12.2 mm", "processors 1 1 2", "balance weight neigh")}
+PROBES = {f"2 ranks, {e}": (2, (e,)) for e in ("processors 1 1 2", "balance weight neigh")}
 
 
 def export(steps: int, sets=SETS, out: Path = OUT) -> Path:
