@@ -85,7 +85,8 @@ def _run(args) -> int:
     else:
         spec = scenefile.load(args.scene, args.set)
         out = check_output(args.output or Path(args.scene).with_suffix(".h5").name,
-                           inputs=[args.scene, *spec.input_files()], overwrite=args.overwrite)
+                           inputs=[args.scene, *spec.input_files()], overwrite=args.overwrite,
+                           remove=rank() == 0)
     spec.check_ranks(world_size())
     test = spec.uniaxial_test(progress=_packing_progress)
     for w in test.warnings():
@@ -366,9 +367,16 @@ def main(argv=None) -> int:
     except Exception as exc:
         if debug:
             raise
-        _say(f"lmpdem: internal error: {type(exc).__name__}: {exc} (rerun with --debug, or "
-             "LMPDEM_DEBUG=1, for the traceback; please report it)")
+        # from whichever rank it happened on: the other ranks may not have it
+        where = f" (rank {rank()})" if world_size() > 1 else ""
+        print(f"lmpdem: internal error{where}: {type(exc).__name__}: {exc} (rerun with --debug, "
+              "or LMPDEM_DEBUG=1, for the traceback; please report it)", file=sys.stderr, flush=True)
         return EXIT_INTERNAL
+    finally:
+        if world_size() > 1:
+            from .engine.runtime import finalize_mpi
+
+            finalize_mpi()
 
 
 if __name__ == "__main__":

@@ -8,6 +8,7 @@ environment variables set (docs/plugin.md).
 from __future__ import annotations
 
 import ctypes
+import gc
 import os
 import shutil
 import sys
@@ -70,6 +71,24 @@ def lammps_module():
             f"found lammps.__version__ = {getattr(lammps, '__version__', None)}"
         )
     return lammps
+
+
+def finalize_mpi() -> None:
+    """End MPI in this process if LAMMPS started it and nothing ended it.  Once, at exit, on
+    every rank of an MPI launch, after the last LAMMPS instance is closed: MPICH's launcher
+    takes a rank that exits without MPI_Finalize for a failed one and kills the ranks still
+    running (a finished 2-rank run then exited with status 9, its other rank cut off)."""
+    if "lammps" not in sys.modules:
+        return
+    gc.collect()    # LAMMPS instances nobody holds close now, while MPI still runs
+    mpi = ctypes.CDLL(None)
+    if not hasattr(mpi, "MPI_Finalize"):
+        return
+    started, ended = ctypes.c_int(0), ctypes.c_int(0)
+    mpi.MPI_Initialized(ctypes.byref(started))
+    mpi.MPI_Finalized(ctypes.byref(ended))
+    if started.value and not ended.value:
+        mpi.MPI_Finalize()
 
 
 def new_lammps(args: list[str] | None = None, comm=None):

@@ -9,10 +9,12 @@ from pathlib import Path
 from ..errors import ParameterError
 
 
-def check_output(path, inputs=(), overwrite: bool = False, resume: bool = False) -> Path:
+def check_output(path, inputs=(), overwrite: bool = False, resume: bool = False,
+                 remove: bool = True) -> Path:
     """The results file ``path``, checked: not one of ``inputs``, not a folder, in a writable
     folder, and (unless ``overwrite`` or ``resume``) not already there.  With ``overwrite`` the
-    old file and its run folder (``path`` with suffix .run) are removed."""
+    old file and its run folder (``path`` with suffix .run) are removed, where ``remove`` (one
+    rank of an MPI run: the others only check)."""
     out = Path(path)
     for src in inputs:
         if src is not None and Path(src).exists() and out.resolve() == Path(src).resolve():
@@ -34,8 +36,7 @@ def check_output(path, inputs=(), overwrite: bool = False, resume: bool = False)
     if out.exists() and not overwrite:
         raise ParameterError(f"-o {out}: exists; pass --overwrite to replace it (and its run "
                              f"folder {out.with_suffix('.run')}) or choose another name")
-    if overwrite:
-        if out.exists():
-            out.unlink()
+    if overwrite and remove:
+        out.unlink(missing_ok=True)
         shutil.rmtree(out.with_suffix(".run"), ignore_errors=True)
     return out

@@ -89,15 +89,17 @@ def mpirun(n, *args, env=None):
 @pytest.mark.mpi
 def test_an_mpi_run_behaves_like_one_run(tmp_path):
     """Under mpiexec -n 2 (and with a packing made there: a fresh cache) one header, one JSON
-    document, a complete file with every atom, bond and contact in its snapshots."""
+    document, a complete file with every atom, bond and contact in its snapshots, exit status 0
+    (every rank ends MPI before it exits)."""
     import json
     import os
 
     from lmpdem import read_results
 
     env = dict(os.environ, LMPDEM_CACHE=str(tmp_path / "cache"))
-    out = mpirun(2, "run", DEMO, "-o", tmp_path / "m.h5", "--json", "--set", "output.progress=false",
-                 env=env)
+    (tmp_path / "m.h5").write_text("an earlier file")            # replaced once, by rank 0
+    out = mpirun(2, "run", DEMO, "-o", tmp_path / "m.h5", "--overwrite", "--json", "--set",
+                 "output.progress=false", env=env)
     assert out.returncode == 0, out.stderr
     assert out.stderr.count("lmpdem run:") == 1
     d = json.loads(out.stdout)                      # exactly one document

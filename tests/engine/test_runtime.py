@@ -2,6 +2,8 @@
 import subprocess
 import sys
 
+import pytest
+
 from lmpdem.verify import run_case
 
 
@@ -20,3 +22,35 @@ def test_repeated_bonded_instances_in_one_process_agree():
     second = run_case("bond_shear_break_compressed")
     assert first.details["step"] == second.details["step"]
     assert first.simulated == second.simulated
+
+
+FINISH_LATE = """
+import sys, time
+from lmpdem.engine import runtime
+lmp = runtime.new_lammps()
+rank = lmp.extract_setting("world_rank")
+lmp.close()
+if rank == 1:
+    time.sleep(1.0)            # still working when rank 0 is done
+if sys.argv[1] == "finalize":
+    runtime.finalize_mpi()
+print("done", rank, flush=True)
+"""
+
+
+@pytest.mark.mpi
+def test_a_rank_that_finishes_late_is_not_cut_off(tmp_path):
+    """Without MPI_Finalize MPICH's launcher ends the job when rank 0 exits: rank 1's last
+    second is lost.  finalize_mpi() (what the CLI calls at exit under MPI) waits for it."""
+    from lmpdem.engine import runtime
+
+    script = tmp_path / "late.py"
+    script.write_text(FINISH_LATE)
+    out = {}
+    for how in ("exit", "finalize"):
+        p = subprocess.run([str(runtime.mpiexec_executable()), "-n", "2", sys.executable, str(script), how],
+                           capture_output=True, text=True, timeout=120)
+        out[how] = p
+    assert "done 1" not in out["exit"].stdout           # the failure this guards against
+    assert out["finalize"].returncode == 0
+    assert sorted(out["finalize"].stdout.split("\n")[:2]) == ["done 0", "done 1"]

@@ -49,37 +49,46 @@ def test_lanes_equal_scalar_cluster(tmp_path, nuc):
         assert lanes[2] == scalar[2], kernel
 
 
-def _lattice_deck(kernel):
+def _lattice_deck(kernel, cohesion=140e6, shift=0.0, steps=300):
+    """The lattice deck; the top layer moved sideways at `shift` m/s as well."""
+    press = lattice_press(0.05).replace("move linear 0 0 -0.05", f"move linear {shift} 0 -0.05")
     return (f"plugin load {runtime.plugin_path()}\n" + lattice_setup(2) + f"""
 bond_style lmpdem/cohfrict kernel {kernel}
-bond_coeff 1 {EC} {NUC} {TANMU} 25e6 140e6
+bond_coeff 1 {EC} {NUC} {TANMU} 25e6 {cohesion}
 pair_style lmpdem/contact
 pair_coeff * * {EC} {NUC} {TANMU}
 compute cb all lmpdem/bond
 compute cc all lmpdem/contact
-""" + lattice_press(0.05) + """
+""" + press + f"""
 thermo 100
 thermo_style custom step pe ebond c_cb[1] c_cb[2]
-run 300
+run {steps}
 write_dump all custom final.dump id x y z vx vy vz omegax omegay omegaz fx fy fz modify sort id format float %.17g
-print "$(c_cb[1]:%.17g) $(c_cb[2]:%.17g) $(c_cb[5]) $(c_cc[1]:%.17g) $(bonds)" file tallies.txt screen no
+print "$(c_cb[1]:%.17g) $(c_cb[2]:%.17g) $(c_cb[5]) $(c_cc[1]:%.17g) $(bonds) $(c_cb[6]) $(c_cb[4]:%.17g)" file tallies.txt screen no
 """)
 
 
-def test_lanes_equal_scalar_lattice(tmp_path):
+@pytest.mark.parametrize("case", ["intact", "sliding"])
+def test_lanes_equal_scalar_lattice(tmp_path, case):
     """6x6x6 lattice with face diagonals: fixed bottom plate (zero spins), thermo every 100
-    steps (energy steps take the scalar path)."""
+    steps (energy steps take the scalar path).  "sliding": weak cohesion (C = 0.5 MPa) and the
+    top layer also moved sideways, so that bonds break in shear and go on sliding under
+    pressure (capped and not) for thousands of steps."""
     def write(p):
-        cluster_data(p, n=(6, 6, 6), diagonals=True)
+        cluster_data(p, n=(6, 6, 6), diagonals=True, **({} if case == "intact" else dict(rmean=1e-3, ramp=8e-7)))
 
+    args = {} if case == "intact" else dict(cohesion=0.5e6, shift=0.2, steps=3000)
     out = {}
     for k in ["scalar"] + KERNELS:
-        deck = _lattice_deck(k)
+        deck = _lattice_deck(k, **args)
         w = tmp_path / k
         w.mkdir()
         write(w / "cluster.data")
         run_lmp(deck, w)
         out[k] = (read_dump(w / "final.dump"), (w / "tallies.txt").read_text())
+    t = out["scalar"][1].split()
+    if case == "sliding":
+        assert float(t[5]) > 50 and float(t[6]) > 0.0     # sliding bonds at the end, their friction
     for k in KERNELS:
         assert np.array_equal(out[k][0], out["scalar"][0]), k
         assert out[k][1] == out["scalar"][1], k
