@@ -10,30 +10,18 @@ import sys
 import warnings
 from pathlib import Path
 
+from .engine.runtime import finalize_mpi, launch_rank, launch_size
 from .errors import Interrupted, LmpdemError, ParameterError
 from .run.summary import format_summary
 
 EXIT_INTERNAL, EXIT_USER, EXIT_INCOMPLETE, EXIT_INTERRUPTED = 1, 2, 3, 130
 
 
-def rank() -> int:
-    """This process's MPI rank (launchers say it in the environment; 0 without MPI)."""
-    for var in ("PMI_RANK", "OMPI_COMM_WORLD_RANK", "PMIX_RANK"):
-        if var in os.environ:
-            return int(os.environ[var])
-    return 0
-
-
-def world_size() -> int:
-    for var in ("PMI_SIZE", "OMPI_COMM_WORLD_SIZE"):
-        if var in os.environ:
-            return int(os.environ[var])
-    return 1
 
 
 def _say(line: str) -> None:
     """One line on stderr, from rank 0 only."""
-    if rank() == 0:
+    if launch_rank() == 0:
         print(line, file=sys.stderr, flush=True)
 
 
@@ -86,8 +74,8 @@ def _run(args) -> int:
         spec = scenefile.load(args.scene, args.set)
         out = check_output(args.output or Path(args.scene).with_suffix(".h5").name,
                            inputs=[args.scene, *spec.input_files()], overwrite=args.overwrite,
-                           remove=rank() == 0)
-    spec.check_ranks(world_size())
+                           remove=launch_rank() == 0)
+    spec.check_ranks(launch_size())
     test = spec.uniaxial_test(progress=_packing_progress)
     for w in test.warnings():
         if args.strict:
@@ -97,7 +85,7 @@ def _run(args) -> int:
          f"dt = {test.model.timestep:.4g} s, {test.total_steps} steps -> {out}"
          + (" (resumed)" if args.resume else ""))
     summary = test.run(out, resume=args.resume)
-    if rank() == 0:
+    if launch_rank() == 0:
         print(json.dumps(json_safe(summary), indent=2) if args.json else format_summary(summary))
     return 0 if summary["complete"] else EXIT_INCOMPLETE
 
@@ -368,14 +356,12 @@ def main(argv=None) -> int:
         if debug:
             raise
         # from whichever rank it happened on: the other ranks may not have it
-        where = f" (rank {rank()})" if world_size() > 1 else ""
+        where = f" (rank {launch_rank()})" if launch_size() > 1 else ""
         print(f"lmpdem: internal error{where}: {type(exc).__name__}: {exc} (rerun with --debug, "
               "or LMPDEM_DEBUG=1, for the traceback; please report it)", file=sys.stderr, flush=True)
         return EXIT_INTERNAL
     finally:
-        if world_size() > 1:
-            from .engine.runtime import finalize_mpi
-
+        if launch_size() > 1:
             finalize_mpi()
 
 

@@ -8,7 +8,7 @@ while it exists (it breaks in tension at a stretch of micrometres; a sliding bon
 grains part).  One reach for every atom is set by the largest pair, so with radii spanning a
 factor of 12 every small grain within two large radii of a rank's boundary is sent each step.
 Collections of grains by diameter (bounds doubling from the smallest) give each its own reach:
-on the paper's grading about 37 % fewer ghosts and Comm 0.93 -> 0.53 s of a 6 s 2-rank loop
+on the paper's grading 39 % fewer ghosts and Comm 0.77 -> 0.59 s of a 6.6 s 2-rank loop
 (bench/plugin_speed.md, "Ghost atoms by size").  Run on one rank, nothing is communicated and
 the lists hold the same pairs."""
 from __future__ import annotations

@@ -73,6 +73,22 @@ def lammps_module():
     return lammps
 
 
+def launch_rank() -> int:
+    """This process's rank in its MPI launch, from the launcher's environment (0 without one)."""
+    for var in ("PMI_RANK", "OMPI_COMM_WORLD_RANK", "PMIX_RANK"):
+        if var in os.environ:
+            return int(os.environ[var])
+    return 0
+
+
+def launch_size() -> int:
+    """The number of processes of this process's MPI launch, from the launcher's environment."""
+    for var in ("PMI_SIZE", "OMPI_COMM_WORLD_SIZE"):
+        if var in os.environ:
+            return int(os.environ[var])
+    return 1
+
+
 def finalize_mpi() -> None:
     """End MPI in this process if LAMMPS started it and nothing ended it.  Once, at exit, on
     every rank of an MPI launch, after the last LAMMPS instance is closed: MPICH's launcher

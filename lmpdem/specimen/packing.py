@@ -29,6 +29,7 @@ import numpy as np
 
 from .. import portable
 from ..engine.deck import Model
+from ..engine.runtime import launch_rank, launch_size
 from ..errors import LmpdemError, LmpdemWarning
 from ..params import check, param
 from .geometry import Outline
@@ -155,7 +156,7 @@ def pack(outline: Outline, diameters: np.ndarray, material: Material,
         cached = _read_cache(path, len(diameters))
         if cached is not None:
             return cached
-    if mpi_world() > 1:
+    if launch_size() > 1:
         return _pack_beside_mpi(outline, diameters, material, settings, path)
     result = _settle(outline, diameters, material, settings, workdir, progress)
     if settings.cache:
@@ -248,21 +249,6 @@ def _settling_program(outline, pos, radii, s0, n_grow, material, settings):
     return scene, model, stages, walls
 
 
-def mpi_world() -> int:
-    """The size of the MPI job this process belongs to, from the launcher's environment."""
-    for var in ("PMI_SIZE", "OMPI_COMM_WORLD_SIZE"):
-        if var in os.environ:
-            return int(os.environ[var])
-    return 1
-
-
-def _mpi_rank() -> int:
-    for var in ("PMI_RANK", "OMPI_COMM_WORLD_RANK", "PMIX_RANK"):
-        if var in os.environ:
-            return int(os.environ[var])
-    return 0
-
-
 def _pack_beside_mpi(outline, diameters, material, settings, path: Path) -> Packing:
     """Under mpiexec the packing is made by one single-rank process that rank 0 starts, and
     every rank reads it from the cache: LAMMPS' growing-radius atom style fails across ranks
@@ -274,7 +260,7 @@ def _pack_beside_mpi(outline, diameters, material, settings, path: Path) -> Pack
     # named for this MPI job (its ranks share the launcher's proxy as parent process)
     job = path.with_suffix(f".{os.getppid()}.job")
     failed = path.with_suffix(f".{os.getppid()}.failed")
-    if _mpi_rank() == 0:
+    if launch_rank() == 0:
         job.write_bytes(pickle.dumps((outline, diameters, material, dataclasses.replace(settings, cache=True))))
         env = {k: v for k, v in os.environ.items() if not k.startswith(("PMI", "OMPI", "PMIX", "HYDRA", "MPI"))}
         done = subprocess.run([sys.executable, "-m", "lmpdem.specimen.pack_worker", str(job)], env=env)
