@@ -5,6 +5,7 @@ against the headers shipped in the `lammps` wheel (pinned in pyproject.toml) and
 `mpich` wheel (docs/plugin.md has the compiler line and why it needs no link step).  Symbols resolve
 at load time against the already loaded liblammps.so / libmpi.so, so nothing is linked here.
 """
+import hashlib
 import os
 import shlex
 import subprocess
@@ -46,6 +47,9 @@ class BuildPlugin(build_ext):
         ]
         print(" ".join(cmd), file=sys.stderr)
         subprocess.check_call(cmd)
+        # the digest lmpdem checks before loading the plugin (engine.runtime.plugin_path)
+        digest = hashlib.sha256(out.read_bytes()).hexdigest()
+        out.with_name(out.name + ".sha256").write_text(digest + "\n")
 
 
 setup(

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
 import warnings
 from pathlib import Path
@@ -15,8 +16,6 @@ from .errors import Interrupted, LmpdemError, ParameterError
 from .run.summary import format_summary
 
 EXIT_INTERNAL, EXIT_USER, EXIT_INCOMPLETE, EXIT_INTERRUPTED = 1, 2, 3, 130
-
-
 
 
 def _say(line: str) -> None:
@@ -51,9 +50,12 @@ def _export(args) -> int:
     from .io import scenefile
     from .io.export import export_deck
 
+    from .io.outputs import check_folder_target
+
     spec = scenefile.load(args.scene, args.set)
+    check_folder_target(args.output, spec.inputs())   # before packing
     d = spec.deck()
-    path, note = export_deck(d, args.output)
+    path, note = export_deck(d, args.output, spec.inputs())
     print(f"wrote {path} ({len(d.commands)} commands, {d.meta.n_particles} particles, "
           f"{d.meta.n_bonds} bonds); "
           f"run it with: lmp -in {path.name}  (in {path.parent})")
@@ -65,6 +67,7 @@ def _export(args) -> int:
 def _run(args) -> int:
     from .io import scenefile
     from .io.outputs import check_output
+    from .run.folder import RunFolder
     from .run.summary import json_safe
 
     if args.resume:
@@ -73,21 +76,46 @@ def _run(args) -> int:
     else:
         spec = scenefile.load(args.scene, args.set)
         out = check_output(args.output or Path(args.scene).with_suffix(".h5").name,
-                           inputs=[args.scene, *spec.input_files()], overwrite=args.overwrite,
-                           remove=launch_rank() == 0)
+                           inputs=spec.inputs(), overwrite=args.overwrite)
     spec.check_ranks(launch_size())
-    test = spec.uniaxial_test(progress=_packing_progress)
-    for w in test.warnings():
-        if args.strict:
-            raise LmpdemError(f"{w} (--strict)")
-        _say(f"lmpdem: warning: {w}")
-    _say(f"lmpdem run: {test.scene.n_particles} particles, {test.scene.n_bonds} bonds, "
-         f"dt = {test.model.timestep:.4g} s, {test.total_steps} steps -> {out}"
-         + (" (resumed)" if args.resume else ""))
-    summary = test.run(out, resume=args.resume)
+    _check_limits(spec, args.force)
+    # the results file is locked from before the packing to the end of the run
+    with RunFolder(out, rank=launch_rank()) as folder:
+        test = spec.uniaxial_test(progress=_packing_progress)
+        for w in test.warnings(out):
+            if args.strict:
+                raise LmpdemError(f"{w} (--strict)")
+            _say(f"lmpdem: warning: {w}")
+        _say(f"lmpdem run: {test.scene.n_particles} particles, {test.scene.n_bonds} bonds, "
+             f"dt = {test.model.timestep:.4g} s, {test.total_steps} steps -> {out}"
+             + (" (resumed)" if args.resume else ""))
+        try:
+            summary = test.run(out, resume=args.resume, folder=folder)
+        except (KeyboardInterrupt, Interrupted) as exc:
+            raise Interrupted(str(exc) or "SIGINT", out) from None
     if launch_rank() == 0:
         print(json.dumps(json_safe(summary), indent=2) if args.json else format_summary(summary))
-    return 0 if summary["complete"] else EXIT_INCOMPLETE
+    doubt = summary.get("untrustworthy")
+    if doubt:
+        _say(f"lmpdem: {'error' if args.strict else 'warning'}: {out}: the run finished but its "
+             f"result is untrustworthy: {doubt}" + (" (--strict)" if args.strict else ""))
+    return 0 if summary["complete"] and not doubt else EXIT_INCOMPLETE
+
+
+def _check_limits(spec, force: bool) -> None:
+    """Refuse (or with --force: warn about) a scene beyond the documented limits of ``lmpdem
+    plan`` (steps, memory, wall time, particles, implausible materials), before anything is
+    packed or allocated."""
+    from .io.plan import limit_warnings, plan
+
+    if not spec.is_specimen:
+        return
+    found = limit_warnings(plan(spec))
+    if found and not force:
+        raise LmpdemError(f"{found[0]}" + (f" (and {len(found) - 1} more: lmpdem plan)" if len(found) > 1
+                                           else "") + "; --force runs it anyway")
+    for w in found:
+        _say(f"lmpdem: warning: {w} (--force)")
 
 
 def _summary(args) -> int:
@@ -95,13 +123,15 @@ def _summary(args) -> int:
 
     d = summary(args.results)
     print(json.dumps(json_safe(d), indent=2) if args.json else format_summary(d))
-    return 0 if d["complete"] and "error" not in d else EXIT_INCOMPLETE
+    return 0 if d["complete"] and "error" not in d and not d.get("untrustworthy") else EXIT_INCOMPLETE
 
 
 def _plot(args) -> int:
     from .analysis.plots import plot_all
+    from .io.outputs import check_folder_target
 
     strains = _strains(args.strains)
+    check_folder_target(args.output, [args.results])
     for f in plot_all(args.results, args.output, strains):
         print(f)
     return 0
@@ -109,7 +139,9 @@ def _plot(args) -> int:
 
 def _analyze(args) -> int:
     from .analysis.report import analyze
+    from .io.outputs import check_folder_target
 
+    check_folder_target(args.output, [args.results])
     sections = [_section(text) for text in args.section or []]
     numbers, files = analyze(args.results, args.output, args.strain or None, sections or None,
                              args.profile_strain)
@@ -136,25 +168,34 @@ def _plan(args) -> int:
     from .io import scenefile
     from .io.plan import plan
 
+    from .io.plan import limit_warnings
+
     spec = scenefile.load(args.scene, args.set)
     d = plan(spec)
+    d["warnings"] = limit_warnings(d)
     if args.json:
         print(json.dumps(d, indent=2))
     else:
         for k, v in d.items():
-            print(f"{k:>40}: {v:.4g}" if isinstance(v, float) else f"{k:>40}: {v}")
+            if k != "warnings":
+                print(f"{k:>40}: {v:.4g}" if isinstance(v, float) else f"{k:>40}: {v}")
+        for w in d["warnings"]:
+            _say(f"lmpdem: warning: {w}")
     return 0
 
 
 def _export_packing(args) -> int:
     from .errors import ParameterError
     from .io import scenefile
+    from .io.outputs import check_file_target
     from .io.packing_files import export_packing
     from .specimen.builder import build_specimen
 
     spec = scenefile.load(args.scene, args.set)
     if not spec.is_specimen:
         raise ParameterError(f"[{spec.test_scene}] is a test scene: export-packing needs a specimen")
+    check_file_target(args.output, spec.inputs())   # before packing
+    Path(args.output).parent.mkdir(parents=True, exist_ok=True)
     specimen = build_specimen(spec.specimen_spec())
     path = export_packing(specimen, args.output, args.format)
     print(f"wrote {path} ({specimen.scene.n_particles} spheres)")
@@ -162,8 +203,10 @@ def _export_packing(args) -> int:
 
 
 def _export_vtk(args) -> int:
+    from .io.outputs import check_folder_target
     from .io.vtk import export_vtk
 
+    check_folder_target(args.output, [args.results])
     written = export_vtk(args.results, args.output)
     print(f"wrote {len(written) - 2} snapshots to {args.output}: {written[-2]} (ParaView), "
           f"{written[-1]} (OVITO, MDAnalysis)")
@@ -255,8 +298,9 @@ def _add_study_parser(sub) -> None:
 
 def _demo(args) -> int:
     from .demo import run_demo
+    from .io.outputs import check_folder_target
 
-    return run_demo(Path(args.output))
+    return run_demo(check_folder_target(args.output))
 
 
 def _schema(args) -> int:
@@ -289,7 +333,10 @@ def _add_scene_parsers(sub) -> None:
     r.add_argument("--overwrite", action="store_true", help="replace an existing results file")
     r.add_argument("--resume", action="store_true", help="continue the run of results file SCENE "
                    "from its last checkpoint")
-    r.add_argument("--strict", action="store_true", help="refuse to run on any warning")
+    r.add_argument("--strict", action="store_true", help="refuse to run on any warning, and make "
+                   "an untrustworthy result an error")
+    r.add_argument("--force", action="store_true", help="run a scene beyond the limits of "
+                   "`lmpdem plan` (steps, memory, wall time, particles) anyway")
     r.set_defaults(fn=_run)
 
     pn = sub.add_parser("plan", help="estimate particles, bonds, time step, steps, memory, time")
@@ -333,10 +380,36 @@ def _add_results_parsers(sub) -> None:
     an.set_defaults(fn=_analyze)
 
 
+class _Parser(argparse.ArgumentParser):
+    """Usage errors as one line, like every other error (exit 2)."""
+
+    def error(self, message):
+        _say(f"lmpdem: error: {message} (see {self.prog} --help)")
+        sys.exit(EXIT_USER)
+
+
+def _sigterm(signum, frame):
+    raise Interrupted(signal.Signals(signum).name)
+
+
+def _interrupted_line(exc) -> str:
+    """What an interruption left: the results file's record, or nothing written."""
+    from .run.results import read
+
+    what = str(exc.args[0]) if exc.args and exc.args[0] else "SIGINT"
+    out = exc.args[1] if len(exc.args) > 1 else None
+    try:
+        recorded = out is not None and read(out).attrs.get("status") == "interrupted"
+    except LmpdemError:
+        recorded = False
+    return f"lmpdem: interrupted ({what}); " + (f"{out} says so and keeps what was written" if recorded
+                                                 else "no results file was written")
+
+
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="lmpdem", description=__doc__)
+    p = _Parser(prog="lmpdem", description=__doc__)
     p.add_argument("--debug", action="store_true", help="show the traceback of an internal error")
-    sub = p.add_subparsers(dest="cmd", required=True)
+    sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
     _add_scene_parsers(sub)
     _add_results_parsers(sub)
     _add_export_parsers(sub)
@@ -344,13 +417,15 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
     debug = args.debug or bool(os.environ.get("LMPDEM_DEBUG"))
     warnings.showwarning = lambda message, *a, **k: _say(f"lmpdem: warning: {message}")
+    # SIGTERM ends any command as Ctrl-C does: files closed, temporary folders removed, exit 130
+    signal.signal(signal.SIGTERM, _sigterm)
     try:
         return args.fn(args)
     except LmpdemError as exc:
         _say(f"lmpdem: error: {exc}")
         return EXIT_USER
     except (KeyboardInterrupt, Interrupted) as exc:
-        _say(f"lmpdem: interrupted ({exc or 'SIGINT'}); a results file says so and keeps what was written")
+        _say(_interrupted_line(exc))
         return EXIT_INTERRUPTED
     except Exception as exc:
         if debug:

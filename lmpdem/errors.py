@@ -15,6 +15,11 @@ class ParameterError(LmpdemError, ValueError):
     """A parameter is outside its allowed range (the message names both)."""
 
 
+class DiskFull(LmpdemError):
+    """The disk of a results file has no room for the next output: the run ends, its file
+    readable up to its last output (resumable from its last checkpoint once space is freed)."""
+
+
 class StabilityError(LmpdemError):
     """A time step above the stability limit of the scene."""
 

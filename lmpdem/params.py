@@ -137,8 +137,13 @@ def build(cls, section: str, table: dict, default=None):
     return cls(**values)
 
 
+#: the --set value that unsets a key (it takes its default again)
+UNSET = "none"
+
+
 def parse_override(text: str) -> tuple[list[str], Any]:
-    """``section.key=value`` (value in TOML syntax; bare words are strings)."""
+    """``section.key=value`` (value in TOML syntax; bare words are strings; ``none`` (any case):
+    the key's default, ``UNSET``)."""
     if "=" not in text:
         raise ParameterError(f"--set expects section.key=value, got {text!r}")
     path, raw = text.split("=", 1)
@@ -160,7 +165,10 @@ def apply_overrides(doc: dict, overrides) -> dict:
             node = node.setdefault(k, {})
             if not isinstance(node, dict):
                 raise ParameterError(f"--set {text!r}: '{k}' is not a section")
-        node[keys[-1]] = value
+        if isinstance(value, str) and value.lower() == UNSET:
+            node.pop(keys[-1], None)
+        else:
+            node[keys[-1]] = value
     return doc
 
 

@@ -20,7 +20,7 @@ def _plt():
 def plot_all(path, outdir, crack_strains=None) -> list[Path]:
     """Write the figures of results file ``path`` into ``outdir``; returns the files written."""
     plt = _plt()
-    r = read(path)
+    r = read(path).require(path, "plot")
     s = r.series
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)

@@ -124,7 +124,7 @@ def load(path) -> Record:
     ``output.snapshots`` if it holds no snapshot.  d50 and d_min come from the scene's grading;
     a run made through the API records none: then the median and the smallest diameter of the
     specimen's grains (by number; close to the grading's d50, not equal to it)."""
-    r = read(path)
+    r = read(path).require(path, "analyze")
     if not r.snapshots:
         raise ParameterError(f"{path} holds no snapshots: the micro-level analysis needs them; "
                              f"run it with {SNAPSHOT_HINT}")

@@ -20,7 +20,9 @@ from .laws.records import _g
 from .operations import Operation, Stage
 from .settings import Model, Timestep, resolve_timestep
 
-PLUGIN_FILE = "lmpdemplugin.so"     # copied next to every deck
+PLUGIN_FILE = "lmpdemplugin.so"     # copied next to an exported deck
+#: the deck's plugin line: an exported deck loads the copy beside it, the API the installed one
+PLUGIN_LINE = f"plugin load ./{PLUGIN_FILE}"   # dlopen() searches no folder for a bare name
 DATA_NAME = "scene.data"
 
 
@@ -161,7 +163,7 @@ def build(scene: Scene, model: Model, stages: list[Stage], outputs: list[str] | 
         # bonded pairs: no pair force while bonded (the bond carries compression and tension)
         "special_bonds lj 0 1 1 coul 1 1 1",
         # lmpdem's styles and energy tallies (the file sits next to the deck)
-        f"plugin load ./{PLUGIN_FILE}",  # dlopen() searches no folder for a bare name
+        PLUGIN_LINE,
         laws.contact.pair_style(stages),
         f"read_data {DATA_NAME}",
         *ghost_reach,

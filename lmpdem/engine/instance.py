@@ -69,10 +69,15 @@ class Engine:
 
     # -- commands -----------------------------------------------------------------------
     def command(self, line: str, where: str = "") -> None:
-        """Execute one LAMMPS command; ``where`` names its place in the deck for errors."""
+        """Execute one LAMMPS command; ``where`` names its place in the deck for errors.  The
+        deck's plugin line loads the installed, verified plugin (``runtime.plugin_path``),
+        never a file of that name in the run folder."""
+        from .deck import PLUGIN_LINE
+
+        executed = f'plugin load "{runtime.plugin_path()}"' if line == PLUGIN_LINE else line
         with working_directory(self.workdir):
             try:
-                self.lmp.command(line)
+                self.lmp.command(executed)
             except Exception as exc:  # the lammps module raises plain Exception
                 at = f" at {where}" if where else ""
                 raise LammpsError(f"LAMMPS stopped{at} `{line}`: {lammps_message(exc)}") from None

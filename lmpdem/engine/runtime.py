@@ -116,17 +116,36 @@ def new_lammps(args: list[str] | None = None, comm=None):
 
 
 def plugin_path() -> Path:
-    """Path of lmpdem's compiled LAMMPS plugin (bond/pair styles and energy fixes).
+    """Path of lmpdem's compiled LAMMPS plugin (bond/pair styles and energy fixes): the one
+    installed with the package, checked against the SHA-256 digest its build wrote beside it.
 
-    ``LMPDEM_PLUGIN`` overrides the location (for a plugin built elsewhere)."""
+    ``LMPDEM_PLUGIN`` overrides the location (for a plugin built elsewhere; not checked)."""
     env = os.environ.get("LMPDEM_PLUGIN")
-    path = Path(env) if env else Path(__file__).resolve().parents[1] / "_lib" / PLUGIN_NAME
+    path = Path(env).resolve() if env else Path(__file__).resolve().parents[1] / "_lib" / PLUGIN_NAME
     if not path.is_file():
         raise RuntimeSetupError(
             f"lmpdem's LAMMPS plugin is missing at {path}: reinstall the package "
             "(`pip install .` builds it with g++ against the lammps wheel's headers)"
         )
+    if not env:
+        st = path.stat()
+        _check_digest(path, st.st_mtime_ns, st.st_size)
     return path
+
+
+@lru_cache(maxsize=4)
+def _check_digest(path: Path, mtime_ns: int, size: int) -> None:
+    """The installed plugin is the file its build made (once per process and file version)."""
+    import hashlib
+
+    want = path.with_name(path.name + ".sha256")
+    if not want.is_file():
+        raise RuntimeSetupError(f"lmpdem's LAMMPS plugin {path} has no digest file ({want.name}) "
+                                "beside it: reinstall the package")
+    got = hashlib.sha256(path.read_bytes()).hexdigest()
+    if want.read_text().split()[:1] != [got]:
+        raise RuntimeSetupError(f"lmpdem's LAMMPS plugin {path} does not match the digest its "
+                                f"build wrote ({want.name}): reinstall the package")
 
 
 def _venv_tool(name: str, what: str) -> Path:

@@ -9,14 +9,14 @@ equals one ``run`` command.
 """
 from __future__ import annotations
 
-import shutil
+import os
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
 from . import deck as deckmod
-from .deck import PLUGIN_FILE, Deck, Resume, Run
+from .deck import Deck, Resume, Run
 from .instance import Engine
 from .laws import BondState, BreakEvent
 from .operations import Stage
@@ -165,16 +165,30 @@ class Simulation:
                 return
 
 
-def write_files(deck: Deck, directory: Path) -> None:
-    """Data file, included files and a copy of lmpdem's plugin, next to each other."""
-    from .runtime import plugin_path
-
+def write_files(deck: Deck, directory: Path) -> list[Path]:
+    """The data file and included files of ``deck`` in ``directory`` (the plugin is loaded from
+    the installed package: ``Engine``); returns their paths.  Each is written to a new file and
+    renamed over its name, so a symbolic link planted there is replaced, never written through."""
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
-    (directory / deckmod.DATA_NAME).write_text(deck.data)
-    target = directory / PLUGIN_FILE
-    src = plugin_path()
-    if not target.exists() or target.stat().st_mtime < src.stat().st_mtime:
-        shutil.copy2(src, target)
-    for name, text in deck.files.items():
-        (directory / name).write_text(text)
+    written = []
+    for name, text in {deckmod.DATA_NAME: deck.data, **deck.files}.items():
+        written.append(replace_file(directory / name, text.encode()))
+    return written
+
+
+def default_mode(fd: int) -> None:
+    """Give a file made by ``mkstemp`` (mode 0600) the mode a plain ``open()`` would."""
+    umask = os.umask(0)
+    os.umask(umask)
+    os.fchmod(fd, 0o666 & ~umask)
+
+
+def replace_file(path: Path, data: bytes) -> Path:
+    """Write ``data`` to ``path`` through a new file renamed over it (atomic, link-safe)."""
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    default_mode(fd)
+    with open(fd, "wb") as f:
+        f.write(data)
+    Path(tmp).replace(path)
+    return path

@@ -11,17 +11,24 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..engine.deck import Deck
-from ..engine.simulation import write_files
+from ..engine.deck import PLUGIN_FILE, Deck
+from ..engine.runtime import plugin_path
+from ..engine.simulation import replace_file, write_files
 
 DECK_NAME = "in.lmpdem"
 
 
-def export_deck(deck: Deck, directory) -> tuple[Path, str]:
-    """Write ``in.lmpdem`` and everything it needs into ``directory``; returns the deck's path
-    and the law's note on how to run it (empty if ``lmp -in in.lmpdem`` is all)."""
-    out = Path(directory)
+def export_deck(deck: Deck, directory, inputs=()) -> tuple[Path, str]:
+    """Write ``in.lmpdem`` and everything it needs into ``directory`` (never over one of
+    ``inputs``, the files the export read); returns the deck's path and the law's note on how
+    to run it (empty if ``lmp -in in.lmpdem`` is all)."""
+    from ..engine.deck import DATA_NAME
+    from .outputs import check_file_target, check_folder_target
+
+    out = check_folder_target(directory, inputs)
+    for name in (DECK_NAME, PLUGIN_FILE, DATA_NAME, *deck.files):
+        check_file_target(out / name, inputs)
     write_files(deck, out)
-    path = out / DECK_NAME
-    path.write_text(deck.text())
+    replace_file(out / PLUGIN_FILE, plugin_path().read_bytes())
+    path = replace_file(out / DECK_NAME, deck.text().encode())
     return path, deck.meta.laws.bond.export(out)

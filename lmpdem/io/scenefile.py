@@ -10,6 +10,7 @@ test scene; any other file describes a specimen.  docs/schema.md is ``schema_mar
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import json
 import tomllib
 from dataclasses import dataclass
@@ -169,7 +170,17 @@ class SceneSpec:
         specimen = build_specimen(spec, progress=progress)
         return UniaxialTest(specimen, self.loading(), self.model(), self.output(),
                             attrs={"scene": self.to_json(), "scene_source": self.source,
-                                   "scene_values": json.dumps(self.values, sort_keys=True)})
+                                   "scene_values": json.dumps(self.values, sort_keys=True),
+                                   "input_sha256": json.dumps(self.input_digests())})
+
+    def inputs(self) -> list[Path]:
+        """Every file the scene's commands read: the scene file itself and ``input_files``."""
+        return ([Path(self.source)] if self.source else []) + self.input_files()
+
+    def input_digests(self) -> dict[str, str]:
+        """SHA-256 of each file the scene reads (a resumed run must read the same data)."""
+        return {str(f): hashlib.sha256(f.read_bytes()).hexdigest() for f in self.input_files()
+                if f.is_file()}
 
     def input_files(self) -> list[Path]:
         """Files this scene reads besides the scene file (a run must not write over them)."""
@@ -223,17 +234,47 @@ def load(path, overrides=None) -> SceneSpec:
     return from_dict(params.apply_overrides(doc, overrides), source=str(path))
 
 
+#: keys a resumed run may set differently (they change nothing of the trajectory or the file)
+RESUME_FREE = (("output", "progress"),)
+
+
 def from_results(path, overrides=None) -> SceneSpec:
-    """The scene of a results file's run (what ``lmpdem run --resume`` continues); overrides
-    must leave it unchanged (the deck is checked)."""
+    """The scene of a results file's run (what ``lmpdem run --resume`` continues), checked
+    before anything is packed: the run is not complete, has a checkpoint, ``overrides`` change
+    nothing but ``RESUME_FREE`` keys, and the files the scene reads are unchanged (the deck
+    itself is checked again when the run starts)."""
     from ..run.results import read
 
     attrs = read(path).attrs
     if "scene_values" not in attrs:
-        raise ParameterError(f"{path}: written without its scene (not by `lmpdem run`); cannot resume it")
+        raise ParameterError(f"{path}: written without its scene (by the Python API, not `lmpdem "
+                             "run`): resume it from Python with test.run(path, resume=True)")
     doc = attrs["scene_values"]
-    return from_dict(params.apply_overrides(doc if isinstance(doc, dict) else json.loads(doc), overrides),
-                     source=attrs.get("scene_source", ""))
+    if not isinstance(doc, dict):
+        raise ParameterError(f"{path}: its scene record (scene_values) is damaged; cannot resume it")
+    source = attrs.get("scene_source", "")
+    base = from_dict(doc, source=source).full()
+    spec = from_dict(params.apply_overrides(doc, overrides), source=source)
+    changed = [f"{sec}.{k}" for sec, row in spec.full().items() for k, v in row.items()
+               if v != base[sec][k] and (sec, k) not in RESUME_FREE]
+    if changed:
+        raise ParameterError(f"{path}: the scene changed since this run started (--set changes "
+                             f"{', '.join(changed)}); a resumed run continues the same scene: start "
+                             "a new run for that")
+    if "checkpoint" not in attrs:
+        raise ParameterError(f"{path}: no checkpoint to resume from (output.checkpoint_every "
+                             "sets how often a run writes them)")
+    if attrs.get("complete"):
+        raise ParameterError(f"{path}: its run is complete ({attrs.get('stop_reason')}); nothing to resume")
+    recorded = attrs.get("input_sha256", {})
+    if not isinstance(recorded, dict):
+        raise ParameterError(f"{path}: its record of the input files (input_sha256) is damaged")
+    for name, digest in recorded.items():
+        now = spec.input_digests().get(name)
+        if now != digest:
+            raise ParameterError(f"{path}: its input {name} " + ("is missing" if now is None else
+                                 "changed since the run started") + "; a resumed run must read the same data")
+    return spec
 
 
 def from_dict(doc: dict, source: str = "") -> SceneSpec:

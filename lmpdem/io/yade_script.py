@@ -216,9 +216,12 @@ def _g(v) -> str:
     return repr(float(v))
 
 
-def write_yade(test, script, source: str = "") -> tuple[Path, list[str]]:
+def write_yade(test, script, source: str = "", inputs=()) -> tuple[Path, list[str]]:
     """Write the YADE script of ``test`` (``run.uniaxial.UniaxialTest``) and its sphere and
-    bond files beside it; returns the script's path and ``notes(test)``."""
+    bond files beside it; returns the script's path and ``notes(test)``.  None of the three may
+    be one of ``inputs`` (the files the export reads)."""
+    from .outputs import check_file_target
+
     if test.plates.model == "rigid":
         raise ParameterError("plates.model = 'rigid' has no YADE counterpart in export-yade: use "
                              "'grains' (the paper's free plate grains) or 'wall'")
@@ -226,6 +229,8 @@ def write_yade(test, script, source: str = "") -> tuple[Path, list[str]]:
     script.parent.mkdir(parents=True, exist_ok=True)
     stem = script.stem
     P = _params(test, stem)
+    for path in (script, script.parent / P["spheres"], script.parent / P["bonds"]):
+        check_file_target(path, inputs)
     sc = test.scene
     x, r, mass = sc.positions, sc.radii, sc.masses()
     inertia = inertia_factor(sc.dimension, sc.mass_2d) * mass * r**2
@@ -253,8 +258,12 @@ def write_yade(test, script, source: str = "") -> tuple[Path, list[str]]:
 
 
 def export_yade(spec, script) -> tuple[Path, list[str]]:
-    """``write_yade`` of a scene file's test (``io.scenefile.SceneSpec``; packs or reads the cache)."""
-    return write_yade(spec.uniaxial_test(), script, spec.source)
+    """``write_yade`` of a scene file's test (``io.scenefile.SceneSpec``; packs or reads the
+    cache), never over the scene file or the packing it imports."""
+    from .outputs import check_file_target
+
+    check_file_target(script, spec.inputs())   # before packing
+    return write_yade(spec.uniaxial_test(), script, spec.source, inputs=spec.inputs())
 
 
 def read_yade_results(path) -> dict:

@@ -14,7 +14,7 @@ import time
 
 from ..engine.deck import Resume
 from ..engine.triggers import Periodic, Scheduled
-from ..errors import ParameterError
+from ..errors import DiskFull, LmpdemError, ParameterError
 from ..model.scene import inertia_factor
 from .energy import EROT_COMPUTE
 from .loading import ADAPTIVE_FIX, ADAPTIVE_VELOCITY, PLATE_FIXES
@@ -170,7 +170,17 @@ class Checkpoint(Reporter):
         if row["step"] == sim.stage_start:   # nothing to resume at a stage's first step
             return
         name = self.NAMES[self.count % 2]
-        sim.engine.command(f"write_restart {name}")
+        path = sim.workdir / name
+        last = sim.workdir / self.NAMES[(self.count + 1) % 2]
+        run.file.guard(last.stat().st_size if last.is_file() else 0)   # room for one more
+        try:
+            sim.engine.command(f"write_restart {name}")
+        except LmpdemError as exc:
+            if "I/O error" not in str(exc):
+                raise
+            path.unlink(missing_ok=True)   # a partial file; the last checkpoint is the other one
+            raise DiskFull(f"no room for checkpoint {path} ({exc}); the results file holds the run "
+                           "up to its last output and checkpoint: free space, then resume it") from None
         self.count += 1
         record = {"step": int(row["step"]), "restart": name, "stage": sim.stage_index,
                   "stage_done": int(row["step"] - sim.stage_start)}

@@ -6,14 +6,18 @@ rank 0 writes.  ``read`` returns everything in a file.  SI units.
 """
 from __future__ import annotations
 
+import errno
 import json
+import os
+import shutil
+import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import ParameterError
+from ..errors import DiskFull, ParameterError
 
 SERIES_CHUNK = 256
 FLUSH_S = 1.0   # seconds of outputs a killed run may lose at most
@@ -22,7 +26,17 @@ MODE_CODE = {"tension": 1, "shear": 2}
 STATUSES = ("finished", "stopped", "failed", "interrupted")
 #: attributes written when a run ends (a resumed run removes them until it ends again)
 FINAL_ATTRS = ("status", "complete", "stop_reason", "error_type", "error_message", "error_step",
-               "wall_time_s", "steps", "energy_balance_error_max")
+               "wall_time_s", "steps", "energy_balance_error_max", "untrustworthy")
+#: bytes kept free on the results file's disk, for the final record and closing the file: a
+#: block is written only if this much stays free after it (a ballast file holds it meanwhile)
+RESERVE = 256 * 1024
+BYTES_PER_VALUE = 8
+HDF5_OVERHEAD = 16 * 1024   # metadata written with a block (B-tree nodes, object headers)
+
+
+def free_bytes(path) -> int:
+    """Free bytes on the file system of ``path`` (for this user)."""
+    return shutil.disk_usage(Path(path)).free
 
 
 class ResultsFile:
@@ -31,14 +45,27 @@ class ResultsFile:
     per-dataset bookkeeping cost 70 ms per output.
 
     ``resume``: the checkpoint record of an existing file (``checkpoint_of``) whose run goes on:
-    the file is opened for appending, cut back to what it held at that checkpoint."""
+    the file is opened for appending, cut back to what it held at that checkpoint.
 
-    def __init__(self, path, attrs: dict, rank: int = 0, resume: dict | None = None):
+    A new file is written under a temporary name beside ``path`` and replaces ``path`` (an
+    older file of that name, with ``--overwrite``) atomically at its first flush of output
+    rows: a run refused or failing before its first output leaves the old file as it was.
+    A full disk never corrupts what was flushed: a block is written only while ``RESERVE``
+    bytes stay free (held meanwhile by ``ballast``, a file in the run folder, released for the
+    final record); otherwise ``DiskFull`` is raised and the file still reads up to its last
+    flush."""
+
+    def __init__(self, path, attrs: dict, rank: int = 0, resume: dict | None = None,
+                 ballast: Path | None = None):
         import h5py
 
         self.rank = rank
-        self.path = path
+        self.final = Path(path)
+        self.path = self.final
+        self.kept_old = False   # the run ended before its first output: the old file stayed
+        self.dropped = 0        # rows held back that a full disk left no room for
         self.f = None
+        self._ballast = ballast
         self.n = 0            # rows recorded (written or held back)
         self.n_breaks = 0
         self.n_snap = 0
@@ -46,17 +73,24 @@ class ResultsFile:
         self._written = time.monotonic()
         if rank != 0:
             return
+        self._hold_ballast()
         if resume is not None:
             self._reopen(resume)
             return
+        from ..engine.simulation import default_mode
+
+        fd, tmp = tempfile.mkstemp(prefix=f".{self.final.name}.", suffix=".new", dir=self.final.parent)
+        default_mode(fd)
+        os.close(fd)
+        self.path = Path(tmp)
         # default (earliest) file format: no consistency flags, so a killed run stays readable
-        self.f = h5py.File(path, "w")
+        self.f = h5py.File(self.path, "w")
         for k, v in attrs.items():
             self.f.attrs[k] = v if isinstance(v, (int, float, str, np.ndarray)) else json.dumps(v)
         self.series = self.f.create_group("series")
         self.snapshots = self.f.create_group("snapshots")
         self.breaks = self.f.create_dataset(
-            "breaks", shape=(0,), maxshape=(None,), chunks=(SERIES_CHUNK,),
+            "breaks", shape=(0,), maxshape=(None,), chunks=(SERIES_CHUNK,), fletcher32=True,
             dtype=[("step", "i8"), ("time", "f8"), ("id_a", "i8"), ("id_b", "i8"), ("mode", "i1"),
                    ("x", "f8"), ("y", "f8"), ("z", "f8"), ("F_n", "f8"), ("F_s", "f8"),
                    ("energy", "f8")])
@@ -74,19 +108,89 @@ class ResultsFile:
         if time.monotonic() - self._written >= FLUSH_S:
             self.write()
 
-    def write(self):
-        """Write the rows and breaks held back and flush the file (a killed run's file holds
-        everything up to here)."""
+    def _hold_ballast(self) -> None:
+        if self._ballast is None:
+            return
+        have = self._ballast.stat().st_size if self._ballast.is_file() else 0
+        if have < RESERVE and free_bytes(self.final.parent) < RESERVE - have + RESERVE:
+            raise DiskFull(f"-o {self.final}: {free_bytes(self.final.parent) / 1e3:.0f} kB free "
+                           f"on its disk; a run needs at least {2 * RESERVE / 1e3:.0f} kB: free "
+                           "some space or write elsewhere")
+        with open(self._ballast, "wb") as f:
+            f.write(b"\0" * RESERVE)
+            f.flush()
+            os.fsync(f.fileno())
+
+    def release_ballast(self) -> None:
+        """Free the reserved space (for the final record, or because the run ends)."""
+        if self._ballast is not None:
+            self._ballast.unlink(missing_ok=True)
+
+    def _block_bytes(self, keys) -> int:
+        """Bytes the next block allocates: the series chunks it starts, the breaks, metadata."""
+        n0 = self.n - len(self._rows)
+        chunks = sum(-(-self.n // SERIES_CHUNK) - (-(-n0 // SERIES_CHUNK) if k in self._ds else 0)
+                     for k in keys)
+        breaks = -(-(self.n_breaks + len(self._new_breaks)) // SERIES_CHUNK) - -(-self.n_breaks // SERIES_CHUNK)
+        return ((chunks * BYTES_PER_VALUE + breaks * self.breaks.dtype.itemsize) * SERIES_CHUNK
+                + HDF5_OVERHEAD)
+
+    def guard(self, need: int) -> None:
+        """DiskFull unless ``need`` bytes can be written on the file's disk with RESERVE left
+        free (rank 0; the other ranks write nothing)."""
         if self.f is None:
             return
-        n0 = self.n - len(self._rows)
+        free = free_bytes(self.final.parent)
+        if free < need + RESERVE:
+            raise DiskFull(f"the disk of {self.final} is full ({free / 1e3:.0f} kB free, "
+                           f"{(need + RESERVE) / 1e3:.0f} kB needed for the next output); the file "
+                           "holds the run up to its last output: free space, then resume it "
+                           f"(lmpdem run {self.final} --resume) if it has a checkpoint")
+
+    def write(self, final: bool = False):
+        """Write the rows and breaks held back and flush the file (a killed run's file holds
+        everything up to here).  ``final``: the ballast is already released; rows that do not
+        fit are dropped rather than written into the last free bytes."""
+        if self.f is None:
+            return
+        if not (self._rows or self._new_breaks):
+            self.f.flush()
+            return self._place()
         keys = list(dict.fromkeys(k for row in self._rows for k in row))
+        try:
+            self.guard(self._block_bytes(keys))
+        except DiskFull:
+            if not final:
+                raise
+            self.dropped = len(self._rows)
+            self.n -= len(self._rows)
+            self._rows, self._new_breaks = [], []
+            return
+        try:
+            self._append(keys)
+        except OSError as exc:   # the disk filled between the check and the write
+            if exc.errno not in (errno.ENOSPC, errno.EDQUOT, None) and "space" not in str(exc):
+                raise
+            self.release_ballast()
+            self.f.flush()
+            raise DiskFull(f"the disk of {self.final} filled up while writing ({exc}); the file "
+                           "holds the run up to its last output") from None
+        self._place()
+
+    def _place(self) -> None:
+        """Move a new file over its final name once it holds output rows."""
+        if self.path != self.final and self.n > 0:
+            os.replace(self.path, self.final)
+            self.path = self.final
+
+    def _append(self, keys) -> None:
+        n0 = self.n - len(self._rows)
         for key in keys:
             ds = self._ds.get(key)
             if ds is None:
                 ds = self._ds[key] = self.series.create_dataset(
                     key, shape=(n0,), maxshape=(None,), chunks=(SERIES_CHUNK,), dtype="f8",
-                    fillvalue=np.nan)
+                    fillvalue=np.nan, fletcher32=True)
             ds.resize((self.n,))
             ds[n0:self.n] = [row.get(key, np.nan) for row in self._rows]
         for key, ds in self._ds.items():
@@ -114,11 +218,13 @@ class ResultsFile:
         if self.f is None:
             return
         self.write()
+        self.guard(sum(np.asarray(v).nbytes for v in arrays.values()) + HDF5_OVERHEAD)
         g = self.snapshots.require_group(f"{index:05d}")
         for k, v in attrs.items():
             g.attrs[k] = v
         for k, v in arrays.items():
-            g.create_dataset(k, data=v, compression="gzip", compression_opts=4)
+            g.create_dataset(k, data=v, compression="gzip", compression_opts=4,
+                             fletcher32=np.asarray(v).size > 0)
         self.f.flush()
 
     def _reopen(self, cp: dict):
@@ -157,14 +263,32 @@ class ResultsFile:
             return float("nan")
         return float(np.nanmax(self.series[key][: self.n]))
 
-    def finish(self, attrs: dict):
+    def write_last(self) -> None:
+        """The rows still held back, into the space the ballast held (what does not fit is
+        dropped: ``rows_dropped_disk_full``)."""
         if self.f is None:
             return
-        self.write()
+        self.release_ballast()
+        self.write(final=True)
+
+    def finish(self, attrs: dict):
+        """The final record (how the run ended)."""
+        if self.f is None:
+            return
+        self.write_last()
+        if self.dropped:
+            attrs = {**attrs, "rows_dropped_disk_full": self.dropped}
         for k, v in attrs.items():
             self.f.attrs[k] = v if isinstance(v, (int, float, str)) else json.dumps(v)
         self.f.close()
         self.f = None
+        if self.path != self.final:
+            if self.n > 0 or not self.final.exists():
+                os.replace(self.path, self.final)
+            else:   # ended before its first output: the old file is kept
+                self.path.unlink()
+                self.kept_old = True
+            self.path = self.final
 
 
 @dataclass
@@ -177,6 +301,15 @@ class Results:
     def __getitem__(self, key):
         return self.series[key]
 
+    def require(self, path, what: str, keys=("step", "strain", "stress")) -> "Results":
+        """These results, if they hold output rows of ``keys``; else ParameterError (``what``
+        needs them)."""
+        missing = [k for k in keys if len(self.series.get(k, ())) == 0]
+        if missing:
+            raise ParameterError(f"{path}: no output rows ({', '.join(missing)} missing; status "
+                                 f"{self.attrs.get('status', 'incomplete')}): nothing to {what}")
+        return self
+
 
 def _open(path):
     """An lmpdem results file, opened for reading; ParameterError naming the file otherwise."""
@@ -188,36 +321,61 @@ def _open(path):
     try:
         # no file lock: the file may be open for writing by a run still going on
         f = h5py.File(p, "r", locking=False)
-    except OSError as exc:
+    except DAMAGE as exc:
         raise ParameterError(f"{p}: not an HDF5 results file ({str(exc).split(',')[0]})") from None
-    if "lmpdem_version" not in f.attrs:
+    try:
+        ours = "lmpdem_version" in f.attrs
+    except DAMAGE as exc:
+        f.close()
+        raise damaged(p, exc) from None
+    if not ours:
         f.close()
         raise ParameterError(f"{p}: not an lmpdem results file (no lmpdem_version attribute)")
     return f
 
 
+#: what h5py raises on a damaged file (a checksum that fails, a broken B-tree, a bad header)
+DAMAGE = (OSError, KeyError, ValueError, RuntimeError, TypeError, IndexError)
+
+
+def damaged(path, exc) -> ParameterError:
+    """The one-line error for a results file whose bytes are damaged."""
+    text = str(exc).split("\n")[0][:160] or type(exc).__name__
+    return ParameterError(f"{path}: the results file is damaged ({text}); rerun it, or resume it "
+                          "from its checkpoint if it has one")
+
+
 def read(path) -> Results:
-    """Everything in a results file (also one of a run that was killed: up to its last flush)."""
-    with _open(path) as f:
-        attrs = {}
-        for k, v in f.attrs.items():
-            if isinstance(v, bytes):
-                v = v.decode()
-            if isinstance(v, str) and v[:1] in "{[":
-                try:
-                    v = json.loads(v)
-                except ValueError:
-                    pass
-            attrs[k] = v.item() if isinstance(v, np.generic) else v
-        series = {k: np.array(f["series"][k]) for k in f["series"]} if "series" in f else {}
-        n = min((len(v) for v in series.values()), default=0)
-        series = {k: v[:n] for k, v in series.items()}
-        breaks = np.array(f["breaks"]) if "breaks" in f else np.zeros(0)
-        snaps = []
-        if "snapshots" in f:
-            for name in sorted(f["snapshots"]):
-                g = f["snapshots"][name]
-                snaps.append({"attrs": dict(g.attrs), **{k: np.array(g[k]) for k in g}})
+    """Everything in a results file (also one of a run that was killed: up to its last flush);
+    ParameterError naming the file if it is damaged (every dataset carries a checksum)."""
+    f = _open(path)
+    try:
+        with f:
+            return _read(f)
+    except DAMAGE as exc:
+        raise damaged(path, exc) from None
+
+
+def _read(f) -> Results:
+    attrs = {}
+    for k, v in f.attrs.items():
+        if isinstance(v, bytes):
+            v = v.decode()
+        if isinstance(v, str) and v[:1] in "{[":
+            try:
+                v = json.loads(v)
+            except ValueError:
+                pass
+        attrs[k] = v.item() if isinstance(v, np.generic) else v
+    series = {k: np.array(f["series"][k]) for k in f["series"]} if "series" in f else {}
+    n = min((len(v) for v in series.values()), default=0)
+    series = {k: v[:n] for k, v in series.items()}
+    breaks = np.array(f["breaks"]) if "breaks" in f else np.zeros(0)
+    snaps = []
+    if "snapshots" in f:
+        for name in sorted(f["snapshots"]):
+            g = f["snapshots"][name]
+            snaps.append({"attrs": dict(g.attrs), **{k: np.array(g[k]) for k in g}})
     return Results(attrs, series, breaks, snaps)
 
 
@@ -225,5 +383,12 @@ def checkpoint_of(path) -> dict | None:
     """The last checkpoint record of a results file (None if it has none)."""
     with _open(path) as f:
         raw = f.attrs.get("checkpoint")
-    return None if raw is None else json.loads(raw)
-
+    if raw is None:
+        return None
+    try:
+        record = json.loads(raw)
+        if not isinstance(record, dict) or not {"step", "restart", "stage", "stage_done"} <= set(record):
+            raise ValueError("not a checkpoint record")
+        return record
+    except (ValueError, TypeError) as exc:
+        raise damaged(path, f"its checkpoint record: {exc}") from None

@@ -88,8 +88,12 @@ def run_status(attrs: dict, series: dict) -> dict:
         line = f"{status} at step {attrs.get('error_step')}: {attrs.get('error_message', '')}".rstrip(": ")
     else:
         line = f"{status}: {attrs.get('stop_reason', '')} at step {attrs.get('steps', last)}"
-    return {"status": status, "complete": bool(attrs.get("complete", 0)), "status_line": line,
-            "stop_reason": attrs.get("stop_reason", "incomplete (no final record)")}
+    out = {"status": status, "complete": bool(attrs.get("complete", 0)), "status_line": line,
+           "stop_reason": attrs.get("stop_reason", "incomplete (no final record)")}
+    if attrs.get("untrustworthy"):
+        out["untrustworthy"] = attrs["untrustworthy"]
+        out["status_line"] = f"{status} (untrustworthy: {attrs['untrustworthy']}): {line.split(': ', 1)[-1]}"
+    return out
 
 
 def summary(path) -> dict:

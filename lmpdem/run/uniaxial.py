@@ -24,11 +24,14 @@ from .._version import __version__
 from ..engine.deck import Deck, Resume, build
 from ..engine.laws import BREAK_LOG
 from ..engine.laws import pick
+from ..engine.runtime import launch_rank
 from ..engine.settings import PARTICLE_STEPS_PER_S, Model, resolve_timestep
 from ..engine.simulation import Simulation
 from ..errors import Interrupted, ParameterError
 from ..params import check, param
-from ..specimen.builder import Specimen
+from ..specimen.builder import ROLES, Specimen
+from .folder import RunFolder
+from .judge import judge
 from .loading import Gauge, UniaxialLoading, plate_commands, plate_velocity, uniaxial_stages, wall_springs
 from .observables import Energies, Interactions, LateralStrain, PlateGauge, QuasiStatic, Snapshot
 from .reporters import (DUMP_NAME, AdaptiveRate, Checkpoint, DumpWriter, ProgressBar, SeriesWriter, SnapshotWriter,
@@ -42,6 +45,7 @@ SAFE_TIMESTEP = 0.7    # dt / stability limit above which the balance error pass
                        # docs/reliability.md)
 MANY_STEPS = 50_000_000  # planned steps that earn a warning with the estimated wall time
 ADAPTIVE_EVERY = 100     # steps between two decisions of the adaptive loading
+ROWS_TO_BREAK = 20       # default outputs at least up to the strain that breaks the weakest bond
 
 
 @dataclass(frozen=True)
@@ -85,13 +89,25 @@ class Run:
     def parts(self) -> list:
         return self.test.observables + self.test._parts()
 
-    def state(self) -> list:
-        """The Python-side state of every observable and reporter, in order (checkpoints)."""
-        return [p.state() for p in self.parts()]
+    def _names(self) -> list[str]:
+        """A name per part (its class, numbered where one class is there twice): a resumed run
+        may have parts the run it continues had not (a progress bar) or lack some."""
+        seen: dict[str, int] = {}
+        out = []
+        for p in self.parts():
+            k = type(p).__name__
+            seen[k] = seen.get(k, 0) + 1
+            out.append(k if seen[k] == 1 else f"{k}#{seen[k]}")
+        return out
 
-    def restore(self, states: list) -> None:
-        for p, st in zip(self.parts(), states):
-            p.restore(st)
+    def state(self) -> dict:
+        """The Python-side state of every observable and reporter, by name (checkpoints)."""
+        return {name: p.state() for name, p in zip(self._names(), self.parts())}
+
+    def restore(self, states: dict) -> None:
+        for name, p in zip(self._names(), self.parts()):
+            if name in states:
+                p.restore(states[name])
 
     def row(self) -> dict:
         step = self.sim.step
@@ -120,6 +136,7 @@ class UniaxialTest:
         self.depth_2d = output.depth_2d if output.depth_2d is not None else spec.grading.d50
         self.plates = spec.plates
         self.plates.check_mode(loading.mode)
+        _check_plate_grains(scene, self.plates)
         self.gauge = Gauge.of(o, spec.plate_t, self.depth_2d)
         # E_c of each grain against a platen: the phase's contact with the plate phase
         plate = spec.phases.plate_phase
@@ -136,7 +153,8 @@ class UniaxialTest:
         self.total_steps = sum(s.steps for s in self.stages)
         # adaptive loading: about 400 outputs at the fast rate, more where it slows down
         fast = loading.strain_rate / (loading.adaptive_rate or loading.strain_rate)
-        self.every = output.every or max(1, int(self.total_steps * fast) // 400)
+        self.every = output.every or min(max(1, int(self.total_steps * fast) // 400),
+                                         self._every_to_break(spec.phases.materials[:-1]))
         self.attrs = dict(attrs or {})
         self.observables = [PlateGauge(self.gauge), LateralStrain(scene, o, spec.grading.d_max),
                             Interactions(), Energies(scene, self.plates, self.laws),
@@ -161,9 +179,33 @@ class UniaxialTest:
         if cp:
             self.reporters.append(Checkpoint(-(-cp // self.every) * self.every))
 
-    def warnings(self) -> list[str]:
+    def _every_to_break(self, materials) -> int:
+        """The default output interval's cap: ``ROWS_TO_BREAK`` outputs up to the strain at which
+        a bond of the weakest phase breaks (a scene with stiff contacts and weak bonds peaks long
+        before the 400th part of its planned run)."""
+        lo = self.loading
+        strains = [x / (2 * m.E_c) for m in materials for x in (m.tensile, m.cohesion) if x > 0]
+        if not strains:
+            return 2**62
+        steps_per_strain = 1.0 / ((lo.adaptive_rate or lo.strain_rate) * self.timestep.dt)
+        return max(1, int(min(strains) / ROWS_TO_BREAK * steps_per_strain))
+
+    def estimated_bytes(self) -> int:
+        """Disk space the run's outputs will take, roughly (``warnings``): series, snapshots,
+        breaks, checkpoints (two restart files) and dumps."""
+        n, m = self.scene.n_particles, self.scene.n_bonds
+        rows = self.total_steps // self.every + 1
+        out = rows * 64 * 8 + len(self.output.snapshots) * (n * 40 + m * 8) * 8 + m * 200
+        if any(isinstance(r, Checkpoint) for r in self.reporters):
+            out += 2 * (n * 2000 + m * 100)
+        if self.output.dump_every:
+            out += self.total_steps // self.output.dump_every * n * 200
+        return out
+
+    def warnings(self, results=None) -> list[str]:
         """What makes this run untrustworthy or too long, each naming the setting to change
-        (the CLI prints them; ``--strict`` refuses to run).  docs/reliability.md has the cases."""
+        (the CLI prints them; ``--strict`` refuses to run); with the path of its ``results``
+        file also too little free space there.  docs/reliability.md has the cases."""
         out = []
         ratio = self.timestep.dt / self.timestep.limit.dt_limit
         if ratio > SAFE_TIMESTEP:
@@ -187,6 +229,12 @@ class UniaxialTest:
         if beyond:
             out.append(f"output.snapshots {beyond} lie beyond the final strain "
                        f"{self.loading.strain_limit:g}: they will not be written")
+        folder = Path(results).parent if results is not None else None
+        need, free = self.estimated_bytes(), folder and _free_space(folder)
+        if free is not None and need > free:
+            out.append(f"the run's outputs may need about {need / 1e6:.3g} MB, {free / 1e6:.3g} MB "
+                       f"are free in {folder}: free space or write elsewhere (a full disk ends "
+                       "the run, its file kept up to the last output)")
         if self.laws.bond.no_resume and any(isinstance(r, Checkpoint) for r in self.reporters):
             out.append(f"checkpoints are written but cannot be resumed: {self.laws.bond.no_resume}")
         return out
@@ -232,24 +280,39 @@ class UniaxialTest:
             "n_bonds": self.scene.n_bonds, "output_every": self.every,
             "specimen_stats": self.specimen.stats, "workdir": str(workdir), **self.attrs}
 
-    def run(self, h5path, workdir=None, resume: bool = False) -> dict:
-        """Run the test into results file ``h5path`` (its run folder: ``workdir``, default
-        ``h5path`` with suffix .run); returns the summary.  ``resume``: continue the run of that
-        file from its last checkpoint.  However the run ends, the file says how (``status``:
-        finished, stopped by the stop rule, failed with the error and its step, interrupted by
-        SIGINT/SIGTERM); an exception is raised again after the file is closed."""
+    def run(self, h5path, resume: bool = False, folder: RunFolder | None = None) -> dict:
+        """Run the test into results file ``h5path`` (its run folder: ``h5path`` with suffix
+        .run, locked for the run: ``run.folder``; the CLI passes the ``folder`` it locked before
+        packing); returns the summary.  ``resume``: continue the run of that file from its last
+        checkpoint.  However the run ends, the file says how (``status``: finished, stopped by
+        the stop rule, failed with the error and its step, interrupted by SIGINT/SIGTERM; and
+        ``untrustworthy`` where the run's own numbers say so: ``run.judge``); an exception is
+        raised again after the file is closed.  An older ``h5path`` is replaced only once the
+        new run has written its first outputs."""
         h5path = Path(h5path)
-        h5path.parent.mkdir(parents=True, exist_ok=True)
-        workdir = Path(workdir) if workdir else h5path.with_suffix(".run")
+        own = folder is None
+        folder = (folder or RunFolder(h5path, rank=launch_rank())).open()
+        try:
+            return self._run(h5path, resume, folder)
+        finally:
+            if own:
+                folder.close()
+
+    def _run(self, h5path: Path, resume: bool, folder: RunFolder) -> dict:
+        workdir = folder.path
         deck_hash = hashlib.sha256(self.deck().text().encode()).hexdigest()
         cp = self._checkpoint(h5path, workdir, deck_hash) if resume else None
         if not resume:
-            clear_run_folder(workdir)
+            folder.clear()
         sim = Simulation(self.scene, self.model, self.stages, workdir=workdir, outputs=self.commands(),
                          timestep=self.timestep, resume=cp and Resume(cp["restart"], cp["stage"], cp["stage_done"]))
         attrs = {**self._attrs(sim, workdir), "deck_sha256": deck_hash}
-        run = Run(self, sim, ResultsFile(h5path, attrs, sim.engine.rank, resume=cp),
-                  cp["wall_time"] if cp else 0.0)
+        try:
+            file = ResultsFile(h5path, attrs, sim.engine.rank, resume=cp, ballast=workdir / ".reserve")
+        except BaseException:
+            sim.close()
+            raise
+        run = Run(self, sim, file, cp["wall_time"] if cp else 0.0)
         if cp:
             run.restore(cp["state"])
         for rep in self._parts():
@@ -279,10 +342,14 @@ class UniaxialTest:
         wall = time.perf_counter() - run.t0
         for rep in self._parts():
             rep.finish(run)
+        run.file.write_last()
         steps = _step(run.sim)
-        run.file.finish({**end, "complete": int(end["status"] in ("finished", "stopped")),
-                         "wall_time_s": wall, "steps": steps,
-                         "energy_balance_error_max": run.file.max_of("balance_error")})
+        end = {**end, "complete": int(end["status"] in ("finished", "stopped")), "wall_time_s": wall,
+               "steps": steps, "energy_balance_error_max": run.file.max_of("balance_error")}
+        doubts = judge(run.file) if end["complete"] else []
+        if doubts:
+            end["untrustworthy"] = "; ".join(doubts)
+        run.file.finish(end)
         if end["status"] != "failed":   # after a failure the ranks may not all get here
             run.sim.engine.barrier()      # every rank reads the file only after rank 0 closed it
         run.sim.close()
@@ -354,10 +421,22 @@ def cut_dump(path: Path, step: int) -> None:
     path.write_text(frames[0] + "".join("ITEM: TIMESTEP\n" + f for f in keep))
 
 
-def clear_run_folder(workdir: Path) -> None:
-    """A fresh run starts without the logs, dumps and checkpoints of an earlier run there."""
-    for name in (BREAK_LOG, DUMP_NAME, *Checkpoint.NAMES):
-        for f in [workdir / name, *workdir.glob(name + ".*")]:
-            if f.is_file():
-                f.unlink()
+def _check_plate_grains(scene, plates) -> None:
+    """Plates of grains need grains: a specimen without any near a face (an imported packing)
+    would run to its end with no load on it."""
+    if not plates.has_grains:
+        return
+    empty = [r for r in ROLES[1:] if r not in scene.roles or not len(scene.indices(r))]
+    if empty:
+        raise ParameterError(f"the specimen has no grains in {' or '.join(empty)} (no grain centre "
+                             "within plates.thickness of that face): raise plates.thickness, or "
+                             "use plates.model = 'wall'")
 
+
+def _free_space(folder) -> int | None:
+    import shutil
+
+    try:
+        return shutil.disk_usage(folder).free
+    except OSError:
+        return None

@@ -36,6 +36,11 @@ COLUMN_NAMES = ("x", "y", "z", "r", "d", "-")
 ATOM_STYLES = {"sphere": (7, 10), "bpm/sphere": (8, 11)}   # columns without / with image flags
 _SEPARATORS = re.compile(r"[,;\s]+")
 _ATOMS_HEADER = re.compile(r"^\s*(\d+)\s+atoms\s*$")
+#: most LAMMPS neighbour bins (bin ~ the largest radius, half the cutoff) the outline may span:
+#: LAMMPS stops with "Domain too large for neighbor bins" beyond 2^31 per axis and allocates an
+#: int per bin (1e8 bins: 0.4 GB); the paper's specimens need about 1e4, a 1 mm grain in a 0.1 m
+#: cube 1e6.  Radii in mm (or 1e-30) fail here, naming the file, before LAMMPS runs
+MAX_BINS = 1e8
 
 
 @dataclass(frozen=True)
@@ -122,6 +127,7 @@ def read_packing(source: PackingSource, outline: Outline) -> ImportedPacking:
         bonds = bonds if source.use_file_bonds else None
     _check_values(path, x, r, lines, outline.dimension)
     x, r, lines, bonds = _fit(path, x, r, lines, bonds, outline, source.cut_to_outline)
+    _check_scale(path, r, lines, outline, source)
     return ImportedPacking(x, r, math.nan, 0, bonds=bonds, lines=lines, path=str(path),
                            sha256=hashlib.sha256(raw).hexdigest())
 
@@ -130,8 +136,10 @@ def _numbers(path, n, tokens) -> list[float]:
     try:
         return [float(t) for t in tokens]
     except ValueError:
-        bad = next(t for t in tokens if not _is_number(t))
-        raise ParameterError(f"{path}:{n}: {bad!r} is not a number") from None
+        # the value itself is not echoed: the file may be one the user may not read (--set
+        # import.file=/etc/shadow as root); its place and kind say enough
+        k = next(k for k, t in enumerate(tokens) if not _is_number(t))
+        raise ParameterError(f"{path}:{n}: value {k + 1} is text, not a number") from None
 
 
 def _is_number(token: str) -> bool:
@@ -212,8 +220,8 @@ def _atoms(path, section, header):
     style = section["style"].split()[0] if section["style"] else None
     rows = section["rows"]
     if style is not None and style not in ATOM_STYLES:
-        raise ParameterError(f"{path}:{section['line']}: atom style {style!r}: import reads "
-                             f"{' or '.join(ATOM_STYLES)}")
+        raise ParameterError(f"{path}:{section['line']}: the Atoms section names an atom style "
+                             f"import does not read (it reads {' or '.join(ATOM_STYLES)})")
     if not rows:
         raise ParameterError(f"{path}:{section['line']}: the Atoms section is empty")
     if style is None:   # no style comment: the column count tells
@@ -286,6 +294,20 @@ def _check_values(path, x, r, lines, dimension: int) -> None:
     if bad.size:
         raise ParameterError(f"{path}:{lines[bad[0]]}: z = {float(x[bad[0], 2])!r} m, but a 2D specimen "
                              "(specimen.dimension = 2) needs every z = 0")
+
+
+def _check_scale(path, r, lines, outline: Outline, source: PackingSource) -> None:
+    """The largest sphere must not be so small against the outline that LAMMPS' neighbour bins
+    (about one per largest radius along every axis) cannot be made (``MAX_BINS``)."""
+    k = int(np.argmax(r))
+    sizes = [outline.width, outline.height] + ([outline.depth] if outline.dimension == 3 else [])
+    bins = math.prod(max(1.0, s / float(r[k])) for s in sizes)
+    if not bins <= MAX_BINS:
+        raise ParameterError(
+            f"{path}:{lines[k]}: the largest radius {float(r[k]):.3g} m is too small for the "
+            f"{' x '.join(f'{s:g}' for s in sizes)} m specimen (about {bins:.3g} LAMMPS neighbour "
+            f"bins, at most {MAX_BINS:.0e}): check the radius column (import.columns = "
+            f"{source.columns!r}; r is the radius, d the diameter) and the units (SI: m)")
 
 
 def _fit(path, x, r, lines, bonds, outline: Outline, cut: bool):

@@ -1,11 +1,9 @@
 """The single-rank packing process of an MPI run (``packing._pack_beside_mpi``):
-``python -m lmpdem.specimen.pack_worker JOB`` packs the pickled (outline, diameters, material,
-settings) of JOB into the packing cache."""
-import pickle
+``python -m lmpdem.specimen.pack_worker JOB`` packs the (outline, diameters, material, settings)
+of JOB (an npz file of data only: ``packing.write_job``) into the packing cache."""
 import sys
-from pathlib import Path
 
-from .packing import pack
+from .packing import pack, read_job
 
 if __name__ == "__main__":
-    pack(*pickle.loads(Path(sys.argv[1]).read_bytes()))
+    pack(*read_job(sys.argv[1]))

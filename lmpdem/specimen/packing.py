@@ -48,18 +48,21 @@ class PackingSettings:
     seed: int = param(1, "random seed (same seed, same packing, bit for bit)", lo=0)
     placement_ratio: float | None = param(None, "measure ratio of the shrunk random placement; "
                                           "default 0.45 (2D) / 0.30 (3D)", lo=0.05, hi=0.8)
+    # upper bounds: far above any useful value (100-2500 x the defaults), low enough that a typo
+    # (1e20) is refused instead of a packing that never ends (issue 25)
     max_tries: int = param(40, "random spots tried per particle before the least overlapping one",
-                           lo=1)
-    growth_per_stage: float = param(1.06, "diameter factor per growth stage", lo=1, hi=1.5,
-                                    lo_open=True)
-    steps_per_stage: int = param(400, "time steps per growth stage", lo=1)
+                           lo=1, hi=100_000)
+    # lower bound 1.001: a few hundred stages at most (1 + 1e-9 made 3e8 stages, a silent hang)
+    growth_per_stage: float = param(1.06, "diameter factor per growth stage", lo=1.001, hi=1.5)
+    steps_per_stage: int = param(400, "time steps per growth stage", lo=1, hi=1_000_000)
     damping: float = param(0.5, "Cundall damping while settling", lo=0, hi=1, hi_open=True)
     unbalanced_tol: float = param(1e-3, "settled when mean |resultant| / mean |contact force| is "
                                   "below this", lo=0, hi=1, lo_open=True)
     ke_tol: float = param(1e-8, "or when the kinetic energy is below this fraction of its peak",
                           lo=0, hi=1)
-    max_relax_steps: int = param(40000, "upper bound of the relaxation steps", lo=1)
-    check_every: int = param(200, "steps between two checks of the settling criteria", lo=1)
+    max_relax_steps: int = param(40000, "upper bound of the relaxation steps", lo=1, hi=100_000_000)
+    check_every: int = param(200, "steps between two checks of the settling criteria", lo=1,
+                             hi=1_000_000)
     cache: bool = param(True, "reuse a packing cached under the same inputs ($LMPDEM_CACHE or "
                         "~/.cache/lmpdem); not part of the cache key")
 
@@ -153,7 +156,7 @@ def pack(outline: Outline, diameters: np.ndarray, material: Material,
     key = _key(outline, diameters, material, settings)
     path = cache_dir() / f"{key}.npz"
     if settings.cache and path.is_file():
-        cached = _read_cache(path, len(diameters))
+        cached = _read_cache(path, diameters, outline)
         if cached is not None:
             return cached
     if launch_size() > 1:
@@ -253,39 +256,70 @@ def _pack_beside_mpi(outline, diameters, material, settings, path: Path) -> Pack
     """Under mpiexec the packing is made by one single-rank process that rank 0 starts, and
     every rank reads it from the cache: LAMMPS' growing-radius atom style fails across ranks
     (a message-size mismatch in its border exchange, measured with the 2025.7.22 wheel)."""
-    import pickle
     import subprocess
     import sys
+    import tempfile
 
     # named for this MPI job (its ranks share the launcher's proxy as parent process)
-    job = path.with_suffix(f".{os.getppid()}.job")
     failed = path.with_suffix(f".{os.getppid()}.failed")
     if launch_rank() == 0:
-        job.write_bytes(pickle.dumps((outline, diameters, material, dataclasses.replace(settings, cache=True))))
+        fd, job = tempfile.mkstemp(prefix=f"{path.stem}.", suffix=".job.npz", dir=path.parent)
+        with open(fd, "wb") as f:
+            write_job(f, outline, diameters, material, dataclasses.replace(settings, cache=True))
         env = {k: v for k, v in os.environ.items() if not k.startswith(("PMI", "OMPI", "PMIX", "HYDRA", "MPI"))}
-        done = subprocess.run([sys.executable, "-m", "lmpdem.specimen.pack_worker", str(job)], env=env)
-        job.unlink()
+        done = subprocess.run([sys.executable, "-m", "lmpdem.specimen.pack_worker", job], env=env)
+        os.unlink(job)
         if done.returncode != 0:
             failed.write_text(f"exit status {done.returncode}")
     while not path.is_file() and not failed.is_file():
         time.sleep(0.2)
     if failed.is_file():
         raise LmpdemError(f"packing {path.name} failed in its single-rank process ({failed.read_text()})")
-    p = _read_cache(path, len(diameters))
+    p = _read_cache(path, diameters, outline)
     if p is None:
         raise LmpdemError(f"packing {path} could not be read after it was made")
     return Packing(p.positions, p.radii, p.unbalanced, p.steps, cached=False)
 
 
-def _read_cache(path: Path, n: int) -> Packing | None:
-    """A cached packing, checked (n particles, finite values); None, with a warning naming
-    the entry, if it is unreadable or wrong (it is then packed again and rewritten)."""
+def write_job(f, outline, diameters, material, settings) -> None:
+    """A packing job as data (NumPy's npz without pickles: nothing in it is executed)."""
+    spec = {name: dataclasses.asdict(obj) for name, obj in
+            (("outline", outline), ("material", material), ("settings", settings))}
+    np.savez(f, diameters=np.asarray(diameters, float), spec=np.array(json.dumps(spec)))
+
+
+def read_job(path) -> tuple:
+    """(outline, diameters, material, settings) of a job written by ``write_job``."""
+    with np.load(path, allow_pickle=False) as z:
+        spec = json.loads(str(z["spec"]))
+        diameters = np.array(z["diameters"])
+    return (Outline(**spec["outline"]), diameters, Material(**spec["material"]),
+            PackingSettings(**spec["settings"]))
+
+
+def _digest(positions, radii) -> str:
+    return hashlib.sha256(np.ascontiguousarray(positions, "<f8").tobytes()
+                          + np.ascontiguousarray(radii, "<f8").tobytes()).hexdigest()
+
+
+def _read_cache(path: Path, diameters: np.ndarray, outline: Outline) -> Packing | None:
+    """A cached packing, checked (the digest it was written with, n particles of the radii
+    asked for, finite, inside the outline's box); None, with a warning naming the entry, if
+    it is unreadable or wrong (it is then packed again and rewritten)."""
+    n = len(diameters)
     try:
-        with np.load(path) as z:
+        with np.load(path, allow_pickle=False) as z:
             p = Packing(z["positions"], z["radii"], float(z["unbalanced"]), int(z["steps"]), cached=True)
-        if p.positions.shape != (n, 3) or p.radii.shape != (n,) or not (
-                np.all(np.isfinite(p.positions)) and np.all(p.radii > 0)):
-            raise ValueError("wrong shape or values")
+            digest = str(z["digest"]) if "digest" in z else ""
+        if p.positions.shape != (n, 3) or p.radii.shape != (n,):
+            raise ValueError("wrong shape")
+        if digest != _digest(p.positions, p.radii):
+            raise ValueError("its contents do not match the digest they were written with")
+        box = np.array([outline.width, outline.height, outline.depth if outline.dimension == 3 else 0.0])
+        reach = float(diameters.max())
+        if not (np.all(np.isfinite(p.positions)) and np.all(p.positions >= -reach)
+                and np.all(p.positions <= box + reach) and np.all(p.radii > 0)):
+            raise ValueError("positions outside the specimen or radii not positive")
         return p
     except Exception as exc:   # a truncated zip, a foreign file, missing arrays
         warnings.warn(f"packing cache entry {path} is corrupt ({type(exc).__name__}: {exc}); "
@@ -296,5 +330,6 @@ def _read_cache(path: Path, n: int) -> Packing | None:
 def _write_cache(path: Path, p: Packing) -> None:
     """Written to a temporary file and renamed: a kill never leaves a half-written entry."""
     tmp = path.with_name(f"{path.stem}.{os.getpid()}.tmp.npz")
-    np.savez(tmp, positions=p.positions, radii=p.radii, unbalanced=p.unbalanced, steps=p.steps)
+    np.savez(tmp, positions=p.positions, radii=p.radii, unbalanced=p.unbalanced, steps=p.steps,
+             digest=np.array(_digest(p.positions, p.radii)))
     os.replace(tmp, path)

@@ -24,7 +24,8 @@ def lmpdem(*args):
     (["output.snapshots=[0.5e-3, 0.02]"], "output.snapshots"),
 ])
 def test_strict_refuses_what_a_warning_names(tmp_path, sets, key):
-    args = ["run", SCENE, "-o", tmp_path / "r.h5", "--strict", "--set", "output.progress=false"]
+    # --force: past plan's limits (E_c = 1e18 is beyond them), to the run's own warnings
+    args = ["run", SCENE, "-o", tmp_path / "r.h5", "--strict", "--force", "--set", "output.progress=false"]
     for s in sets:
         args += ["--set", s]
     out = lmpdem(*args)

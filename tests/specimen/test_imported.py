@@ -2,6 +2,7 @@
 text layout with comments and blank lines, LAMMPS data files, and every malformed file refused
 with its name and line number."""
 import dataclasses
+import re
 
 import numpy as np
 import pytest
@@ -120,7 +121,7 @@ def test_cut_to_outline_keeps_the_spheres_wholly_inside(generated, tmp_path):
     ("0.01 0.01 0.0", r"bad.txt:4: 3 values, expected 4 \(import.columns = 'x y z r'\)"),
     ("0.01 0.01 0.0 -0.001", r"bad.txt:4: radius -0.001 m must be positive"),
     ("0.01 nan 0.0 0.001", r"bad.txt:4: not a finite number"),
-    ("0.01 0.01 0.0 1e-3x", r"bad.txt:4: '1e-3x' is not a number"),
+    ("0.01 0.01 0.0 1e-3x", r"bad.txt:4: value 4 is text, not a number$"),
     ("0.01 0.01 0.002 0.001", r"bad.txt:4: z = 0.002 m, but a 2D specimen"),
     ("0.0101 0.0101 0.0 0.001", r"bad.txt:3 and line 4: one centre lies inside the other sphere"),
 ])
@@ -163,7 +164,7 @@ def _set(lines, k, text):
 
 
 @pytest.mark.parametrize("edit, message", [
-    (lambda t: _set(t, _atom(t) - 2, "Atoms # granular"), r"p.data:\d+: atom style 'granular'"),
+    (lambda t: _set(t, _atom(t) - 2, "Atoms # granular"), r"p.data:\d+: the Atoms section names an atom style import does not read"),
     (lambda t: _set(t, _atom(t), t[_atom(t)] + " 0"), r"p.data:\d+: 9 values; atom style bpm/sphere has 8 or 11"),
     (lambda t: _set(t, _atom(t) + 1, "1" + t[_atom(t) + 1][1:]), r"p.data:\d+: atom id 1 appears twice"),
     (lambda t: _set(t, _bond(t), t[_bond(t)] + " 7"), r"p.data:\d+: a bond is 'id type atom1 atom2'"),
@@ -187,3 +188,47 @@ def test_source_parameters_are_checked():
         PackingSource("a.txt", format="vtk")
     with pytest.raises(ParameterError, match=r"import.max_overlap = 2 is outside"):
         PackingSource("a.txt", max_overlap=2)
+
+
+def test_radii_too_small_for_lammps_bins_are_refused_naming_the_file(generated, tmp_path):
+    """A radius of 1e-30 m (a wrong column or unit) failed at step 0 inside LAMMPS ('Domain too
+    large for neighbor bins' / 'Box bounds are invalid'); it is refused with the file and line."""
+    path = tmp_path / "tiny.txt"
+    path.write_text("0.01 0.01 0 1e-30\n0.02 0.02 0 3e-30\n")
+    with pytest.raises(ParameterError, match=r"tiny.txt:2: the largest radius 3e-30 m is too small "
+                                             r"for the 0.03 x 0.03 m specimen .*import.columns"):
+        imported(generated, path)
+
+
+@pytest.mark.parametrize("rows", ["0.015 0.015 0 0.001\n",
+                                  "0.005 0.015 0 0.001\n0.025 0.015 0 0.001\n0.015 0.008 0 0.001\n"],
+                         ids=["one sphere", "no bond"])
+def test_specimens_without_bonds_need_model_timestep_and_then_run_checks(generated, tmp_path, rows):
+    """No pair and no plate spring: no time step can be derived (a one-line error naming
+    model.timestep); with one given, the run's checks no longer divide by omega_max = 0."""
+    from lmpdem import StabilityError
+
+    from lmpdem.specimen.plates import Plates
+
+    path = tmp_path / "free.txt"
+    path.write_text(rows)
+    spec = dataclasses.replace(generated.spec, source=PackingSource(str(path)),
+                               plates=Plates("wall", 2e-3))
+    sp = build_specimen(spec)
+    assert sp.scene.n_bonds == 0
+    loading = UniaxialLoading("compression", strain_rate=1.0, final_strain=1e-4)
+    with pytest.raises(StabilityError, match="set model.timestep"):
+        UniaxialTest(sp, loading, Model(), RunOutput(progress=False))
+    test = UniaxialTest(sp, loading, Model(timestep=1e-7), RunOutput(progress=False))
+    assert test.timestep.dt == 1e-7 and test.timestep.limit.dt_limit == float("inf")
+    assert any("bonds per grain" in w for w in test.warnings())
+
+
+def test_an_error_never_echoes_the_file_s_text(generated, tmp_path):
+    """--set import.file=/etc/shadow as root: the error names the line, not what is on it."""
+    path = tmp_path / "shadow"
+    path.write_text("root:$6$secretsalt$hash:19000:0:99999:7:::\nhunter2 pass 3 4\n")
+    with pytest.raises(ParameterError) as err:
+        imported(generated, path)
+    assert "secret" not in str(err.value) and "hunter2" not in str(err.value)
+    assert re.fullmatch(rf"{re.escape(str(path))}:\d+: value \d+ is text, not a number", str(err.value))
