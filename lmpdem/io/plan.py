@@ -6,10 +6,31 @@ bonds from the coordination numbers lmpdem's settled packings show (measured on 
 and 3D presets, docs/specimens.md); the time step from the stiffest contact of the smallest
 spheres (a Gershgorin bound with ``Z_MAX`` neighbours, as lmpdem's exact limit is not known before
 packing); memory and wall time from measured per-particle figures of this machine.
+
+Documented limits (``limit_warnings``): beyond any of them ``lmpdem plan`` warns, naming the scene
+keys to change, and ``lmpdem run`` refuses without ``--force``, before anything is allocated:
+
+* ``MAX_STEPS`` planned loading steps: 1e9, 20 x the count at which a run already warns
+  (``run.uniaxial.MANY_STEPS``, 5e7: the paper's 2D compression plans 6.8e7) and half of what
+  LAMMPS runs in one command (2^31 - 1); 1e-6 /s on the demo gives 2e11.
+* ``MAX_WALL_H`` hours on one core at ``PARTICLE_STEPS_PER_S`` (measured): 100 h, four days
+  (the paper's three-phase 2D compression plans 40 h, its 3D cube at 1e-3 /s 2 300 h); beyond,
+  raise the strain rate or the density scaling, or use MPI ranks deliberately.
+* ``MAX_MEMORY_FRACTION`` of this machine's RAM (``machine_ram_bytes``: /proc/meminfo, else
+  sysconf, else ``FALLBACK_RAM_BYTES``): 0.5, as building a specimen (packing, bonding, the
+  time step) holds copies beside the resident run the estimate counts.
+* ``MAX_PARTICLES``: 1e6, 7x the paper's 3D specimen (about 150 000); the packing alone
+  (random placement about 1 400 grains/s in Python, measured; settling up to about 5e4 steps)
+  takes hours beyond it, which the wall time of the loading does not count.
+* ``PLAUSIBLE`` material values (contact modulus, grain density): ranges wider than any
+  material (E_c 1 MPa .. 10 TPa: rubber-like .. beyond diamond's 1.2 TPa; density 100 ..
+  25 000 kg/m^3: foams .. osmium); a value outside is a wrong unit or a typo (E_c = 1e30 passes
+  the declared range (0, inf) Pa).
 """
 from __future__ import annotations
 
 import math
+import os
 
 from ..specimen.grading import measure_coeff
 from ..engine.settings import PARTICLE_STEPS_PER_S
@@ -24,6 +45,77 @@ Z_MAX = {2: 6, 3: 12}
 BYTES_PER_PARTICLE = 2500
 BYTES_PER_BOND = 400
 
+#: planned loading steps beyond which plan warns and run refuses (module docstring)
+MAX_STEPS = 1_000_000_000
+#: hours of the loading on one core beyond which plan warns and run refuses
+MAX_WALL_H = 100.0
+#: share of this machine's RAM the estimated memory may take
+MAX_MEMORY_FRACTION = 0.5
+#: RAM assumed where neither /proc/meminfo nor sysconf tells [bytes]
+FALLBACK_RAM_BYTES = 8 * 2**30
+#: particles beyond which plan warns (the packing alone takes hours beyond)
+MAX_PARTICLES = 1_000_000
+#: plausible ranges of the material keys (lo, hi, unit): outside is a unit error or a typo
+PLAUSIBLE = {"E_c": (1e6, 1e13, "Pa"), "density": (100.0, 25_000.0, "kg/m^3")}
+
+
+def machine_ram_bytes() -> int:
+    """Physical memory of this machine: /proc/meminfo's MemTotal, else sysconf, else
+    ``FALLBACK_RAM_BYTES``."""
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemTotal:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE")) * int(os.sysconf("SC_PHYS_PAGES"))
+    except (AttributeError, OSError, ValueError):
+        return FALLBACK_RAM_BYTES
+
+
+def _material_sections(phases) -> dict:
+    """{scene-file section: Material} of the specimen's phases."""
+    if phases.kind == "one":
+        return {"material": phases.concrete}
+    return {"aggregate": phases.aggregate, "cement": phases.cement, "itz": phases.itz}
+
+
+def limit_warnings(estimate: dict) -> list[str]:
+    """One line per documented limit (module docstring) that ``estimate`` (``plan``'s dict)
+    exceeds, each naming the scene keys to change and the estimate; [] within every limit."""
+    out = []
+    e = estimate
+    size_keys = "specimen.width, specimen.height" + (", specimen.depth" if e.get("dimension") == 3 else "")
+    fewer = ("use a file with fewer spheres (import.file) or cut it (import.cut_to_outline)"
+             if e.get("packing_file") else f"raise grading.d_min or make the specimen smaller ({size_keys})")
+    for section, values in (e.get("materials") or {}).items():
+        for key, (lo, hi, unit) in PLAUSIBLE.items():
+            v = values.get(key)
+            if v is not None and not lo <= v <= hi:
+                out.append(f"{section}.{key} = {v:g} {unit} is outside the plausible range "
+                           f"[{lo:g}, {hi:g}] {unit}: check the value and its unit (SI)")
+    n = e.get("expected_particles", 0)
+    if n > MAX_PARTICLES:
+        out.append(f"{n:.3g} particles expected (more than {MAX_PARTICLES:.0e}; packing them alone "
+                   f"takes hours): {fewer}")
+    ram = machine_ram_bytes()
+    mem = e.get("memory_MB", 0.0) * 1e6
+    if not mem <= MAX_MEMORY_FRACTION * ram:
+        out.append(f"about {mem / 1e9:.3g} GB of memory expected, more than "
+                   f"{MAX_MEMORY_FRACTION:.0%} of this machine's {ram / 1e9:.3g} GB: {fewer}")
+    steps = e.get("steps", 0)
+    if not steps <= MAX_STEPS:
+        out.append(f"{steps:.3g} planned steps (more than {MAX_STEPS:.0e}; time step "
+                   f"{e.get('timestep_s', math.nan):.3g} s): raise loading.strain_rate or "
+                   "model.density_scaling, or lower loading.final_strain")
+    hours = e.get("wall_time_h_1core", 0.0)
+    if not hours <= MAX_WALL_H:
+        out.append(f"about {hours:.3g} h on one core (more than {MAX_WALL_H:g} h): raise "
+                   f"loading.strain_rate or model.density_scaling, or {fewer}")
+    return out
+
 
 def plan(spec) -> dict:
     """Estimates for a scene file (SceneSpec) of a concrete specimen."""
@@ -36,10 +128,13 @@ def plan(spec) -> dict:
     model = spec.model()
     o = sp.outline
     g = sp.grading
-    if sp.source.file:   # an imported packing: its own count
+    r = 0.5 * g.d_min
+    if sp.source.file:   # an imported packing: its own count and smallest sphere
         from ..specimen.imported import read_packing
 
-        n = float(len(read_packing(sp.source, o).radii))
+        radii = read_packing(sp.source, o).radii
+        n = float(len(radii))
+        r = float(radii.min())
     else:
         n = sp.expected_count()
     dim = o.dimension
@@ -47,28 +142,30 @@ def plan(spec) -> dict:
     n_bonds = 0.5 * z * n
     mat = sp.phases.materials[0]
     e_max = max(m.E_c for m in sp.phases.materials[:-1])
-    r = 0.5 * g.d_min
     m = float(element_mass(r, mat.density, dim, "cylinder")) * model.density_scaling
     kn = e_max * r
     # normal and tangential-rotational modes of a small sphere among Z_MAX equal neighbours
     nu = max(m2.nu_c for m2 in sp.phases.materials[:-1])
     k_mode = max(1.0, nu * (1 + 1 / inertia_factor(dim)))
-    omega = math.sqrt(2 * Z_MAX[dim] * kn * k_mode / m)
-    dt = model.timestep or model.timestep_safety * 2.0 / omega
+    # absurd values (E_c = 1e30, density = 1e-300) give inf or 0 here: infinite steps, a warning
+    omega = math.sqrt(2 * Z_MAX[dim] * kn * k_mode / m) if m > 0 else math.inf
+    dt = model.timestep or (model.timestep_safety * 2.0 / omega if 0 < omega < math.inf else 0.0)
     gauge = Gauge.of(o, sp.plate_t, spec.output().depth_2d or g.d50)
     lo = spec.loading()
-    steps = int(round(lo.strain_limit / (lo.strain_rate * dt)))
+    steps = lo.strain_limit / (lo.strain_rate * dt) if dt > 0 else math.inf
+    steps = int(round(steps)) if math.isfinite(steps) else math.inf
     c, p = measure_coeff(dim)
     return {
         "scene": spec.source,
         "dimension": dim,
         "shape": o.shape,
         "size_m": [o.width, o.height] + ([o.depth] if dim == 3 else []),
-        "expected_particles": int(round(n)),
-        "expected_bonds": int(round(n_bonds)),
+        "expected_particles": int(round(n)) if math.isfinite(n) else math.inf,
+        "expected_bonds": int(round(n_bonds)) if math.isfinite(n_bonds) else math.inf,
         "coordination_assumed": z,
         "timestep_s": dt,
-        "timestep_basis": "safety x 2/omega, omega^2 = 2 Z_max K_n(d_min) / m(d_min)",
+        "timestep_basis": "safety x 2/omega, omega^2 = 2 Z_max K_n(R) / m(R), R the smallest radius "
+                          "(grading.d_min / 2, or the packing file's)",
         "mode": lo.mode,
         "strain_rate": lo.strain_rate,
         "final_strain": lo.strain_limit,
@@ -78,6 +175,10 @@ def plan(spec) -> dict:
         "wall_time_h_1core": n * steps / PARTICLE_STEPS_PER_S[dim] / 3600,
         "throughput_assumed_particle_steps_per_s": PARTICLE_STEPS_PER_S[dim],
         "density_scaling": model.density_scaling,
+        "smallest_radius_m": r,
+        "packing_file": sp.source.file,
+        "materials": {k: {"E_c": v.E_c, "density": v.density}
+                      for k, v in _material_sections(sp.phases).items()},
         "mean_particle_measure": o.measure() * sp.recipe.volume_ratio / n if n else math.nan,
         "measure_per_particle_equivalent_d_m": (o.measure() * sp.recipe.volume_ratio / n / c) ** (1 / p)
         if n else math.nan,

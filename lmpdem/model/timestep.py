@@ -5,9 +5,21 @@ K_n along the contact normal, tangential springs K_s acting at the contact point
 velocity Verlet for dt < 2 / omega_max, omega_max^2 the largest eigenvalue of M^-1 K.
 ``omega_max`` is computed exactly (dense or Lanczos) up to ``EXACT_LIMIT`` degrees of freedom and
 bounded from above by Gershgorin's theorem beyond that (a safe, smaller time step).  SI units.
+
+Memory: the exact path assembles the sparse K from one 12 x 12 block per pair, which is bounded
+by ``EXACT_LIMIT`` (at most about 0.3 GB there).  The bound never assembles K: it walks the pairs
+in chunks of ``CHUNK_PAIRS`` and keeps per-particle sums only (the d x d diagonal block of every
+particle and the off-diagonal absolute row sums), so its memory is O(particles) plus one chunk:
+about 0.4 GB for 2 M pairs where the assembled K took more than 8 GB.  Its value equals the
+Gershgorin bound of the assembled M^-1/2 K M^-1/2 up to rounding (the off-diagonal blocks of
+distinct pairs never add up; tests/model/test_timestep.py).
+
+No pair and no ground spring (one sphere, or spheres that touch nothing): omega_max = 0 and the
+limit is infinite; ``choose_timestep`` then needs an explicit ``model.timestep``.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,6 +29,7 @@ from ..errors import StabilityError, check_range
 
 EXACT_LIMIT = 200_000  # degrees of freedom solved with Lanczos; larger systems use the bound
 DEFAULT_SAFETY = 0.2   # dt = safety * 2/omega_max, i.e. omega_max*dt = 0.4
+CHUNK_PAIRS = 65_536   # pairs per chunk of the Gershgorin bound (about 80 MB of 12 x 12 blocks)
 
 
 @dataclass(frozen=True)
@@ -26,7 +39,8 @@ class StabilityLimit:
 
     @property
     def dt_limit(self) -> float:
-        return 2.0 / self.omega_max
+        """2/omega_max; infinite without any pair or spring (omega_max = 0)."""
+        return 2.0 / self.omega_max if self.omega_max > 0 else math.inf
 
 
 def _cross_matrices(n):
@@ -39,6 +53,22 @@ def _cross_matrices(n):
     ], axis=1)
 
 
+def _pair_blocks(x, r, a, b, kn, ks) -> np.ndarray:
+    """(m, 12, 12) stiffness block of each pair (a, b) on (u_a, th_a, u_b, th_b); see
+    ``stiffness_matrix``."""
+    d = x[b] - x[a]
+    n = d / np.linalg.norm(d, axis=1)[:, None]
+    m = len(a)
+    eye = np.broadcast_to(np.eye(3), (m, 3, 3))
+    P = eye - n[:, :, None] * n[:, None, :]
+    C = _cross_matrices(n)
+    # G maps (u_a, th_a, u_b, th_b) to the 3-vector of relative tangential displacement
+    G = np.concatenate([-P, r[a][:, None, None] * C, P, r[b][:, None, None] * C], axis=2)
+    gn = np.concatenate([-n, np.zeros((m, 3)), n, np.zeros((m, 3))], axis=1)
+    return kn[:, None, None] * gn[:, :, None] * gn[:, None, :] + \
+        ks[:, None, None] * np.einsum("cki,ckj->cij", G, G)
+
+
 def stiffness_matrix(positions, radii, pairs, kn, ks, dimension=3, ground=None):
     """Sparse linear stiffness K (6 dof per particle: x y z, rx ry rz) of the given pairs.
 
@@ -49,19 +79,9 @@ def stiffness_matrix(positions, radii, pairs, kn, ks, dimension=3, ground=None):
     r = np.asarray(radii, dtype=float)
     pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
     a, b = pairs[:, 0], pairs[:, 1]
-    d = x[b] - x[a]
-    n = d / np.linalg.norm(d, axis=1)[:, None]
     m = len(pairs)
-    eye = np.broadcast_to(np.eye(3), (m, 3, 3))
-    P = eye - n[:, :, None] * n[:, None, :]
-    C = _cross_matrices(n)
-    # G maps (u_a, th_a, u_b, th_b) to the 3-vector of relative tangential displacement
-    G = np.concatenate([-P, r[a][:, None, None] * C, P, r[b][:, None, None] * C], axis=2)
-    gn = np.concatenate([-n, np.zeros((m, 3)), n, np.zeros((m, 3))], axis=1)
-    kn = np.broadcast_to(np.asarray(kn, dtype=float), (m,))
-    ks = np.broadcast_to(np.asarray(ks, dtype=float), (m,))
-    Kc = kn[:, None, None] * gn[:, :, None] * gn[:, None, :] + \
-        ks[:, None, None] * np.einsum("cki,ckj->cij", G, G)
+    Kc = _pair_blocks(x, r, a, b, np.broadcast_to(np.asarray(kn, dtype=float), (m,)),
+                      np.broadcast_to(np.asarray(ks, dtype=float), (m,)))
     dof = np.concatenate([6 * a[:, None] + np.arange(6), 6 * b[:, None] + np.arange(6)], axis=1)
     rows = np.repeat(dof, 12, axis=1).ravel()
     cols = np.tile(dof, (1, 12)).ravel()
@@ -93,26 +113,66 @@ def stability_limit(positions, radii, masses, pairs, kn, ks, inertia_factor=0.4,
     to the ground (``stiffness_matrix``)."""
     if len(np.asarray(pairs).reshape(-1, 2)) == 0 and ground is None:
         return StabilityLimit(omega_max=0.0, exact=True)
+    n = (3 if dimension == 2 else 6) * len(np.asarray(radii).reshape(-1))
+    if n > exact_limit:   # never assembled: per-particle sums (module docstring)
+        return StabilityLimit(np.sqrt(gershgorin_bound(positions, radii, masses, pairs, kn, ks,
+                                                       inertia_factor, dimension, ground)), False)
     K = stiffness_matrix(positions, radii, pairs, kn, ks, dimension, ground)
     s = 1.0 / np.sqrt(mass_vector(masses, radii, inertia_factor, dimension))
     A = sp.diags(s) @ K @ sp.diags(s)
-    n = A.shape[0]
     if n <= 600:
         lam = float(np.linalg.eigvalsh(A.toarray())[-1])
         return StabilityLimit(np.sqrt(max(lam, 0.0)), True)
-    if n <= exact_limit:
-        from scipy.sparse.linalg import eigsh
+    from scipy.sparse.linalg import eigsh
 
-        try:
-            # a fixed start vector: ARPACK's random one makes omega_max (and dt) vary between runs
-            v0 = np.linspace(1.0, 2.0, n)
-            lam = float(eigsh(A.tocsc(), k=1, which="LA", tol=1e-6, v0=v0,
-                              return_eigenvectors=False)[0])
-            return StabilityLimit(np.sqrt(max(lam, 0.0)) * (1 + 1e-5), True)
-        except Exception:  # no convergence: fall back to the bound
-            pass
+    try:
+        # a fixed start vector: ARPACK's random one makes omega_max (and dt) vary between runs
+        v0 = np.linspace(1.0, 2.0, n)
+        lam = float(eigsh(A.tocsc(), k=1, which="LA", tol=1e-6, v0=v0,
+                          return_eigenvectors=False)[0])
+        return StabilityLimit(np.sqrt(max(lam, 0.0)) * (1 + 1e-5), True)
+    except Exception:  # no convergence: fall back to the bound
+        pass
     lam = float(abs(A).sum(axis=1).max())
     return StabilityLimit(np.sqrt(lam), False)
+
+
+def gershgorin_bound(positions, radii, masses, pairs, kn, ks, inertia_factor=0.4, dimension=3,
+                     ground=None, chunk: int | None = None) -> float:
+    """Gershgorin's upper bound max_i sum_j |A_ij| of the largest eigenvalue of
+    A = M^-1/2 K M^-1/2, without assembling K: the pairs' 12 x 12 blocks are made ``chunk`` at
+    a time; the diagonal d x d block of each particle (d = 6, 2D: 3) is summed over its pairs and
+    springs, the off-diagonal blocks (one pair each) go into absolute row sums at once."""
+    chunk = chunk or CHUNK_PAIRS
+    x = np.asarray(positions, dtype=float)
+    r = np.asarray(radii, dtype=float)
+    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+    N, m = len(r), len(pairs)
+    local = np.array([0, 1, 5]) if dimension == 2 else np.arange(6)   # kept dof of a particle
+    d = len(local)
+    s = (1.0 / np.sqrt(mass_vector(masses, r, inertia_factor, dimension))).reshape(N, d)
+    kn = np.broadcast_to(np.asarray(kn, dtype=float), (m,))
+    ks = np.broadcast_to(np.asarray(ks, dtype=float), (m,))
+    diag = np.zeros((N, d, d))   # sum of the pairs' (a, a) blocks
+    off = np.zeros((N, d))       # sum_j |K_ij| s_j over the columns of other particles
+    ia, ib = np.ix_(local, local), np.ix_(local + 6, local + 6)
+    iab, iba = np.ix_(local, local + 6), np.ix_(local + 6, local)
+    for lo in range(0, m, chunk):
+        a, b = pairs[lo:lo + chunk, 0], pairs[lo:lo + chunk, 1]
+        Kc = _pair_blocks(x, r, a, b, kn[lo:lo + chunk], ks[lo:lo + chunk])
+        np.add.at(diag, a, Kc[:, ia[0], ia[1]])
+        np.add.at(diag, b, Kc[:, ib[0], ib[1]])
+        np.add.at(off, a, np.einsum("cij,cj->ci", np.abs(Kc[:, iab[0], iab[1]]), s[b]))
+        np.add.at(off, b, np.einsum("cij,cj->ci", np.abs(Kc[:, iba[0], iba[1]]), s[a]))
+        del Kc
+    if ground is not None:
+        idx, kg, axis = ground
+        idx = np.asarray(idx, dtype=np.int64)
+        k = np.flatnonzero(local == axis)
+        if k.size:
+            np.add.at(diag[:, k[0], k[0]], idx, np.broadcast_to(np.asarray(kg, float), idx.shape))
+    rows = s * (off + np.einsum("nij,nj->ni", np.abs(diag), s))
+    return float(rows.max()) if rows.size else 0.0
 
 
 def round_down(dt: float, digits: int = 4) -> float:
@@ -131,7 +191,10 @@ def choose_timestep(limit: StabilityLimit, timestep: float | None = None,
     check_range("timestep_safety", safety, 0.0, 1.0, lo_open=True, hi_open=True)
     if limit.omega_max == 0.0:
         if timestep is None:
-            raise StabilityError("no bonds or contacts to derive a time step from: give timestep")
+            raise StabilityError(
+                "no bonds, contacts or plate springs to derive a time step from (one sphere, or "
+                "spheres that touch nothing): set model.timestep, or bond the spheres "
+                "(specimen.bond_range, a denser grading: grading.volume_ratio)")
         return check_range("timestep", timestep, 0.0, lo_open=True, unit="s")
     if timestep is None:
         return round_down(safety * limit.dt_limit)
@@ -155,9 +218,14 @@ def network_limit(scene, ground=None) -> StabilityLimit:
     if len(pairs) == 0 and ground is None:
         return StabilityLimit(0.0, True)
     ra, rb = scene.radii[pairs[:, 0]], scene.radii[pairs[:, 1]]
-    inter = [scene.interactions(int(scene.phase[i]), int(scene.phase[j])) for i, j in pairs]
-    kn = np.array([it.E_c for it in inter]) * 2 * ra * rb / (ra + rb)
-    ks = np.array([it.nu_c for it in inter]) * kn
+    # per phase pair, not per particle pair (a Python call per pair took minutes for millions)
+    n_ph = len(scene.phases)
+    table = [[scene.interactions(i, j) for j in range(n_ph)] for i in range(n_ph)]
+    e_c = np.array([[it.E_c for it in row] for row in table], dtype=float)
+    nu_c = np.array([[it.nu_c for it in row] for row in table], dtype=float)
+    pa, pb = scene.phase[pairs[:, 0]], scene.phase[pairs[:, 1]]
+    kn = e_c[pa, pb] * 2 * ra * rb / (ra + rb)
+    ks = nu_c[pa, pb] * kn
     return stability_limit(scene.positions, scene.radii, scene.masses(), pairs, kn, ks,
                            inertia_factor(scene.dimension, scene.mass_2d), scene.dimension,
                            ground=ground)

@@ -26,6 +26,9 @@ from ..params import check, param
 BASES = ("volume", "number")
 CLASS_ANCHOR = 1e-3  # size classes are CLASS_ANCHOR * ratio^k
 AXES = ("linear", "log")
+#: most particles a specimen can hold: LAMMPS' atom IDs are 32-bit (its default "smallbig" build);
+#: a curve that asks for more (a tiny grading.d_min) is refused before any array is made
+MAX_PARTICLES = 2**31 - 1
 
 
 def measure_coeff(dimension: int) -> tuple[float, int]:
@@ -101,6 +104,11 @@ class GradingCurve:
         q = self._exponent(dimension)
         norm = measure / (c * _pint(q + p, lo, hi))  # count density = norm * d^q
         n_exp = norm * _pint(q, lo, hi)
+        if not n_exp <= MAX_PARTICLES:
+            raise ParameterError(
+                f"the grading curve gives {n_exp:.3g} particles of {lo:.3g}-{hi:.3g} m in this "
+                f"specimen, more than LAMMPS can hold ({MAX_PARTICLES:.3g}): raise grading.d_min "
+                "(and d50, d_max) or make the specimen smaller (specimen.width, height, depth)")
         k = np.arange(int(math.ceil(n_exp)))
         pos = np.minimum(k + rng.random(len(k)), n_exp)
         d = np.clip(_pint_inv(q, hi, pos / norm), lo, hi)

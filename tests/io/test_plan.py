@@ -43,3 +43,71 @@ def test_every_named_scene_file_is_valid(path):
     else:
         scene, model, stages, outputs = spec.program()
         assert scene.n_particles > 0 and stages
+
+
+DEMO = ROOT / "lmpdem" / "presets" / "demo_compression_2d.toml"
+
+
+@pytest.mark.parametrize("sets, keys", [
+    (["loading.strain_rate=1e-6"], ["loading.strain_rate", "h on one core"]),
+    (["material.E_c=1e30"], ["material.E_c = 1e+30 Pa is outside the plausible range"]),
+    (["material.density=1e-30"], ["material.density = 1e-30 kg/m^3 is outside", "planned steps"]),
+    (["specimen.width=10", "specimen.height=10"], ["particles expected", "GB of memory", "specimen.width"]),
+    (["material.density=1e-320"], ["inf planned steps"]),
+], ids=["slow rate", "E_c", "density", "10 m", "density underflow"])
+def test_plan_warns_beyond_the_documented_limits(sets, keys):
+    from lmpdem.io.plan import limit_warnings
+
+    assert limit_warnings(plan(scenefile.load(DEMO))) == []
+    warnings = limit_warnings(plan(scenefile.load(DEMO, sets)))
+    assert all("\n" not in w for w in warnings)
+    for key in keys:
+        assert any(key in w for w in warnings), (key, warnings)
+
+
+def test_limits_on_a_synthetic_estimate():
+    from lmpdem.io import plan as P
+
+    ok = {"dimension": 3, "expected_particles": 1000, "memory_MB": 1.0, "steps": 1000,
+          "wall_time_h_1core": 0.1, "timestep_s": 1e-7, "packing_file": "",
+          "materials": {"aggregate": {"E_c": 50e9, "density": 2500.0}}}
+    assert P.limit_warnings(ok) == []
+    ram = P.machine_ram_bytes()
+    assert ram > 2**28
+    bad = dict(ok, expected_particles=P.MAX_PARTICLES + 1, steps=P.MAX_STEPS + 1,
+               memory_MB=P.MAX_MEMORY_FRACTION * ram / 1e6 * 1.01, wall_time_h_1core=P.MAX_WALL_H * 2,
+               materials={"aggregate": {"E_c": 50e9, "density": 2.5}}, packing_file="spheres.txt")
+    w = P.limit_warnings(bad)
+    assert len(w) == 5
+    assert "aggregate.density" in w[0] and "specimen.depth" not in " ".join(w)
+    assert all("import.file" in x for x in (w[1], w[2], w[4]))
+
+
+def test_the_paper_s_own_2d_scenes_are_within_the_limits_and_its_3d_rate_is_not():
+    """The limits refuse what nobody means to start (thousands of hours on one core), not the
+    paper's named 2D cases; their planned steps still earn the run's own warning."""
+    from lmpdem.io import scenefile
+    from lmpdem.io.plan import MAX_STEPS, limit_warnings, plan
+    from lmpdem.run.uniaxial import MANY_STEPS
+
+    assert MAX_STEPS > MANY_STEPS
+    for name in ("compression_2d", "tension_2d", "compression_2d_three_phase", "cube_3d_30mm"):
+        assert limit_warnings(plan(scenefile.load(ROOT / "inputs" / f"{name}.toml"))) == [], name
+    found = limit_warnings(plan(scenefile.load(ROOT / "inputs" / "compression_3d.toml")))
+    assert any("h on one core" in w and "loading.strain_rate" in w for w in found)
+
+
+@pytest.mark.parametrize("key", ["packing.steps_per_stage=100000000000000000000",
+                                 "packing.max_relax_steps=100000000000000000000",
+                                 "packing.check_every=100000000000000000000",
+                                 "packing.growth_per_stage=1.000000001",
+                                 "packing.max_tries=1000000000000"])
+def test_packing_settings_that_never_end_are_refused(key):
+    from lmpdem import ParameterError
+    from lmpdem.specimen.packing import PackingSettings
+
+    name, value = key.split("=")
+    with pytest.raises(ParameterError, match=name.replace(".", r"\.") + " = .* outside"):
+        scenefile.load(DEMO, [key])
+    with pytest.raises(ParameterError, match=name.replace(".", r"\.")):
+        PackingSettings(**{name.split(".")[1]: float(value)})

@@ -67,3 +67,11 @@ def test_bad_grading_names_parameter(kw, name):
 def test_volume_ratio_range(vi):
     with pytest.raises(ParameterError, match=r"grading.volume_ratio .* \(0, 1.5\]"):
         Recipe(vi)
+
+
+@pytest.mark.parametrize("d_min", [1e-30, 1e-9])
+def test_a_curve_beyond_lammps_particle_count_names_grading_d_min(d_min):
+    """A tiny d_min asked for 1e28 particles: numpy's 'Maximum allowed size exceeded' or a
+    MemoryError; now a one-line error naming the keys, before any array is made."""
+    with pytest.raises(ParameterError, match=r"more than LAMMPS can hold .* raise grading.d_min"):
+        Recipe().diameters(GradingCurve(d_min, 2e-3, 4e-3), 1.0, 3, np.random.default_rng(1))
