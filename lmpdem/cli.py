@@ -427,6 +427,10 @@ def main(argv=None) -> int:
     except (KeyboardInterrupt, Interrupted) as exc:
         _say(_interrupted_line(exc))
         return EXIT_INTERRUPTED
+    except MemoryError:
+        _say("lmpdem: error: out of memory: the scene needs more than this machine has (lmpdem plan "
+             "estimates it; make the specimen smaller, or raise grading.d_min)")
+        return EXIT_USER
     except Exception as exc:
         if debug:
             raise

@@ -306,3 +306,15 @@ def test_damaged_results_files_give_one_line_errors(tmp_path):
             out = lmpdem(*map(str, args))
             assert out.returncode in (0, 2, 3), (name, args, out.stderr)   # never 1: internal
             assert "internal error" not in out.stderr and "Traceback" not in out.stderr, (name, args, out.stderr)
+
+
+def test_out_of_memory_is_one_line_naming_what_to_change(monkeypatch, capsys):
+    from lmpdem import cli
+
+    def greedy(args):
+        raise MemoryError()
+
+    monkeypatch.setattr(cli, "_schema", greedy)
+    assert cli.main(["schema"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "out of memory" in err and "grading.d_min" in err

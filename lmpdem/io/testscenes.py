@@ -58,6 +58,12 @@ class ClusterSpec(Drive):
 
     def __post_init__(self):
         check(self, "cluster")
+        from .plan import MAX_PARTICLES
+
+        n = self.nx * self.ny * self.nz
+        if n > MAX_PARTICLES:
+            raise ParameterError(f"cluster.nx x cluster.ny x cluster.nz = {n:.3g} spheres, more than "
+                                 f"{MAX_PARTICLES:.0e} (plan's limit): make the lattice smaller")
 
     def scene(self, material: Material, dimension: int) -> tuple[Scene, str, str, int]:
         nz = self.nz

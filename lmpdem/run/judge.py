@@ -30,7 +30,11 @@ def reasons(series: dict) -> list[str]:
     if len(err) and err.max() > BALANCE_LIMIT:
         out.append(f"energy balance error {err.max():.3g} > {BALANCE_LIMIT:g}: lower "
                    "model.timestep_safety (or model.timestep)")
-    if n == 0 or stress.max() <= 0:
+    if n < MIN_ROWS_TO_PEAK:
+        out.append(f"only {n} output rows in the whole run (fewer than {MIN_ROWS_TO_PEAK}): lower "
+                   "output.every")
+        return out
+    if stress.max() <= 0:
         out.append("no load on the specimen (peak stress 0): check the plates and the loading")
         return out
     ip = int(np.argmax(stress))

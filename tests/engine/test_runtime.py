@@ -54,3 +54,24 @@ def test_a_rank_that_finishes_late_is_not_cut_off(tmp_path):
     assert "done 1" not in out["exit"].stdout           # the failure this guards against
     assert out["finalize"].returncode == 0
     assert sorted(out["finalize"].stdout.split("\n")[:2]) == ["done 0", "done 1"]
+
+
+def test_the_installed_plugin_is_checked_against_its_build_digest(tmp_path):
+    """A plugin file that is not the one its build made is refused by name (runtime.plugin_path)."""
+    import hashlib
+
+    import pytest
+
+    from lmpdem.engine import runtime
+
+    good = runtime.plugin_path()
+    assert good.with_name(good.name + ".sha256").read_text().split()[0] == \
+        hashlib.sha256(good.read_bytes()).hexdigest()
+    fake = tmp_path / "lmpdemplugin.so"
+    fake.write_bytes(good.read_bytes() + b"planted")
+    (tmp_path / "lmpdemplugin.so.sha256").write_text(hashlib.sha256(good.read_bytes()).hexdigest())
+    with pytest.raises(runtime.RuntimeSetupError, match="does not match the digest"):
+        runtime._check_digest(fake, 0, 0)
+    (tmp_path / "lmpdemplugin.so.sha256").unlink()
+    with pytest.raises(runtime.RuntimeSetupError, match="no digest file"):
+        runtime._check_digest(fake, 1, 0)

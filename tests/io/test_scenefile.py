@@ -59,3 +59,14 @@ def test_no_scene_key_is_declared_twice():
     for name, (classes, _) in scenefile.SECTIONS.items():
         keys = [f.name for cls in classes for f in params.declared(cls)]
         assert len(keys) == len(set(keys)), name
+
+
+def test_a_cluster_beyond_plan_s_particle_limit_is_refused_by_its_keys(tmp_path):
+    from lmpdem.io.plan import MAX_PARTICLES
+
+    scene = tmp_path / "c.toml"
+    scene.write_text("[cluster]\nnx = 1000\nny = 1000\nnz = 1000\n")
+    with pytest.raises(ParameterError, match=r"cluster.nx x cluster.ny x cluster.nz = 1e\+09"):
+        scenefile.load(scene)
+    scene.write_text(f"[cluster]\nnx = 100\nny = 10\nnz = {MAX_PARTICLES // 1000}\n")
+    scenefile.load(scene)
