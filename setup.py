@@ -28,9 +28,26 @@ def _dist_file(dist: str, suffix: str) -> Path:
     raise RuntimeError(f"cannot find '{suffix}' in the installed '{dist}' distribution")
 
 
+DIGEST = ".sha256"   # beside the plugin: what lmpdem checks before loading it
+
+
+def write_digest(plugin: Path) -> None:
+    """The SHA-256 digest lmpdem checks before it loads the plugin (engine.runtime.plugin_path)."""
+    plugin.with_name(plugin.name + DIGEST).write_text(hashlib.sha256(plugin.read_bytes()).hexdigest() + "\n")
+
+
 class BuildPlugin(build_ext):
     def get_ext_filename(self, fullname):
         return os.path.join(*fullname.split(".")[:-1], fullname.split(".")[-1] + ".so")
+
+    def get_outputs(self):   # the digest goes into wheels with the plugin
+        return [o for out in super().get_outputs() for o in (out, out + DIGEST)]
+
+    def run(self):
+        super().run()
+        if self.inplace:   # editable install: the plugin was copied into the source tree
+            for ext in self.extensions:
+                write_digest(HERE / self.get_ext_filename(ext.name))
 
     def build_extension(self, ext):
         lammps_inc = _dist_file("lammps", "include/lammps/lammps.h").parent
@@ -47,9 +64,7 @@ class BuildPlugin(build_ext):
         ]
         print(" ".join(cmd), file=sys.stderr)
         subprocess.check_call(cmd)
-        # the digest lmpdem checks before loading the plugin (engine.runtime.plugin_path)
-        digest = hashlib.sha256(out.read_bytes()).hexdigest()
-        out.with_name(out.name + ".sha256").write_text(digest + "\n")
+        write_digest(out)
 
 
 setup(

@@ -8,6 +8,7 @@
 #include "fix_lmpdem_bondsync.h"
 #include "fix_lmpdem_move.h"
 #include "fix_lmpdem_nve.h"
+#include "fix_lmpdem_peaks.h"
 #include "fix_lmpdem_peakstop.h"
 #include "fix_lmpdem_platen.h"
 #include "pair_lmpdem_contact.h"
@@ -55,6 +56,8 @@ const Style STYLES[] = {
      &make2<FixLmpdemPlaten>},
     {"fix", "lmpdem/peakstop", "stop rule: a variable below a fraction of its peak", nullptr,
      &make2<FixLmpdemPeakStop>},
+    {"fix", "lmpdem/peaks", "largest and first peak of a variable at every step", nullptr,
+     &make2<FixLmpdemPeaks>},
     {"fix", "lmpdem/adaptive", "plate speed that follows a quasi-static indicator", nullptr,
      &make2<FixLmpdemAdaptive>},
     {"fix", "lmpdem/bond/sync", "writes lmpdem/cohfrict's working bond history to the atoms",

@@ -51,6 +51,30 @@ class PlateGauge(Observable):
                 "velocity_top": float(top[2])}
 
 
+class StressPeaks(Observable):
+    """The largest |stress| and the first peak (``run.summary``'s definition) over every step,
+    kept by LAMMPS (plugin fix ``lmpdem/peaks``), so neither depends on ``output.every``; the
+    last row holds the run's values (and the steps they were reached at)."""
+
+    FIX = "lmpdem_peaks"
+    VARIABLE = "lmpdem_stress_now"
+
+    def __init__(self, gauge):
+        self.gauge = gauge
+
+    def commands(self):
+        from .summary import FIRST_PEAK_DROP, FIRST_PEAK_FLOOR
+
+        top, bot = PLATE_FIXES["top"], PLATE_FIXES["bottom"]
+        return [f"variable {self.VARIABLE} equal 0.5*(-f_{top}[2]+f_{bot}[2])/{self.gauge.area!r}",
+                f"fix {self.FIX} all lmpdem/peaks 1 v_{self.VARIABLE} {FIRST_PEAK_DROP!r} {FIRST_PEAK_FLOOR!r}"]
+
+    def read(self, sim, row):
+        peak, peak_step, first, first_step = sim.engine.fix_vector(self.FIX, 4)
+        return {"peak_stress_every_step": peak, "peak_step": peak_step,
+                "first_peak_stress_every_step": first, "first_peak_step": first_step}
+
+
 def _id_list(ids) -> str:
     return " ".join(str(int(i)) for i in ids)
 

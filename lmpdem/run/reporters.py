@@ -243,11 +243,12 @@ class StopBelowPeak(Reporter):
         self.reason = ""
 
     def commands(self, run):
-        top, bot = PLATE_FIXES["top"], PLATE_FIXES["bottom"]
+        from .observables import StressPeaks
+
         n = self.every
         broken = run.laws.bond.broken_expression()
         armed = f"*(({broken})>0)" if broken else ""
-        return [f"variable lmpdem_stress equal 0.5*(-f_{top}[2]+f_{bot}[2])/{self.area!r}{armed}",
+        return [f"variable lmpdem_stress equal v_{StressPeaks.VARIABLE}{armed}",
                 f"fix {STOP_FIX} all lmpdem/peakstop {n} v_lmpdem_stress {self.fraction!r}",
                 f"variable {STOP_FIX} equal f_{STOP_FIX}",
                 f"fix {HALT_FIX} all halt {n} v_{STOP_FIX} > 0.5 error continue message no"]

@@ -7,7 +7,9 @@ is a magnitude.  The first peak is the running maximum of |stress| at the first 
 |stress| has fallen FIRST_PEAK_DROP below it, counting only outputs after the running maximum
 has reached FIRST_PEAK_FLOOR of the global peak (start-up transients of the plate are no peak):
 the first softening, which differs from the global peak when a cracked specimen re-hardens
-between the plates.  SI units.
+between the plates.  LAMMPS keeps the first peak over every step (plugin fix ``lmpdem/peaks``),
+so ``first_peak_stress`` does not depend on ``output.every``; ``peak_stress`` (and E) are read
+from the outputs, ``peak_stress_every_step`` over every step.  SI units.
 """
 from __future__ import annotations
 
@@ -115,8 +117,7 @@ def summary(path) -> dict:
         "young_modulus_strain_window": list(win),
         "peak_stress": float(abs(stress[ip])),
         "strain_at_peak": float(strain[ip]),
-        "first_peak_stress": float(abs(stress[i1])),
-        "strain_at_first_peak": float(strain[i1]),
+        **_first_peak(s, stress, strain, i1),
         "n_particles": int(r.attrs.get("n_particles", 0)),
         "n_bonds": int(r.attrs.get("n_bonds", 0)),
         "n_bonds_broken": int(len(r.breaks)),
@@ -149,6 +150,17 @@ def summary(path) -> dict:
             "friction": float(s["D_friction"][ip] / W), "damping": float(s["D_damping"][ip] / W),
             "broken": float(s["D_broken"][ip] / W)}
     return out
+
+
+def _first_peak(s: dict, stress, strain, i1: int) -> dict:
+    """The first peak over every step where the run kept it (``observables.StressPeaks``: the
+    last row holds it, independent of ``output.every``; its strain interpolated between the
+    outputs around its step), else at the outputs (files of older runs)."""
+    if len(s.get("first_peak_stress_every_step", ())) == 0:
+        return {"first_peak_stress": float(abs(stress[i1])), "strain_at_first_peak": float(strain[i1])}
+    return {"first_peak_stress": float(s["first_peak_stress_every_step"][-1]),
+            "strain_at_first_peak": float(np.interp(s["first_peak_step"][-1], s["step"], strain)),
+            "peak_stress_every_step": float(s["peak_stress_every_step"][-1])}
 
 
 def format_summary(d: dict) -> str:

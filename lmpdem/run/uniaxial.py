@@ -33,7 +33,8 @@ from ..specimen.builder import ROLES, Specimen
 from .folder import RunFolder
 from .judge import judge
 from .loading import Gauge, UniaxialLoading, plate_commands, plate_velocity, uniaxial_stages, wall_springs
-from .observables import Energies, Interactions, LateralStrain, PlateGauge, QuasiStatic, Snapshot
+from .observables import (Energies, Interactions, LateralStrain, PlateGauge, QuasiStatic, Snapshot,
+                          StressPeaks)
 from .reporters import (DUMP_NAME, AdaptiveRate, Checkpoint, DumpWriter, ProgressBar, SeriesWriter, SnapshotWriter,
                         StopAtStrain, StopBelowPeak, ThermoLog)
 from .results import ResultsFile
@@ -156,7 +157,8 @@ class UniaxialTest:
         self.every = output.every or min(max(1, int(self.total_steps * fast) // 400),
                                          self._every_to_break(spec.phases.materials[:-1]))
         self.attrs = dict(attrs or {})
-        self.observables = [PlateGauge(self.gauge), LateralStrain(scene, o, spec.grading.d_max),
+        self.observables = [PlateGauge(self.gauge), StressPeaks(self.gauge),
+                            LateralStrain(scene, o, spec.grading.d_max),
                             Interactions(), Energies(scene, self.plates, self.laws),
                             QuasiStatic(scene, loading.strain_rate, spec.grading.d50)]
         self.snapshot = Snapshot()
