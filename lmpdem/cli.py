@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import argparse
+import errno
 import json
 import os
 import signal
@@ -432,6 +433,10 @@ def main(argv=None) -> int:
              "estimates it; make the specimen smaller, or raise grading.d_min)")
         return EXIT_USER
     except Exception as exc:
+        if isinstance(exc, OSError) and exc.errno in (errno.ENOSPC, errno.EDQUOT):
+            _say("lmpdem: error: no space left on the disk" + (f" for {exc.filename}" if exc.filename else "")
+                 + ": free some space (or write elsewhere) and run the command again")
+            return EXIT_USER
         if debug:
             raise
         # from whichever rank it happened on: the other ranks may not have it

@@ -318,3 +318,23 @@ def test_out_of_memory_is_one_line_naming_what_to_change(monkeypatch, capsys):
     assert cli.main(["schema"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "out of memory" in err and "grading.d_min" in err
+
+
+def test_a_full_disk_anywhere_is_one_line(monkeypatch, capsys):
+    import errno
+
+    from lmpdem import cli
+
+    def full(args):
+        raise OSError(errno.ENOSPC, "No space left on device", "out/x.npz")
+
+    monkeypatch.setattr(cli, "_schema", full)
+    assert cli.main(["schema"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "no space left on the disk for out/x.npz" in err
+
+
+def test_a_specimen_without_plate_grains_is_refused_before_the_run(tmp_path):
+    out = lmpdem("run", str(SCENE), "-o", str(tmp_path / "r.h5"), "--set", "plates.thickness=1e-9")
+    assert out.returncode == 2 and "plates.thickness" in out.stderr and "plate_bottom" in out.stderr
+    assert not (tmp_path / "r.h5").exists()
