@@ -32,6 +32,8 @@ FINAL_ATTRS = ("status", "complete", "stop_reason", "error_type", "error_message
 RESERVE = 256 * 1024
 BYTES_PER_VALUE = 8
 HDF5_OVERHEAD = 16 * 1024   # metadata written with a block (B-tree nodes, object headers)
+#: what the final record (attributes, closing the file) may need of the released reserve
+FINAL_MARGIN = 64 * 1024
 
 
 def free_bytes(path) -> int:
@@ -135,22 +137,23 @@ class ResultsFile:
         return ((chunks * BYTES_PER_VALUE + breaks * self.breaks.dtype.itemsize) * SERIES_CHUNK
                 + HDF5_OVERHEAD)
 
-    def guard(self, need: int) -> None:
-        """DiskFull unless ``need`` bytes can be written on the file's disk with RESERVE left
+    def guard(self, need: int, keep: int = RESERVE) -> None:
+        """DiskFull unless ``need`` bytes can be written on the file's disk with ``keep`` left
         free (rank 0; the other ranks write nothing)."""
         if self.f is None:
             return
         free = free_bytes(self.final.parent)
-        if free < need + RESERVE:
+        if free < need + keep:
             raise DiskFull(f"the disk of {self.final} is full ({free / 1e3:.0f} kB free, "
-                           f"{(need + RESERVE) / 1e3:.0f} kB needed for the next output); the file "
+                           f"{(need + keep) / 1e3:.0f} kB needed for the next output); the file "
                            "holds the run up to its last output: free space, then resume it "
                            f"(lmpdem run {self.final} --resume) if it has a checkpoint")
 
     def write(self, final: bool = False):
         """Write the rows and breaks held back and flush the file (a killed run's file holds
-        everything up to here).  ``final``: the ballast is already released; rows that do not
-        fit are dropped rather than written into the last free bytes."""
+        everything up to here).  ``final``: the ballast is released, the block may use the
+        reserve but for FINAL_MARGIN; rows that do not fit are dropped rather than written into
+        the last free bytes."""
         if self.f is None:
             return
         if not (self._rows or self._new_breaks):
@@ -158,7 +161,7 @@ class ResultsFile:
             return self._place()
         keys = list(dict.fromkeys(k for row in self._rows for k in row))
         try:
-            self.guard(self._block_bytes(keys))
+            self.guard(self._block_bytes(keys), FINAL_MARGIN if final else RESERVE)
         except DiskFull:
             if not final:
                 raise
@@ -168,8 +171,8 @@ class ResultsFile:
             return
         try:
             self._append(keys)
-        except OSError as exc:   # the disk filled between the check and the write
-            if exc.errno not in (errno.ENOSPC, errno.EDQUOT, None) and "space" not in str(exc):
+        except OSError as exc:   # the disk filled between the check and the write?
+            if exc.errno not in (errno.ENOSPC, errno.EDQUOT) and free_bytes(self.final.parent) >= RESERVE:
                 raise
             self.release_ballast()
             self.f.flush()

@@ -35,8 +35,10 @@ def test_a_new_file_takes_the_old_name_only_once_it_holds_rows(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["k.h5", "r.h5"]
 
 
-def test_a_full_disk_keeps_what_was_flushed(tmp_path, monkeypatch):
-    """Fault-injected: the disk has room for the first block and then only the reserve."""
+@pytest.mark.parametrize("free_at_end, rows", [(RESERVE + 1000, 600), (10_000, 300)])
+def test_a_full_disk_keeps_what_was_flushed(tmp_path, monkeypatch, free_at_end, rows):
+    """Fault-injected: the disk has room for the first block and then only the reserve; the
+    rows held back go into the released reserve if they fit (else they are dropped, counted)."""
     ballast = tmp_path / "ballast"
     free = {"bytes": 100 * RESERVE}
     monkeypatch.setattr(results, "free_bytes", lambda path: free["bytes"])
@@ -50,11 +52,12 @@ def test_a_full_disk_keeps_what_was_flushed(tmp_path, monkeypatch):
         f.record({**ROW, "step": float(k)})
     with pytest.raises(DiskFull, match="lmpdem run .* --resume"):
         f.write()
+    free["bytes"] = free_at_end
     f.finish({"status": "failed", "error_type": "DiskFull"})
     assert not ballast.exists()              # released for the final record
     r = read(tmp_path / "r.h5")
-    assert r.series["step"].tolist() == [float(k) for k in range(300)]
-    assert r.attrs["status"] == "failed" and r.attrs["rows_dropped_disk_full"] == 300
+    assert r.series["step"].tolist() == [float(k) for k in range(rows)]
+    assert r.attrs["status"] == "failed" and r.attrs.get("rows_dropped_disk_full", 0) == 600 - rows
 
 
 def test_a_run_needs_room_for_its_reserve(tmp_path, monkeypatch):
