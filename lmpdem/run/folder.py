@@ -84,7 +84,8 @@ class RunFolder:
                                  "it; lmpdem will not run in it: choose another -o")
         marker = p / MARKER
         if not marker.is_file():
-            if any(e.name != LOCK for e in os.scandir(p)):
+            # empty, or holding only what a run writes (a folder of a version before the marker)
+            if any(e.name != LOCK and not _own(e.name) for e in os.scandir(p)):
                 raise ParameterError(f"run folder {p} exists and was not made by lmpdem (no "
                                      f"{MARKER} in it); nothing in it is touched: move it or "
                                      "choose another -o")
@@ -115,7 +116,11 @@ class RunFolder:
         (only lmpdem's own files are removed)."""
         if self.rank != 0:
             return
-        for name in own_files():
-            for f in [self.path / name, *self.path.glob(name + ".*")]:
-                if f.is_file() or f.is_symlink():
-                    f.unlink()
+        for e in os.scandir(self.path):
+            if _own(e.name) and not e.is_dir(follow_symlinks=False):
+                os.unlink(e.path)
+
+
+def _own(name: str) -> bool:
+    """A file a run writes into its folder (``own_files``: a name, or a name and a suffix)."""
+    return any(name == own or name.startswith(own + ".") for own in own_files())

@@ -58,3 +58,13 @@ def test_clear_removes_only_lmpdem_files(tmp_path):
         (f.path / "lmpdemplugin.so").symlink_to(tmp_path / "victim")
         f.clear()
         assert sorted(p.name for p in f.path.iterdir()) == sorted([MARKER, LOCK, "notes.txt"])
+
+
+def test_a_folder_of_an_older_lmpdem_without_marker_is_adopted(tmp_path):
+    old = tmp_path / "r.run"
+    old.mkdir()
+    for name in ("breaks.log", "scene.data", "lmpdemplugin.so", "checkpoint.a.restart"):
+        (old / name).write_text("x")
+    with RunFolder(tmp_path / "r.h5") as f:
+        f.clear()
+        assert sorted(p.name for p in f.path.iterdir()) == sorted([MARKER, LOCK])
