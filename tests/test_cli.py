@@ -200,11 +200,11 @@ def test_resume_refuses_changes_before_packing(tmp_path):
     assert lmpdem("run", str(SCENE), "-o", str(r), *RUN).returncode == 0
     out = lmpdem("run", str(r), "--resume", "--set", "material.E_c=2e10")
     assert out.returncode == 2 and "material.E_c" in out.stderr and "placing" not in out.stderr
-    out = lmpdem("run", str(r), "--resume")
-    assert out.returncode == 2 and "complete" in out.stderr and "placing" not in out.stderr
     out = lmpdem("run", str(SCENE), "-o", str(tmp_path / "k.h5"), "--set", "output.progress=false",
                  "--set", "output.checkpoint_every=2000", "--set", "loading.final_strain=0.0006")
     assert out.returncode == 0, out.stderr
+    out = lmpdem("run", str(tmp_path / "k.h5"), "--resume")
+    assert out.returncode == 2 and "complete" in out.stderr and "placing" not in out.stderr
     import h5py
 
     with h5py.File(tmp_path / "k.h5", "r+") as f:      # as if killed: no final record

@@ -9,6 +9,7 @@
 #include "error.h"
 #include "force.h"
 #include "memory.h"
+#include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "update.h"
@@ -40,7 +41,8 @@ static const char *ACC_NAME = "lmpdem_contact_acc";
 
 PairLmpdemContact::PairLmpdemContact(LAMMPS *_lmp) :
     Pair(_lmp), Ec(nullptr), nuc(nullptr), tanmu(nullptr), maxrad(nullptr), maxslots(24),
-    idx_hist(-1), idx_acc(-1), energy_step(-1), ncount_stamp(-1), cand_stamp(-1), cand_epoch(-1)
+    idx_hist(-1), idx_acc(-1), energy_step(-1), ncount_stamp(-1), cand_stamp(-1), cand_epoch(-1),
+    bpm_special(-1), cand_bonds(0)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -144,6 +146,20 @@ void PairLmpdemContact::init_style()
   idx_acc = idx[1];
   ncount_stamp = -1;
   cand_stamp = -1;
+  // BPM creates its fix update/special/bonds in its own init_style, after this one: looked up
+  // at the first force evaluation
+  bpm_special = -1;
+}
+
+// Bonds of the local atoms (BPM removes a broken bond from num_bond at once, and the special
+// bits of its pair from the neighbour lists only at the next pre_force); 0 without BPM's fix.
+bigint PairLmpdemContact::bpm_bonds() const
+{
+  if (bpm_special <= 0 || !atom->num_bond) return 0;
+  bigint n = 0;
+  const int *num_bond = atom->num_bond;
+  for (int i = 0; i < atom->nlocal; i++) n += num_bond[i];
+  return n;
 }
 
 void PairLmpdemContact::build_candidates()
@@ -165,6 +181,7 @@ void PairLmpdemContact::build_candidates()
   cand_off[inum] = (int) cand.size();
   cand_stamp = neighbor->ncalls;
   cand_epoch = special_epoch();
+  cand_bonds = bpm_bonds();
 }
 
 double PairLmpdemContact::init_one(int i, int j)
@@ -206,8 +223,10 @@ void PairLmpdemContact::compute(int eflag, int vflag)
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
+  if (bpm_special < 0)
+    bpm_special = modify->get_fix_by_style("^UPDATE_SPECIAL_BONDS$").empty() ? 0 : 1;
   if (cand_stamp != neighbor->ncalls || cand_epoch != special_epoch() ||
-      (int) cand_off.size() != inum + 1)
+      (int) cand_off.size() != inum + 1 || (bpm_special && bpm_bonds() != cand_bonds))
     build_candidates();
 
   // Number of history slots in use per local atom, mirrored from column 0 of the (large,

@@ -48,10 +48,16 @@ class PairLmpdemContact : public Pair {
   std::vector<char> seen;     // per local atom and slot: seen touching in this call
   bigint ncount_stamp;        // neighbor->ncalls when ncount was filled
   // The neighbour list without its bonded entries (most of it in a bonded packing), in list
-  // order: cand[cand_off[ii] ..] for ilist[ii].  Rebuilt after a list build or a bond removal.
+  // order: cand[cand_off[ii] ..] for ilist[ii].  Rebuilt after a list build or a bond removal:
+  // lmpdem's bond style bumps special_epoch(); BPM's fix update/special/bonds clears the special
+  // bits of a broken bond's pair in the lists in place (at the pre_force after the break), seen
+  // here as a change of the local atoms' bond count (bpm_bonds).
   std::vector<int> cand, cand_off;
   bigint cand_stamp;
   long cand_epoch;
+  int bpm_special;       // fix update/special/bonds present: -1 not yet looked up (per init)
+  bigint cand_bonds;     // local atoms' bond count when cand was built (0 without that fix)
+  bigint bpm_bonds() const;
   void build_candidates();
   double *contact_slot(int i, tagint partner, double *h, bool &fresh);
 

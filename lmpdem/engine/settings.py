@@ -27,8 +27,8 @@ class Model:
 
     bond_law: str = param("plugin", "exact bond law inside LAMMPS (plugin) or bpm/rotational "
                           "checked from Python (bpm-python, one rank)", choices=tuple(BOND_LAWS))
-    contact_law: str | None = param(None, "unbonded contacts; default plugin (with plugin bonds) "
-                                    "or granular (with bpm-python)", choices=tuple(CONTACT_LAWS))
+    contact_law: str | None = param(None, "unbonded contacts: plugin (lmpdem/contact, the "
+                                    "default of both bond laws) or granular", choices=tuple(CONTACT_LAWS))
     damping: float = param(0.08, "Cundall local damping alpha of forces (and torques unless "
                            "damping_angular is given); the paper's 0.08 (0.1 in its tension "
                            "energy study)", lo=0, hi=1, hi_open=True)

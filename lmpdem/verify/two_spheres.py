@@ -22,8 +22,7 @@ from ..model.timestep import stability_limit
 from . import CaseResult
 
 RA, RB = 1e-3, 2e-3
-# each bond law is verified with its own (default) contact law: BPM with granular, the plugin
-# with its pair style
+# each bond law is verified with its own (default) contact law: lmpdem's pair style for both
 MAT = CONCRETE
 INTER = Interaction.of(MAT)
 CASES = {}

@@ -22,7 +22,7 @@ def test_api_journal_is_the_deck():
 
 def test_granular_types_one_per_radius_and_mass_from_density_column():
     scene = pair_scene()
-    d = build(scene, Model(bond_law="bpm-python"), [Stage(1)])
+    d = build(scene, Model(bond_law="bpm-python", contact_law="granular"), [Stage(1)])
     types = d.meta.types
     assert types.count == 2 and np.allclose(types.radius, [1e-3, 2e-3])
     # the plugin contact law takes K_n from the actual radii: one type per phase
@@ -39,7 +39,7 @@ def test_newton_pair_off_only_where_no_force_goes_to_ghost_atoms():
     read_restart keeps the input's newton_pair, so a resumed deck says it before the restart."""
     scene = pair_scene()
     plugin = build(scene, Model(), [Stage(1)]).entries
-    granular = build(scene, Model(bond_law="bpm-python"), [Stage(1)]).entries
+    granular = build(scene, Model(bond_law="bpm-python", contact_law="granular"), [Stage(1)]).entries
     assert "newton off off" in plugin and "newton on off" not in plugin
     assert "newton on off" in granular
     resumed = [e for e in build(scene, Model(), [Stage(1)], resume=Resume("state.restart", 0, 0)).entries

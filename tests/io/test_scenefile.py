@@ -24,7 +24,7 @@ def test_overrides(tmp_path):
     p.write_text('[pair]\nsteps = 10\n')
     spec = scenefile.load(p, ["pair.steps=20", "model.bond_law=bpm-python", "pair.radius_b=3e-3"])
     assert spec.test_spec().steps == 20 and spec.test_spec().radius_b == 3e-3
-    assert spec.model().bond_law == "bpm-python" and spec.model().contact_law == "granular"
+    assert spec.model().bond_law == "bpm-python" and spec.model().contact_law == "plugin"
     with pytest.raises(ParameterError, match="unknown key 'pair.stpes'"):
         scenefile.load(p, ["pair.stpes=20"])
 

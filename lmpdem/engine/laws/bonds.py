@@ -158,10 +158,16 @@ class PluginBond(BondLaw):
 
 class BpmPythonBond(BondLaw):
     """bpm/rotational with its own criterion disabled (one bond type per bond); the exact
-    criterion is checked from Python every ``check_every`` steps (``bondcheck``).  One rank."""
+    criterion is checked from Python every ``check_every`` steps (``bondcheck``).  One rank.
+    A broken bond of an overlapping pair (r0 < R_A + R_B) stays in BPM as a frictionless contact
+    from r0 until the spheres part (``bondcheck``): no force jump at the break."""
 
     name = "bpm-python"
-    default_contact = "granular"
+    # the plugin's contact: the same linear law as pair_style granular (K_n from the radii,
+    # K_s = nu_c K_n, Coulomb cap), and it books its friction, which granular does not: with
+    # granular the demo's energy balance stays at 6.5e-3, with it 1.2e-4 (docs/verification.md)
+    default_contact = "plugin"
+    contact_keeps_rest_length = True
     max_ranks = 1
     needs_orientation = True    # bpm/rotational's shear and moments come from the rotations
     no_resume = ("bond_law = 'bpm-python' keeps its broken-bond state in Python, which a LAMMPS "
@@ -207,7 +213,7 @@ class BpmPythonBond(BondLaw):
             if sim.engine.nprocs > 1:
                 raise LmpdemError("bond_law='bpm-python' checks bonds from one Python process; "
                                   "run it on 1 rank (MPI runs use bond_law='plugin')")
-            self.checker = BondChecker(sim.lmp, **checker_arrays(self.scene),
+            self.checker = BondChecker(sim.lmp, **checker_arrays(self.scene, self.model),
                                        log_path=sim.workdir / BREAK_LOG)
 
     def next_check(self, step):
@@ -224,7 +230,9 @@ class BpmPythonBond(BondLaw):
             return BondState(intact=self.scene.n_bonds)
         en, es = c.elastic_energy()
         modes = [e[4] for e in c.events]
-        return BondState(en, es, float(sum(e[10] for e in c.events)), 0.0, len(c.state()["index"]), 0,
+        sliding = c.n_sliding()
+        return BondState(en, es, float(sum(e[10] for e in c.events)), 0.0,
+                         len(c.state()["index"]) - sliding, sliding,
                          modes.count("tension"), modes.count("shear"))
 
     def breaks(self, sim):
@@ -241,7 +249,7 @@ class BpmPythonBond(BondLaw):
         here = Path(__file__).resolve().parents[1]
         shutil.copyfile(here / "bondcheck.py", directory / "bondcheck.py")
         shutil.copyfile(here / "deck_runner.py", directory / "run_exact.py")
-        cfg = {"check_every": self.model.check_every, "arrays": checker_arrays(self.scene)}
+        cfg = {"check_every": self.model.check_every, "arrays": checker_arrays(self.scene, self.model)}
         (directory / "bondcheck.json").write_text(json.dumps(cfg))
         return ("bpm-python: the exact criterion runs in Python: python run_exact.py; pure lmp "
                 "breaks no bond (-var lmpdem_bpm_builtin 1: BPM's own sum criterion)")
@@ -251,8 +259,9 @@ class BpmPythonBond(BondLaw):
             self.checker.close()
 
 
-def checker_arrays(scene) -> dict:
-    """Per-bond arrays of the exact criterion (BondChecker keyword arguments), deck bond order."""
+def checker_arrays(scene, model=None) -> dict:
+    """Per-bond arrays of the exact criterion (BondChecker keyword arguments), deck bond order;
+    ``model.tension_break`` = 'end' hands an overlapping pair to the pair style at a tension break."""
     a = np.minimum(scene.bonds[:, 0], scene.bonds[:, 1])
     b = np.maximum(scene.bonds[:, 0], scene.bonds[:, 1])
     inter = scene.bond_interactions()
@@ -264,4 +273,5 @@ def checker_arrays(scene) -> dict:
         ks=[float(it.ks(x, y)) for it, x, y in zip(inter, ra, rb)],
         f_tension=(np.array([it.tensile for it in inter]) * rmin2).tolist(),
         f_cohesion=(np.array([it.cohesion for it in inter]) * rmin2).tolist(),
-        tan_mu=[float(it.tan_mu) for it in inter])
+        tan_mu=[float(it.tan_mu) for it in inter],
+        tension_contact=model is None or model.tension_break == "contact")
