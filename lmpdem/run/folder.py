@@ -21,15 +21,16 @@ from ..errors import ParameterError
 
 MARKER = ".lmpdem-run"
 LOCK = ".lock"
+BALLAST = ".reserve"   # the results file's reserve of disk space while the run goes on
 
 
 def own_files() -> tuple[str, ...]:
     """Names (and name stems: ``NAME.*`` too) of what a run writes into its folder."""
-    from ..engine.deck import DATA_NAME
+    from ..engine.deck import DATA_NAME, PLUGIN_FILE
     from ..engine.laws import BREAK_LOG
     from .reporters import DUMP_NAME, Checkpoint
 
-    return (BREAK_LOG, DUMP_NAME, DATA_NAME, "log.lammps", "lmpdemplugin.so", *Checkpoint.NAMES)
+    return (BREAK_LOG, DUMP_NAME, DATA_NAME, BALLAST, "log.lammps", PLUGIN_FILE, *Checkpoint.NAMES)
 
 
 class RunFolder:
@@ -111,6 +112,11 @@ class RunFolder:
         self.close()
 
     # -- contents ---------------------------------------------------------------------------
+    @property
+    def ballast(self) -> Path:
+        """The file that holds the results file's reserve of disk space (``ResultsFile``)."""
+        return self.path / BALLAST
+
     def clear(self) -> None:
         """A fresh run starts without the logs, dumps and checkpoints of an earlier run here
         (only lmpdem's own files are removed)."""

@@ -284,8 +284,8 @@ class UniaxialTest:
 
     def run(self, h5path, resume: bool = False, folder: RunFolder | None = None) -> dict:
         """Run the test into results file ``h5path`` (its run folder: ``h5path`` with suffix
-        .run, locked for the run: ``run.folder``; the CLI passes the ``folder`` it locked before
-        packing); returns the summary.  ``resume``: continue the run of that file from its last
+        .run, locked for the run: ``run.folder.RunFolder``; the CLI passes the ``folder`` it
+        locked before packing); returns the summary.  ``resume``: continue the run of that file from its last
         checkpoint.  However the run ends, the file says how (``status``: finished, stopped by
         the stop rule, failed with the error and its step, interrupted by SIGINT/SIGTERM; and
         ``untrustworthy`` where the run's own numbers say so: ``run.judge``); an exception is
@@ -310,7 +310,7 @@ class UniaxialTest:
                          timestep=self.timestep, resume=cp and Resume(cp["restart"], cp["stage"], cp["stage_done"]))
         attrs = {**self._attrs(sim, workdir), "deck_sha256": deck_hash}
         try:
-            file = ResultsFile(h5path, attrs, sim.engine.rank, resume=cp, ballast=workdir / ".reserve")
+            file = ResultsFile(h5path, attrs, sim.engine.rank, resume=cp, ballast=folder.ballast)
         except BaseException:
             sim.close()
             raise
