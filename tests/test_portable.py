@@ -55,3 +55,42 @@ def test_a_generated_packing_is_the_same_with_and_without_numpys_avx512_kernels(
     from helpers import ROOT
     native, no_avx512 = both_ways(PACKING.format(tests=str(ROOT / "tests")))
     assert len(native) == 64 and native == no_avx512
+
+
+#: SHA-256 of positions and radii of three small packings (tests/data/packing_hashes.json);
+#: written once, so a packing that changes on any machine, or with any code change, fails here
+HASHES = ("import hashlib, json, os, sys, tempfile; os.environ['LMPDEM_CACHE'] = tempfile.mkdtemp(); "
+          "sys.path.insert(0, {tests!r}); from helpers import small_spec; from lmpdem import build_specimen; "
+          "specs = {{'prism_2d': small_spec('compression', dimension=2), "
+          "'dogbone_2d': small_spec('tension', dimension=2), 'cube_3d': small_spec('compression', dimension=3)}}; "
+          "out = {{}}\n"
+          "for name, spec in specs.items():\n"
+          "    sc = build_specimen(spec).scene\n"
+          "    out[name] = hashlib.sha256(sc.positions.tobytes() + sc.radii.tobytes()).hexdigest()\n"
+          "sys.stdout.write(json.dumps(out, sort_keys=True))")
+
+
+def optional_cpu_features() -> list[str]:
+    """Every optional (dispatched, not baseline) CPU feature NumPy finds on this machine."""
+    from numpy._core import _multiarray_umath as m
+
+    return [f for f in m.__cpu_dispatch__ if m.__cpu_features__.get(f)]
+
+
+def test_packings_are_the_committed_ones_with_and_without_numpys_optional_kernels():
+    """A 2D prism, a 2D dog-bone and a 3D cube, packed in fresh interpreters with NumPy's
+    kernels as the CPU chooses them and with every optional one switched off: the same bits,
+    and the bits committed in tests/data/packing_hashes.json (made on an AMD EPYC with AVX-512;
+    a machine or a change that gives other packings makes every documented number another)."""
+    import json
+
+    from helpers import ROOT
+
+    code = HASHES.format(tests=str(ROOT / "tests"))
+    off = " ".join(optional_cpu_features())
+    native, baseline = (subprocess.run([sys.executable, "-c", code], env=dict(os.environ, **env),
+                                       capture_output=True, text=True, check=True).stdout
+                        for env in ({}, {"NPY_DISABLE_CPU_FEATURES": off} if off else {}))
+    assert native == baseline
+    committed = json.loads((ROOT / "tests" / "data" / "packing_hashes.json").read_text())
+    assert json.loads(native) == committed
