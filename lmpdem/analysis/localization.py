@@ -27,7 +27,7 @@ def localization_width(x, u, linear: bool = False) -> dict:
     ``localized``: the profile is a jump (r2 >= 0.8, the zone narrower than half the
     profile, x0 at least a zone's width from both ends).  Least
     squares, started from the best (x0, s) of a grid (the model is linear in a, b, c for given
-    x0, s)."""
+    x0, s), in the profile's own units (x by its length, u by its range)."""
     from scipy.optimize import least_squares
 
     x, u = np.asarray(x, float).ravel(), np.asarray(u, float).ravel()
@@ -35,31 +35,37 @@ def localization_width(x, u, linear: bool = False) -> dict:
     x, u = x[keep], u[keep]
     if len(x) < 5 or np.ptp(x) <= 0:
         raise ParameterError(f"a localization profile needs at least 5 points, got {len(x)}")
-    span = np.ptp(x)
+    # fitted in units of the profile (x centred, by its length; u centred, by its range):
+    # in metres the gradient of the cost (u ~ 1e-5 m) is below least_squares' gtol at the
+    # start, so it stopped there, on the grid's (x0, s)
+    xc, xs = x.mean(), np.ptp(x)
+    uc, us = u.mean(), (np.ptp(u) or 1.0)
+    X, U = (x - xc) / xs, (u - uc) / us
 
     def grid_fit(x0, s):
-        design = _design(x, x0, s, linear)
-        coef, *_ = np.linalg.lstsq(design, u, rcond=None)
-        r = design @ coef - u
+        design = _design(X, x0, s, linear)
+        coef, *_ = np.linalg.lstsq(design, U, rcond=None)
+        r = design @ coef - U
         return coef, r @ r
 
-    grid = [(x0, s) for x0 in np.linspace(x.min(), x.max(), 41)
-            for s in np.geomspace(span / 400, span / 2, 24)]
+    grid = [(x0, s) for x0 in np.linspace(X.min(), X.max(), 41)
+            for s in np.geomspace(1 / 400, 1 / 2, 24)]
     x0, s = min(grid, key=lambda p: grid_fit(*p)[1])
     coef, _ = grid_fit(x0, s)
 
     def residual(p):
-        return _design(x, p[0], p[1], linear) @ p[2:] - u
+        return _design(X, p[0], p[1], linear) @ p[2:] - U
 
     fit = least_squares(residual, np.concatenate([[x0, s], coef]),
-                        bounds=([x.min(), span / 1e4] + [-np.inf] * len(coef),
-                                [x.max(), span] + [np.inf] * len(coef)))
-    return _fit_numbers(x, u, fit, linear)
+                        bounds=([X.min(), 1e-4] + [-np.inf] * len(coef),
+                                [X.max(), 1.0] + [np.inf] * len(coef)))
+    x0, s, a, b, *c = fit.x
+    p = [xc + x0 * xs, s * xs, uc + a * us, b * us] + [ci * us / xs for ci in c]
+    return _fit_numbers(x, u, np.array(p), fit.fun * us, linear)
 
 
-def _fit_numbers(x, u, fit, linear) -> dict:
-    x0, s, a, b = fit.x[:4]
-    r = fit.fun
+def _fit_numbers(x, u, p, r, linear) -> dict:
+    x0, s, a, b = p[:4]
     rms = float(np.sqrt(np.mean(r ** 2)))
     left, right = x[x <= x0], x[x > x0]
     out = {"width": float(4 * s), "s": float(s), "x0": float(x0), "jump": float(2 * b),
@@ -71,7 +77,7 @@ def _fit_numbers(x, u, fit, linear) -> dict:
     out["localized"] = bool(out["r2"] >= 0.8 and 4 * s < 0.5 * np.ptp(x)
                             and x.min() + 4 * s <= x0 <= x.max() - 4 * s)
     if linear:
-        out["c"] = float(fit.x[4])
+        out["c"] = float(p[4])
     return out
 
 

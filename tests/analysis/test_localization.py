@@ -24,6 +24,30 @@ def test_erf_profile_with_noise_gives_its_width_back_within_5_percent(s):
     assert fit["gap"] < s and fit["localized"]
 
 
+def _coarse_profiles(noise, seed=0):
+    """Erf profiles 32 mm long, jump 20 um, widths s off any grid, samples every s/4 ... s at a
+    random phase, centre at random within 2 mm of the middle; noise as a fraction of the jump."""
+    rng = np.random.default_rng(seed)
+    jump = 20e-6
+    for s in (0.5e-3, 1.2e-3, 2.7e-3):
+        for spacing in (0.25 * s, 0.5 * s, 0.75 * s, s):
+            x = np.arange(-0.016, 0.016, spacing) + rng.uniform(0, spacing)
+            x0 = rng.uniform(-2e-3, 2e-3)
+            u = 3e-6 + 0.5 * jump * erf((x - x0) / (s * np.sqrt(2))) + rng.normal(0, noise * jump, x.size)
+            yield s, spacing, x, u
+
+
+def test_coarsely_sampled_noisy_profiles_give_every_width_within_5_percent():
+    # the fit converges (the profile in metres once stopped it at its starting grid point,
+    # off by up to 11 % without noise and 26 % with it): noise-free profiles give s back
+    for s, spacing, x, u in _coarse_profiles(noise=0.0):
+        assert localization_width(x, u)["s"] == pytest.approx(s, rel=1e-5), (s, spacing)
+    # 1 % noise: the least-squares scatter of s is 1.1-2.9 % (spacing s/4 ... s), so 5 % is
+    # about 2 sigma at spacing s; this seed's worst is 3.4 % (docs/analysis.md)
+    errors = [localization_width(x, u)["width"] / (4 * s) - 1 for s, _, x, u in _coarse_profiles(0.01)]
+    assert np.max(np.abs(errors)) < 0.05, np.round(errors, 4)
+
+
 def test_a_ramp_is_no_localized_zone():
     x = np.linspace(0, 0.03, 100)
     fit = localization_width(x, 1e-3 * x)
