@@ -7,13 +7,14 @@ import argparse
 import errno
 import json
 import os
-import signal
 import sys
 import warnings
 from pathlib import Path
 
 from .engine.runtime import finalize_mpi, launch_rank, launch_size
 from .errors import Interrupted, LmpdemError, ParameterError
+from .cli_export import add_export_parsers
+from .run.signals import handle_sigterm
 from .run.summary import format_summary
 
 EXIT_INTERNAL, EXIT_USER, EXIT_INCOMPLETE, EXIT_INTERRUPTED = 1, 2, 3, 130
@@ -45,24 +46,6 @@ def _verify(args) -> int:
     results = verify.run_cases(names, bond_law=args.bond_law, isolate=not args.in_process)
     print(verify.report(results, as_json=args.json))
     return 0 if all(r.passed for r in results) else 1
-
-
-def _export(args) -> int:
-    from .io import scenefile
-    from .io.export import export_deck
-
-    from .io.outputs import check_folder_target
-
-    spec = scenefile.load(args.scene, args.set)
-    check_folder_target(args.output, spec.inputs())   # before packing
-    d = spec.deck()
-    path, note = export_deck(d, args.output, spec.inputs())
-    print(f"wrote {path} ({len(d.commands)} commands, {d.meta.n_particles} particles, "
-          f"{d.meta.n_bonds} bonds); "
-          f"run it with: lmp -in {path.name}  (in {path.parent})")
-    if note:
-        print(note)
-    return 0
 
 
 def _run(args) -> int:
@@ -185,72 +168,6 @@ def _plan(args) -> int:
     return 0
 
 
-def _export_packing(args) -> int:
-    from .errors import ParameterError
-    from .io import scenefile
-    from .io.outputs import check_file_target
-    from .io.packing_files import export_packing
-    from .specimen.builder import build_specimen
-
-    spec = scenefile.load(args.scene, args.set)
-    if not spec.is_specimen:
-        raise ParameterError(f"[{spec.test_scene}] is a test scene: export-packing needs a specimen")
-    check_file_target(args.output, spec.inputs())   # before packing
-    Path(args.output).parent.mkdir(parents=True, exist_ok=True)
-    specimen = build_specimen(spec.specimen_spec())
-    path = export_packing(specimen, args.output, args.format)
-    print(f"wrote {path} ({specimen.scene.n_particles} spheres)")
-    return 0
-
-
-def _export_vtk(args) -> int:
-    from .io.outputs import check_folder_target
-    from .io.vtk import export_vtk
-
-    check_folder_target(args.output, [args.results])
-    written = export_vtk(args.results, args.output)
-    print(f"wrote {len(written) - 2} snapshots to {args.output}: {written[-2]} (ParaView), "
-          f"{written[-1]} (OVITO, MDAnalysis)")
-    return 0
-
-
-def _export_yade(args) -> int:
-    from .io import scenefile
-    from .io.yade_script import export_yade
-
-    spec = scenefile.load(args.scene, args.set)
-    script, notes = export_yade(spec, args.output)
-    print(f"wrote {script}; run it with: yade -n -x {script.name}  (in {script.parent})")
-    for note in notes:
-        print(f"note: {note}")
-    return 0
-
-
-def _add_export_parsers(sub) -> None:
-    """The subcommands that hand packings and results to other programs (docs/interop.md)."""
-    ep = sub.add_parser("export-packing", help="write the specimen's spheres (text x y z r, or a "
-                        "LAMMPS data file with its bonds)")
-    ep.add_argument("scene", help="scene file (TOML)")
-    ep.add_argument("-o", "--output", required=True, help="packing file (.txt/.csv: text, "
-                    ".data/.lmp: LAMMPS, unless --format)")
-    ep.add_argument("--format", choices=["text", "lammps"], help="default: from the suffix")
-    ep.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override a field")
-    ep.set_defaults(fn=_export_packing)
-
-    ev = sub.add_parser("export-vtk", help="snapshots of a results file as VTK files + .pvd "
-                        "(ParaView) and a LAMMPS dump (OVITO)")
-    ev.add_argument("results", help="results file (HDF5)")
-    ev.add_argument("-o", "--output", required=True, help="output folder")
-    ev.set_defaults(fn=_export_vtk)
-
-    ey = sub.add_parser("export-yade", help="write the equivalent YADE script of a scene")
-    ey.add_argument("scene", help="scene file (TOML)")
-    ey.add_argument("-o", "--output", required=True, help="script file (its packing is written "
-                    "beside it)")
-    ey.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override a field")
-    ey.set_defaults(fn=_export_yade)
-
-
 def _study(args) -> int:
     """``lmpdem study NAME`` (a study of the paper) or ``lmpdem study SCENE --vary KEY=V1,V2``."""
     from .studies import STUDIES, run_study
@@ -320,12 +237,6 @@ def _add_scene_parsers(sub) -> None:
     v.add_argument("--in-process", action="store_true", help="do not isolate cases in subprocesses")
     v.set_defaults(fn=_verify)
 
-    e = sub.add_parser("export", help="write an input deck that `lmp -in` runs")
-    e.add_argument("scene", help="scene file (TOML)")
-    e.add_argument("-o", "--output", required=True, help="output folder")
-    e.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE", help="override a field")
-    e.set_defaults(fn=_export)
-
     r = sub.add_parser("run", help="run a scene (uniaxial test of a specimen) into an HDF5 file")
     r.add_argument("scene", help="scene file (TOML); with --resume the results file of the run")
     r.add_argument("-o", "--output", help="results file (default: SCENE name with .h5)")
@@ -389,10 +300,6 @@ class _Parser(argparse.ArgumentParser):
         sys.exit(EXIT_USER)
 
 
-def _sigterm(signum, frame):
-    raise Interrupted(signal.Signals(signum).name)
-
-
 def _interrupted_line(exc) -> str:
     """What an interruption left: the results file's record, or nothing written."""
     from .run.results import read
@@ -413,13 +320,13 @@ def main(argv=None) -> int:
     sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
     _add_scene_parsers(sub)
     _add_results_parsers(sub)
-    _add_export_parsers(sub)
+    add_export_parsers(sub)
     _add_study_parser(sub)
     args = p.parse_args(argv)
     debug = args.debug or bool(os.environ.get("LMPDEM_DEBUG"))
     warnings.showwarning = lambda message, *a, **k: _say(f"lmpdem: warning: {message}")
     # SIGTERM ends any command as Ctrl-C does: files closed, temporary folders removed, exit 130
-    signal.signal(signal.SIGTERM, _sigterm)
+    handle_sigterm()
     try:
         return args.fn(args)
     except LmpdemError as exc:

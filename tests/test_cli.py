@@ -242,22 +242,31 @@ def test_an_edited_import_file_is_noticed_on_resume(tmp_path):
 def test_sigterm_during_packing_exits_130_and_leaves_no_temporary_folder(tmp_path):
     import os
     import signal
-    import tempfile
     import time
 
     env = {**os.environ, "LMPDEM_CACHE": str(tmp_path / "cache"), "TMPDIR": str(tmp_path / "tmp")}
     (tmp_path / "tmp").mkdir()
+    # four times the demo's area: a packing of several seconds
     p = subprocess.Popen([sys.executable, "-m", "lmpdem.cli", "run", str(SCENE), "-o",
-                          str(tmp_path / "r.h5")], stderr=subprocess.PIPE, text=True, env=env)
-    line = p.stderr.readline()
-    assert "placing" in line, line
-    time.sleep(1.0)
+                          str(tmp_path / "r.h5"), "--set", "specimen.width=0.06", "--set",
+                          "specimen.height=0.06"], stderr=subprocess.PIPE, text=True, env=env)
+    said = [p.stderr.readline()]
+    while said[-1] and "placing" not in said[-1]:
+        said.append(p.stderr.readline())
+    assert "placing" in said[-1], said
+    for _ in range(400):                          # until the settling run has its folder
+        if any((tmp_path / "tmp").iterdir()):
+            break
+        time.sleep(0.025)
+    assert any((tmp_path / "tmp").iterdir()), said
+    time.sleep(0.2)
     p.send_signal(signal.SIGTERM)
-    assert p.wait(timeout=60) == 130
-    err = p.stderr.read()
+    code = p.wait(timeout=60)
+    err = "".join(said) + p.stderr.read()
+    assert code == 130, err
+    assert "lmpdem run:" not in err, err          # it was still packing
     assert "interrupted (SIGTERM); no results file was written" in err, err
     assert not (tmp_path / "r.h5").exists() and list((tmp_path / "tmp").iterdir()) == []
-    assert tempfile.gettempdir()     # (the run's temporary folders live under TMPDIR)
 
 
 def test_a_scene_beyond_the_limits_is_refused_before_packing_unless_forced(tmp_path):

@@ -126,7 +126,35 @@ class RunFolder:
             if _own(e.name) and not e.is_dir(follow_symlinks=False):
                 os.unlink(e.path)
 
+    def cut_back(self, step: int) -> None:
+        """The break log and the dump without what a killed run wrote after ``step`` (its last
+        checkpoint), so a resumed run appends to them from there."""
+        from ..engine.laws import BREAK_LOG
+        from .reporters import DUMP_NAME
+
+        _cut_after(self.path / BREAK_LOG, step, lambda line: int(line.split()[0]))
+        _cut_dump(self.path / DUMP_NAME, step)
+
 
 def _own(name: str) -> bool:
     """A file a run writes into its folder (``own_files``: a name, or a name and a suffix)."""
     return any(name == own or name.startswith(own + ".") for own in own_files())
+
+
+def _cut_after(path: Path, step: int, step_of) -> None:
+    """Drop the lines of a step-ordered log written after ``step``; comment lines stay."""
+    if not path.is_file():
+        return
+    lines = path.read_text().splitlines(keepends=True)
+    keep = [ln for ln in lines if ln.startswith("#") or not ln.strip() or step_of(ln) <= step]
+    path.write_text("".join(keep))
+
+
+def _cut_dump(path: Path, step: int) -> None:
+    """Drop the frames of a LAMMPS text dump written after ``step``."""
+    if not path.is_file():
+        return
+    text = path.read_text()
+    frames = text.split("ITEM: TIMESTEP\n")
+    keep = [f for f in frames[1:] if int(f.split("\n", 1)[0]) <= step]
+    path.write_text(frames[0] + "".join("ITEM: TIMESTEP\n" + f for f in keep))

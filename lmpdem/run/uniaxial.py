@@ -12,8 +12,6 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
-import signal
-import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,22 +20,22 @@ import numpy as np
 
 from .._version import __version__
 from ..engine.deck import Deck, Resume, build
-from ..engine.laws import BREAK_LOG
 from ..engine.laws import pick
 from ..engine.runtime import launch_rank
 from ..engine.settings import PARTICLE_STEPS_PER_S, Model, resolve_timestep
 from ..engine.simulation import Simulation
 from ..errors import Interrupted, ParameterError
 from ..params import check, param
-from ..specimen.builder import ROLES, Specimen
+from ..specimen.builder import Specimen
 from .folder import RunFolder
 from .judge import judge
+from .signals import handle_sigterm, restore_sigterm
 from .loading import Gauge, UniaxialLoading, plate_commands, plate_velocity, uniaxial_stages, wall_springs
 from .observables import (Energies, Interactions, LateralStrain, PlateGauge, QuasiStatic, Snapshot,
                           StressPeaks)
-from .reporters import (DUMP_NAME, AdaptiveRate, Checkpoint, DumpWriter, ProgressBar, SeriesWriter, SnapshotWriter,
+from .reporters import (AdaptiveRate, Checkpoint, DumpWriter, ProgressBar, SeriesWriter, SnapshotWriter,
                         StopAtStrain, StopBelowPeak, ThermoLog)
-from .results import ResultsFile
+from .results import ResultsFile, free_bytes
 from .summary import summary
 
 
@@ -137,7 +135,7 @@ class UniaxialTest:
         self.depth_2d = output.depth_2d if output.depth_2d is not None else spec.grading.d50
         self.plates = spec.plates
         self.plates.check_mode(loading.mode)
-        _check_plate_grains(scene, self.plates)
+        self.plates.check_grains(scene)
         self.gauge = Gauge.of(o, spec.plate_t, self.depth_2d)
         # E_c of each grain against a platen: the phase's contact with the plate phase
         plate = spec.phases.plate_phase
@@ -233,7 +231,7 @@ class UniaxialTest:
                        f"{self.loading.strain_limit:g}: they will not be written")
         folder = Path(results).parent if results is not None else None
         need, free = self.estimated_bytes(), folder and _free_space(folder)
-        if free is not None and need > free:
+        if free and need > free:
             out.append(f"the run's outputs may need about {need / 1e6:.3g} MB, {free / 1e6:.3g} MB "
                        f"are free in {folder}: free space or write elsewhere (a full disk ends "
                        "the run, its file kept up to the last output)")
@@ -303,7 +301,7 @@ class UniaxialTest:
     def _run(self, h5path: Path, resume: bool, folder: RunFolder) -> dict:
         workdir = folder.path
         deck_hash = hashlib.sha256(self.deck().text().encode()).hexdigest()
-        cp = self._checkpoint(h5path, workdir, deck_hash) if resume else None
+        cp = self._checkpoint(h5path, folder, deck_hash) if resume else None
         if not resume:
             folder.clear()
         sim = Simulation(self.scene, self.model, self.stages, workdir=workdir, outputs=self.commands(),
@@ -322,7 +320,7 @@ class UniaxialTest:
                 sim.observe(lambda s, rep=rep: rep.report(run, run.row()), trigger=rep.trigger)
             rep.start(run)
         end = {"status": "finished", "stop_reason": "final strain"}
-        old = _handle_sigterm()
+        old = handle_sigterm()
         try:
             sim.run()
             if self.stop is not None and self.stop.reason:
@@ -336,7 +334,7 @@ class UniaxialTest:
                    "error_step": _step(sim)}
             raise
         finally:
-            _restore_sigterm(old)
+            restore_sigterm(old)
             self._close(run, end)
         return summary(h5path)
 
@@ -356,7 +354,7 @@ class UniaxialTest:
             run.sim.engine.barrier()      # every rank reads the file only after rank 0 closed it
         run.sim.close()
 
-    def _checkpoint(self, h5path, workdir, deck_hash) -> dict:
+    def _checkpoint(self, h5path, folder: RunFolder, deck_hash) -> dict:
         """The checkpoint to resume from, with the run folder's logs cut back to it."""
         from .results import checkpoint_of, read
 
@@ -373,10 +371,9 @@ class UniaxialTest:
         if attrs.get("complete"):
             raise ParameterError(f"{h5path}: its run is complete ({attrs.get('stop_reason')}); "
                                  "nothing to resume")
-        if not (workdir / cp["restart"]).is_file():
-            raise ParameterError(f"{h5path}: its checkpoint {workdir / cp['restart']} is missing")
-        cut_after(workdir / BREAK_LOG, cp["step"], lambda line: int(line.split()[0]))
-        cut_dump(workdir / DUMP_NAME, cp["step"])
+        if not (folder.path / cp["restart"]).is_file():
+            raise ParameterError(f"{h5path}: its checkpoint {folder.path / cp['restart']} is missing")
+        folder.cut_back(cp["step"])
         return cp
 
 
@@ -387,58 +384,8 @@ def _step(sim) -> int | None:
         return None
 
 
-def _handle_sigterm():
-    """SIGTERM raises Interrupted in the main thread (a run ends cleanly, its file marked)."""
-    if threading.current_thread() is not threading.main_thread():
-        return None
-
-    def handler(signum, frame):
-        raise Interrupted(signal.Signals(signum).name)
-
-    return signal.signal(signal.SIGTERM, handler)
-
-
-def _restore_sigterm(old) -> None:
-    if old is not None:
-        signal.signal(signal.SIGTERM, old)
-
-
-def cut_after(path: Path, step: int, step_of) -> None:
-    """Drop the lines of a step-ordered log written after ``step`` (a killed run went on past
-    its last checkpoint); comment lines stay."""
-    if not path.is_file():
-        return
-    lines = path.read_text().splitlines(keepends=True)
-    keep = [ln for ln in lines if ln.startswith("#") or not ln.strip() or step_of(ln) <= step]
-    path.write_text("".join(keep))
-
-
-def cut_dump(path: Path, step: int) -> None:
-    """Drop the frames of a LAMMPS text dump written after ``step``."""
-    if not path.is_file():
-        return
-    text = path.read_text()
-    frames = text.split("ITEM: TIMESTEP\n")
-    keep = [f for f in frames[1:] if int(f.split("\n", 1)[0]) <= step]
-    path.write_text(frames[0] + "".join("ITEM: TIMESTEP\n" + f for f in keep))
-
-
-def _check_plate_grains(scene, plates) -> None:
-    """Plates of grains need grains: a specimen without any near a face (an imported packing)
-    would run to its end with no load on it."""
-    if not plates.has_grains:
-        return
-    empty = [r for r in ROLES[1:] if r not in scene.roles or not len(scene.indices(r))]
-    if empty:
-        raise ParameterError(f"the specimen has no grains in {' or '.join(empty)} (no grain centre "
-                             "within plates.thickness of that face): raise plates.thickness, or "
-                             "use plates.model = 'wall'")
-
-
 def _free_space(folder) -> int | None:
-    import shutil
-
     try:
-        return shutil.disk_usage(folder).free
-    except OSError:
+        return free_bytes(folder)
+    except OSError:   # the folder does not exist yet: nothing to compare
         return None

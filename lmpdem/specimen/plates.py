@@ -47,6 +47,19 @@ class Plates:
             return 0.0
         return 0.5 * d_max if self.thickness is None else self.thickness
 
+    def check_grains(self, scene) -> None:
+        """Plates of grains need grains: a specimen without any near a face (an imported
+        packing) would run to its end with no load on it."""
+        if not self.has_grains:
+            return
+        from .builder import ROLES
+
+        empty = [r for r in ROLES[1:] if r not in scene.roles or not len(scene.indices(r))]
+        if empty:
+            raise ParameterError(f"the specimen has no grains in {' or '.join(empty)} (no grain "
+                                 "centre within plates.thickness of that face): raise "
+                                 "plates.thickness, or use plates.model = 'wall'")
+
     def check_mode(self, mode: str) -> None:
         if self.model == "wall" and mode == "tension":
             raise ParameterError("plates.model = 'wall' only pushes (frictionless platens without "

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import LmpdemError
-from ..run.uniaxial import _handle_sigterm, _restore_sigterm
+from ..run.signals import handle_sigterm, restore_sigterm
 from .definitions import Point, Study
 
 #: settings every point runs with (no progress bar in a log file)
@@ -115,7 +115,7 @@ def run(todo: list[Task], jobs: int | None = None, say=print) -> dict[Task, str]
         t.path.parent.mkdir(parents=True, exist_ok=True)
     running: dict[Task, tuple[subprocess.Popen, float, bool]] = {}
     n, started = len(pending), 0
-    old = _handle_sigterm()   # SIGTERM raises Interrupted here: the points are stopped below
+    old = handle_sigterm()   # SIGTERM raises Interrupted here: the points are stopped below
     try:
         while pending or running:
             while pending and len(running) < jobs:
@@ -143,7 +143,7 @@ def run(todo: list[Task], jobs: int | None = None, say=print) -> dict[Task, str]
             proc.wait()
         raise
     finally:
-        _restore_sigterm(old)
+        restore_sigterm(old)
     return {t: t.state() for t in todo}
 
 

@@ -34,7 +34,8 @@ if rank == 1:
     time.sleep(1.0)            # still working when rank 0 is done
 if sys.argv[1] == "finalize":
     runtime.finalize_mpi()
-print("done", rank, flush=True)
+# a file per rank: two ranks printing at once may interleave their lines on the launcher's stdout
+open(f"{sys.argv[2]}.{rank}", "w").write("done")
 """
 
 
@@ -48,12 +49,12 @@ def test_a_rank_that_finishes_late_is_not_cut_off(tmp_path):
     script.write_text(FINISH_LATE)
     out = {}
     for how in ("exit", "finalize"):
-        p = subprocess.run([str(runtime.mpiexec_executable()), "-n", "2", sys.executable, str(script), how],
-                           capture_output=True, text=True, timeout=120)
+        p = subprocess.run([str(runtime.mpiexec_executable()), "-n", "2", sys.executable, str(script), how,
+                            str(tmp_path / how)], capture_output=True, text=True, timeout=120)
         out[how] = p
-    assert "done 1" not in out["exit"].stdout           # the failure this guards against
+    assert not (tmp_path / "exit.1").exists()           # the failure this guards against
     assert out["finalize"].returncode == 0
-    assert sorted(out["finalize"].stdout.split("\n")[:2]) == ["done 0", "done 1"]
+    assert (tmp_path / "finalize.0").read_text() == (tmp_path / "finalize.1").read_text() == "done"
 
 
 def test_the_installed_plugin_is_checked_against_its_build_digest(tmp_path):
