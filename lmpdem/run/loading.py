@@ -95,14 +95,22 @@ class Gauge:
     axis: int       # loading axis index
 
     @classmethod
-    def of(cls, outline: Outline, layer: float, depth_2d: float | None = None) -> "Gauge":
-        """``layer``: thickness of each plate's grain layer [m] (0: walls at the faces)."""
+    def of(cls, outline: Outline, layer: float, depth_2d: float | None = None,
+           stress_area: str = "neck") -> "Gauge":
+        """``layer``: thickness of each plate's grain layer [m] (0: walls at the faces);
+        ``stress_area``: the stress over the narrowest section ("neck") or over the end width
+        ("end"; the same for a prism)."""
         length = outline.height - 2 * layer
-        width = outline.min_width
+        return cls(length, cls.section(outline, depth_2d, stress_area), outline.axis)
+
+    @staticmethod
+    def section(outline: Outline, depth_2d: float | None, stress_area: str) -> float:
+        """The area [m^2] a force is divided by (``of``)."""
+        width = outline.min_width if stress_area == "neck" else outline.width
         depth = outline.depth if outline.dimension == 3 else depth_2d
         if depth is None:
             raise ValueError("a 2D gauge needs depth_2d")
-        return cls(length, width * depth, outline.axis)
+        return width * depth
 
 
 def plate_velocity(loading: UniaxialLoading, gauge: Gauge, rate: float | None = None) -> float:

@@ -118,6 +118,7 @@ def summary(path) -> dict:
         "peak_stress": float(abs(stress[ip])),
         "strain_at_peak": float(strain[ip]),
         **_first_peak(s, stress, strain, i1),
+        **_peak_over_sections(r.attrs, float(abs(stress[ip]))),
         "n_particles": int(r.attrs.get("n_particles", 0)),
         "n_bonds": int(r.attrs.get("n_bonds", 0)),
         "n_bonds_broken": int(len(r.breaks)),
@@ -150,6 +151,17 @@ def summary(path) -> dict:
             "friction": float(s["D_friction"][ip] / W), "damping": float(s["D_damping"][ip] / W),
             "broken": float(s["D_broken"][ip] / W)}
     return out
+
+
+def _peak_over_sections(attrs: dict, peak: float) -> dict:
+    """The peak over the neck and over the end width (``output.stress_area``), where the two
+    differ (a dog-bone): one force, two conventions (the paper's tension stresses are over its
+    specimens' top edge)."""
+    areas = {k: attrs.get(f"area_{k}") for k in ("neck", "end")}
+    if not all(areas.values()) or areas["neck"] == areas["end"] or not attrs.get("area"):
+        return {}
+    force = peak * attrs["area"]
+    return {f"peak_stress_over_{k}": force / a for k, a in areas.items()}
 
 
 def _first_peak(s: dict, stress, strain, i1: int) -> dict:

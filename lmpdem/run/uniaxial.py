@@ -45,6 +45,7 @@ SAFE_TIMESTEP = 0.7    # dt / stability limit above which the balance error pass
 MANY_STEPS = 50_000_000  # planned steps that earn a warning with the estimated wall time
 ADAPTIVE_EVERY = 100     # steps between two decisions of the adaptive loading
 ROWS_TO_BREAK = 20       # default outputs at least up to the strain that breaks the weakest bond
+STRESS_AREAS = ("neck", "end")   # output.stress_area
 
 
 @dataclass(frozen=True)
@@ -64,6 +65,10 @@ class RunOutput:
                                          "output.every); default: a tenth of runs of more than "
                                          f"{LONG_RUN:.0e} planned steps, none for shorter ones; 0: none",
                                          lo=0)
+    stress_area: str = param("neck", "the section the stress is taken over: neck (the narrowest, "
+                             "default) or end (the end width D: the paper's 'vertical normal stress "
+                             "along the top edge' of its dog-bones); the same for a prism; the "
+                             "summary gives the peak over both", choices=STRESS_AREAS)
     depth_2d: float | None = param(None, "2D stress depth: stress = force / (width x depth_2d); "
                                    "default d50 (docs/conventions.md)", "m", lo=0, lo_open=True)
 
@@ -136,7 +141,7 @@ class UniaxialTest:
         self.plates = spec.plates
         self.plates.check_mode(loading.mode)
         self.plates.check_grains(scene)
-        self.gauge = Gauge.of(o, spec.plate_t, self.depth_2d)
+        self.gauge = Gauge.of(o, spec.plate_t, self.depth_2d, output.stress_area)
         # E_c of each grain against a platen: the phase's contact with the plate phase
         plate = spec.phases.plate_phase
         wall_e = np.array([scene.interactions(int(p), plate).E_c for p in range(len(scene.phases))])
@@ -276,6 +281,9 @@ class UniaxialTest:
             "plates": self.plates.model, "plate_thickness": self.specimen.spec.plate_t,
             "final_strain": lo.strain_limit, "stop_fraction": lo.stop_fraction,
             "gauge_length": self.gauge.length, "area": self.gauge.area, "depth_2d": self.depth_2d,
+            "stress_area": self.output.stress_area,
+            **{f"area_{a}": Gauge.section(self.specimen.spec.outline, self.depth_2d, a)
+               for a in STRESS_AREAS},
             "dimension": self.scene.dimension, "n_particles": self.scene.n_particles,
             "n_bonds": self.scene.n_bonds, "output_every": self.every,
             "specimen_stats": self.specimen.stats, "workdir": str(workdir), **self.attrs}
