@@ -150,7 +150,8 @@ def plan(spec) -> dict:
     # absurd values (E_c = 1e30, density = 1e-300) give inf or 0 here: infinite steps, a warning
     omega = math.sqrt(2 * Z_MAX[dim] * kn * k_mode / m) if m > 0 else math.inf
     dt = model.timestep or (model.timestep_safety * 2.0 / omega if 0 < omega < math.inf else 0.0)
-    gauge = Gauge.of(o, sp.plate_t, spec.output().depth_2d or g.d50)
+    out = spec.output()
+    gauge = Gauge.of(o, sp.plate_t, out.depth_2d or g.d50, out.stress_area, out.strain_length)
     lo = spec.loading()
     steps = lo.strain_limit / (lo.strain_rate * dt) if dt > 0 else math.inf
     steps = int(round(steps)) if math.isfinite(steps) else math.inf

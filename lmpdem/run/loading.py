@@ -96,11 +96,12 @@ class Gauge:
 
     @classmethod
     def of(cls, outline: Outline, layer: float, depth_2d: float | None = None,
-           stress_area: str = "neck") -> "Gauge":
+           stress_area: str = "neck", strain_length: str = "between_plates") -> "Gauge":
         """``layer``: thickness of each plate's grain layer [m] (0: walls at the faces);
         ``stress_area``: the stress over the narrowest section ("neck") or over the end width
-        ("end"; the same for a prism)."""
-        length = outline.height - 2 * layer
+        ("end"; the same for a prism); ``strain_length``: the strain over the concrete between
+        the plate layers ("between_plates", H - 2 layer) or over the whole height ("height")."""
+        length = outline.height - (2 * layer if strain_length == "between_plates" else 0.0)
         return cls(length, cls.section(outline, depth_2d, stress_area), outline.axis)
 
     @staticmethod

@@ -46,6 +46,7 @@ MANY_STEPS = 50_000_000  # planned steps that earn a warning with the estimated 
 ADAPTIVE_EVERY = 100     # steps between two decisions of the adaptive loading
 ROWS_TO_BREAK = 20       # default outputs at least up to the strain that breaks the weakest bond
 STRESS_AREAS = ("neck", "end")   # output.stress_area
+STRAIN_LENGTHS = ("between_plates", "height")   # output.strain_length
 
 
 @dataclass(frozen=True)
@@ -69,6 +70,10 @@ class RunOutput:
                              "default) or end (the end width D: the paper's 'vertical normal stress "
                              "along the top edge' of its dog-bones); the same for a prism; the "
                              "summary gives the peak over both", choices=STRESS_AREAS)
+    strain_length: str = param("between_plates", "the length the strain is taken over (and the "
+                               "strain rate of): between_plates (height - 2 x plate thickness, the "
+                               "concrete the plates grip, default) or height (the specimen's whole "
+                               "height H)", choices=STRAIN_LENGTHS)
     depth_2d: float | None = param(None, "2D stress depth: stress = force / (width x depth_2d); "
                                    "default d50 (docs/conventions.md)", "m", lo=0, lo_open=True)
 
@@ -141,7 +146,7 @@ class UniaxialTest:
         self.plates = spec.plates
         self.plates.check_mode(loading.mode)
         self.plates.check_grains(scene)
-        self.gauge = Gauge.of(o, spec.plate_t, self.depth_2d, output.stress_area)
+        self.gauge = Gauge.of(o, spec.plate_t, self.depth_2d, output.stress_area, output.strain_length)
         # E_c of each grain against a platen: the phase's contact with the plate phase
         plate = spec.phases.plate_phase
         wall_e = np.array([scene.interactions(int(p), plate).E_c for p in range(len(scene.phases))])
@@ -281,7 +286,7 @@ class UniaxialTest:
             "plates": self.plates.model, "plate_thickness": self.specimen.spec.plate_t,
             "final_strain": lo.strain_limit, "stop_fraction": lo.stop_fraction,
             "gauge_length": self.gauge.length, "area": self.gauge.area, "depth_2d": self.depth_2d,
-            "stress_area": self.output.stress_area,
+            "stress_area": self.output.stress_area, "strain_length": self.output.strain_length,
             **{f"area_{a}": Gauge.section(self.specimen.spec.outline, self.depth_2d, a)
                for a in STRESS_AREAS},
             "dimension": self.scene.dimension, "n_particles": self.scene.n_particles,

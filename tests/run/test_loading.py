@@ -114,3 +114,20 @@ def test_demo_softens_after_its_peak_like_the_paper(tmp_path):
     assert abs(summary["strain_at_peak"]) <= 3e-3
     assert shape["rehardening"] <= 1.15
     assert shape["softened_over_peak_strain"] < 1.5
+
+
+def test_the_strain_over_the_whole_height_or_between_the_plates(tmp_path):
+    """output.strain_length: the gauge length L0 is H - 2 t_p (default) or H; the strain is the
+    plates' relative displacement over it and the top plate moves at strain_rate x L0."""
+    from lmpdem.run.results import read
+
+    sp = build_specimen(small_spec())
+    H, t = sp.spec.outline.height, sp.spec.plate_t
+    for choice, length in (("between_plates", H - 2 * t), ("height", H)):
+        path = tmp_path / f"{choice}.h5"
+        UniaxialTest(sp, UniaxialLoading(strain_rate=1.0, final_strain=1e-4), Model(),
+                     RunOutput(progress=False, every=100, strain_length=choice)).run(path)
+        r = read(path)
+        assert r.attrs["gauge_length"] == length and r.attrs["strain_length"] == choice
+        assert np.allclose(r.series["strain"], r.series["displacement"] / length, rtol=1e-12, atol=0)
+        assert abs(r.series["velocity_top"][-1] + 1.0 * length) < 1e-12 * length
