@@ -20,7 +20,8 @@ from .run.observables import Observable
 from .run.reporters import Reporter
 from .run.results import read as read_results
 from .run.summary import summary
-from .run.uniaxial import RunOutput, UniaxialTest
+from .run.output import RunOutput
+from .run.uniaxial import UniaxialTest
 from .specimen.builder import Specimen, SpecimenSpec, build_specimen
 from .specimen.geometry import Outline, named_outline
 from .specimen.imported import PackingSource

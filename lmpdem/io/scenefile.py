@@ -24,7 +24,7 @@ from ..model.material import Material
 from ..model.phases import PhaseModel
 from ..params import param
 from ..run.loading import UniaxialLoading
-from ..run.uniaxial import RunOutput
+from ..run.output import RunOutput
 from ..specimen.builder import SpecimenSpec
 from ..specimen.geometry import Outline, named_outline
 from ..specimen.imported import PackingSource

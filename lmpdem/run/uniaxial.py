@@ -13,7 +13,6 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import time
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -25,12 +24,12 @@ from ..engine.runtime import launch_rank
 from ..engine.settings import PARTICLE_STEPS_PER_S, Model, resolve_timestep
 from ..engine.simulation import Simulation
 from ..errors import Interrupted, ParameterError
-from ..params import check, param
 from ..specimen.builder import Specimen
 from .folder import RunFolder
 from .judge import judge
 from .signals import handle_sigterm, restore_sigterm
 from .loading import Gauge, UniaxialLoading, plate_commands, plate_velocity, uniaxial_stages, wall_springs
+from .output import LONG_RUN, STRESS_AREAS, RunOutput
 from .observables import (Energies, Interactions, LateralStrain, PlateGauge, QuasiStatic, Snapshot,
                           StressPeaks)
 from .reporters import (AdaptiveRate, Checkpoint, DumpWriter, ProgressBar, SeriesWriter, SnapshotWriter,
@@ -39,46 +38,11 @@ from .results import ResultsFile, free_bytes
 from .summary import summary
 
 
-LONG_RUN = 1_000_000   # planned steps above which a run writes checkpoints by default
 SAFE_TIMESTEP = 0.7    # dt / stability limit above which the balance error passes 1e-3 (measured:
                        # docs/reliability.md)
 MANY_STEPS = 50_000_000  # planned steps that earn a warning with the estimated wall time
 ADAPTIVE_EVERY = 100     # steps between two decisions of the adaptive loading
 ROWS_TO_BREAK = 20       # default outputs at least up to the strain that breaks the weakest bond
-STRESS_AREAS = ("neck", "end")   # output.stress_area
-STRAIN_LENGTHS = ("between_plates", "height")   # output.strain_length
-
-
-@dataclass(frozen=True)
-class RunOutput:
-    """What a run records and how often (SI units)."""
-
-    every: int | None = param(None, "steps between outputs (default: about 400 over the run)", lo=1)
-    snapshots: tuple[float, ...] = param((), "strains (magnitudes) at which full snapshots are stored", lo=0)
-    dump_every: int = param(0, "also write a LAMMPS dump (dump.lammpstrj for MDAnalysis/OVITO; "
-                            "pair/cluster scenes: forces.dump) every N steps (0: none)", lo=0)
-    fluctuation_window: int = param(0, "steps k after each snapshot at which the grains' positions "
-                                    "are stored too (x_window: displacement fluctuations and "
-                                    "vortices, lmpdem analyze; the paper's k = 1000); 0: none", lo=0)
-    progress: bool = param(True, "progress bar on stderr")
-    checkpoint_every: int | None = param(None, "steps between checkpoints (LAMMPS restart files "
-                                         "for `lmpdem run --resume`; rounded up to a multiple of "
-                                         "output.every); default: a tenth of runs of more than "
-                                         f"{LONG_RUN:.0e} planned steps, none for shorter ones; 0: none",
-                                         lo=0)
-    stress_area: str = param("neck", "the section the stress is taken over: neck (the narrowest, "
-                             "default) or end (the end width D: the paper's 'vertical normal stress "
-                             "along the top edge' of its dog-bones); the same for a prism; the "
-                             "summary gives the peak over both", choices=STRESS_AREAS)
-    strain_length: str = param("between_plates", "the length the strain is taken over (and the "
-                               "strain rate of): between_plates (height - 2 x plate thickness, the "
-                               "concrete the plates grip, default) or height (the specimen's whole "
-                               "height H)", choices=STRAIN_LENGTHS)
-    depth_2d: float | None = param(None, "2D stress depth: stress = force / (width x depth_2d); "
-                                   "default d50 (docs/conventions.md)", "m", lo=0, lo_open=True)
-
-    def __post_init__(self):
-        check(self, "output")
 
 
 class Run:
