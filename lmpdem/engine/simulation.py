@@ -165,16 +165,14 @@ class Simulation:
                 return
 
 
-def write_files(deck: Deck, directory: Path) -> list[Path]:
+def write_files(deck: Deck, directory: Path) -> None:
     """The data file and included files of ``deck`` in ``directory`` (the plugin is loaded from
-    the installed package: ``Engine``); returns their paths.  Each is written to a new file and
-    renamed over its name, so a symbolic link planted there is replaced, never written through."""
+    the installed package: ``Engine``).  Each is written to a new file and renamed over its
+    name, so a symbolic link planted there is replaced, never written through."""
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
-    written = []
     for name, text in {deckmod.DATA_NAME: deck.data, **deck.files}.items():
-        written.append(replace_file(directory / name, text.encode()))
-    return written
+        replace_file(directory / name, text.encode())
 
 
 def default_mode(fd: int) -> None:

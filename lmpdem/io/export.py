@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..engine.deck import PLUGIN_FILE, Deck
+from ..engine.deck import DATA_NAME, PLUGIN_FILE, Deck
 from ..engine.runtime import plugin_path
 from ..engine.simulation import replace_file, write_files
 
@@ -22,7 +22,6 @@ def export_deck(deck: Deck, directory, inputs=()) -> tuple[Path, str]:
     """Write ``in.lmpdem`` and everything it needs into ``directory`` (never over one of
     ``inputs``, the files the export read); returns the deck's path and the law's note on how
     to run it (empty if ``lmp -in in.lmpdem`` is all)."""
-    from ..engine.deck import DATA_NAME
     from .outputs import check_file_target, check_folder_target
 
     out = check_folder_target(directory, inputs)

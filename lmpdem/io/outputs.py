@@ -41,8 +41,8 @@ def check_file_target(path, inputs=(), flag: str = "-o") -> Path:
 
 
 def check_folder_target(path, inputs=(), flag: str = "-o") -> Path:
-    """A folder a command will write into: not an existing file, none of ``inputs`` inside it
-    under a name the command writes is checked by the caller (``check_file_target``)."""
+    """A folder a command will write into: not an input, not an existing file, in a writable
+    place (each file the command writes inside it: ``check_file_target``)."""
     out = Path(path)
     for src in inputs:
         if _same(out, src):

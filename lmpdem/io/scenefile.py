@@ -269,8 +269,9 @@ def from_results(path, overrides=None) -> SceneSpec:
     recorded = attrs.get("input_sha256", {})
     if not isinstance(recorded, dict):
         raise ParameterError(f"{path}: its record of the input files (input_sha256) is damaged")
+    digests = spec.input_digests()
     for name, digest in recorded.items():
-        now = spec.input_digests().get(name)
+        now = digests.get(name)
         if now != digest:
             raise ParameterError(f"{path}: its input {name} " + ("is missing" if now is None else
                                  "changed since the run started") + "; a resumed run must read the same data")

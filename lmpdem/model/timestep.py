@@ -7,10 +7,10 @@ velocity Verlet for dt < 2 / omega_max, omega_max^2 the largest eigenvalue of M^
 bounded from above by Gershgorin's theorem beyond that (a safe, smaller time step).  SI units.
 
 Memory: the exact path assembles the sparse K from one 12 x 12 block per pair, which is bounded
-by ``EXACT_LIMIT`` (at most about 0.3 GB there).  The bound never assembles K: it walks the pairs
-in chunks of ``CHUNK_PAIRS`` and keeps per-particle sums only (the d x d diagonal block of every
-particle and the off-diagonal absolute row sums), so its memory is O(particles) plus one chunk:
-about 0.4 GB for 2 M pairs where the assembled K took more than 8 GB.  Its value equals the
+by ``EXACT_LIMIT``.  The bound never assembles K: it walks the pairs in chunks of
+``CHUNK_PAIRS`` and keeps per-particle sums only (the d x d diagonal block of every particle and
+the off-diagonal absolute row sums), so its memory is O(particles) plus one chunk, where the
+assembled K grew with the pairs (tests/model/test_timestep.py bounds it).  Its value equals the
 Gershgorin bound of the assembled M^-1/2 K M^-1/2 up to rounding (the off-diagonal blocks of
 distinct pairs never add up; tests/model/test_timestep.py).
 

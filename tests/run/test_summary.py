@@ -1,6 +1,6 @@
 """Summary measures of a stress-strain curve, on curves whose answer is known by construction;
 the first peak over every step (kept by LAMMPS: the output interval, which only samples the same
-trajectory, does not move it; it moved by 15 % before) and a dog-bone's peak over both sections."""
+trajectory, does not move it) and a dog-bone's peak over both sections."""
 import numpy as np
 import pytest
 
