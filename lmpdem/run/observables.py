@@ -67,7 +67,9 @@ class StressPeaks(Observable):
 
         top, bot = PLATE_FIXES["top"], PLATE_FIXES["bottom"]
         return [f"variable {self.VARIABLE} equal 0.5*(-f_{top}[2]+f_{bot}[2])/{self.gauge.area!r}",
-                f"fix {self.FIX} all lmpdem/peaks 1 v_{self.VARIABLE} {FIRST_PEAK_DROP!r} {FIRST_PEAK_FLOOR!r}"]
+                # plate forces only: no energy tally needed on every step
+                f"fix {self.FIX} all lmpdem/peaks 1 v_{self.VARIABLE} {FIRST_PEAK_DROP!r} {FIRST_PEAK_FLOOR!r} "
+                "tallies no"]
 
     def read(self, sim, row):
         peak, peak_step, first, first_step = sim.engine.fix_vector(self.FIX, 4)

@@ -47,3 +47,25 @@ def test_stale_read_is_an_error():
                      "reset_timestep 20"])
     with pytest.raises(Exception, match="last tallied on step 50"):
         tallies(L)
+
+
+def _peaks_on_energy(tallies_kw):
+    """A peaks fix reading the bond energy every step, with the tallies keyword given."""
+    L = new_lammps()
+    two_spheres(L, gap=-1e-6)
+    L.commands_list(["fix nve all lmpdem/nve/sphere", "velocity b set -0.01 0 0",
+                     "variable e equal c_cb[1]",
+                     f"fix pk all lmpdem/peaks 1 v_e 0.05 0.25{tallies_kw}", "run 50"])
+    return L
+
+
+def test_watch_fix_wraps_its_variable_so_energies_are_tallied():
+    L = _peaks_on_energy("")
+    assert L.numpy.extract_fix("pk", 0, 1, 0) == tallies(L)["E_n"] > 0   # last step: the maximum
+
+
+def test_watch_fix_with_tallies_no_asks_for_no_energy():
+    """`tallies no` (lmpdem's peaks fix on the plate forces) leaves energy steps to their readers:
+    a variable that reads one anyway is an error, not a stale value."""
+    with pytest.raises(Exception, match="tallied"):
+        _peaks_on_energy(" tallies no")
