@@ -11,6 +11,7 @@ bench/validation.json and draws docs/figures/validation_*.png.  Run:
     .venv/bin/python bench/validation.py --markdown         # the tables of docs/validation.md
 """
 import argparse
+import json
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
@@ -24,6 +25,7 @@ sys.path.insert(0, str(ROOT))
 
 import compact_json  # noqa: E402
 from bench_env import ENV  # noqa: E402
+from provenance import provenance  # noqa: E402
 from lmpdem.run.summary import first_peak  # noqa: E402
 from lmpdem.run.summary import summary  # noqa: E402
 from lmpdem.run.results import read  # noqa: E402
@@ -35,6 +37,7 @@ FIGS = ROOT / "docs" / "figures"
 LAYER = ["specimen.measure_2d=layer", "specimen.layer_depth=0.0032", "output.depth_2d=0.0032"]
 TENSION_3D = ["loading.mode=tension", "loading.final_strain=0.002", "model.damping=0.1"]
 PLATES = ("grains", "rigid", "wall")
+SEEDS = (2, 3)
 # 2D reaches the paper's bond coordination z = 5-6 by lambda 1.1, 3D its z = 11 near 1.4
 LAMBDAS = {"2dL": (1.0, 1.1, 1.2, 1.3), "3d": (1.0, 1.1, 1.2, 1.3, 1.4)}
 
@@ -52,6 +55,11 @@ def _runs() -> dict:
             runs[f"tension_2dL_{plates}_r1e-2"] = ("inputs/tension_2d.toml",
                                                    ["loading.strain_rate=0.01"] + LAYER + p)
             runs[f"tension_3d_{plates}_r1e-1"] = ("inputs/cube_3d_30mm.toml", TENSION_3D + p)
+    # the packing spread of the 2D headline runs: the same scene with packing seeds 2 and 3
+    for base in ("compression_2d_grains_r1e-1", "compression_2dL_grains_r1e-1",
+                 "tension_2d_grains_r1e-2", "tension_2dL_grains_r1e-2"):
+        for seed in SEEDS:
+            runs[f"{base}_seed{seed}"] = (runs[base][0], runs[base][1] + [f"packing.seed={seed}"])
     # rate checks of the default: compression at 1e-2 /s, tension at the paper's 1e-3 /s
     runs["compression_2d_grains_r1e-2"] = ("inputs/compression_2d.toml", ["loading.strain_rate=0.01"])
     runs["tension_2d_grains_r1e-3"] = ("inputs/tension_2d.toml", [])
@@ -98,6 +106,7 @@ def command(name):
 def run(name):
     OUT.mkdir(parents=True, exist_ok=True)
     print("running", " ".join(command(name)), flush=True)
+    (OUT / f"{name}.provenance.json").write_text(compact_json.dumps(provenance()))
     with open(OUT / f"{name}.json", "w") as fo, open(OUT / f"{name}.log", "w") as fe:
         subprocess.run(command(name), cwd=ROOT, env=ENV, stdout=fo, stderr=fe, check=True)
 
@@ -124,6 +133,8 @@ def collect(names):
         d["depth_2d"] = float(r.attrs["depth_2d"])
         d["plates"] = r.attrs.get("plates", "")
         d["file"] = str(path.relative_to(ROOT))
+        prov = OUT / f"{name}.provenance.json"
+        d["provenance"] = json.loads(prov.read_text()) if prov.exists() else None
         rows[name] = d
     return rows
 

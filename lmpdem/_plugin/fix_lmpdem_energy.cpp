@@ -10,6 +10,7 @@
 #include "modify.h"
 #include "update.h"
 
+#include <cmath>
 #include <cstring>
 
 using namespace LAMMPS_NS;
@@ -26,10 +27,14 @@ using namespace FixConst;
    the undamped component is f = f' / (1 - gamma sgn(f' v)).  The damped force f' acts from the
    half-kick of this step to the one of the next, centred on v + (dt/2) f'/m, which makes
    kinetic + elastic + this tally consistent with the leapfrog update of the velocities.
+   Vector element 3: the same dissipation as YADE's NewtonIntegrator books it (nonviscDamp:
+   gamma |f_k| |v_k| dt per component, f undamped, v the velocity it sees; the torques alike),
+   driven components included: YADE books the damping of a body's blocked degrees of freedom
+   too, where the force removed does no work, so its book exceeds the work of the damping.
 ------------------------------------------------------------------------- */
 
 FixLmpdemDampingTally::FixLmpdemDampingTally(LAMMPS *_lmp, int narg, char **arg) :
-    Fix(_lmp, narg, arg), apply(strcmp(style, "lmpdem/damping") == 0), dlin(0.0), dang(0.0)
+    Fix(_lmp, narg, arg), apply(strcmp(style, "lmpdem/damping") == 0), dlin(0.0), dang(0.0), dyade(0.0)
 {
   if (narg < 5)
     error->all(FLERR, "Illegal fix {} command: gamma_lin gamma_ang [disc] [driven x|y|z]", style);
@@ -55,7 +60,7 @@ FixLmpdemDampingTally::FixLmpdemDampingTally(LAMMPS *_lmp, int narg, char **arg)
     error->all(FLERR, "fix {} requires finite-size particles (sphere, bpm/sphere)", style);
   scalar_flag = 1;
   vector_flag = 1;
-  size_vector = 2;
+  size_vector = 3;
   extscalar = 1;
   extvector = 1;
   global_freq = 1;
@@ -115,7 +120,7 @@ template <bool DAMP, bool TALLY> void FixLmpdemDampingTally::pass()
   const double dl[2] = {1.0 - gamma_lin * -1.0, 1.0 - gamma_lin * 1.0};
   const double da[2] = {1.0 - gamma_ang * -1.0, 1.0 - gamma_ang * 1.0};
 
-  double sl = 0.0, sa = 0.0;
+  double sl = 0.0, sa = 0.0, syl = 0.0, sya = 0.0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     double *fi = f[i], *ti = torque[i];
@@ -129,19 +134,24 @@ template <bool DAMP, bool TALLY> void FixLmpdemDampingTally::pass()
     const double hm = dth / m;
     const double hI = dth / (inertia * m * radius[i] * radius[i]);
     for (int k = 0; k < kf_end; k++) {
-      if (k == driven) continue;
       const double fp = fi[k];
+      const double removed = fp * cl[fp * vi[k] >= 0.0];
+      syl += fabs((fp + removed) * vi[k]);    // YADE: |f| |v|, f = f' + removed
+      if (k == driven) continue;
       // (f - f') (v + dt f'/(2m)), 0 for f' = 0; times dt below
-      sl += fp * cl[fp * vi[k] >= 0.0] * (vi[k] + hm * fp);
+      sl += removed * (vi[k] + hm * fp);
     }
     for (int k = kt_begin; k < 3; k++) {
       const double tp = ti[k];
-      sa += tp * ca[tp * wi[k] >= 0.0] * (wi[k] + hI * tp);
+      const double removed = tp * ca[tp * wi[k] >= 0.0];
+      sya += fabs((tp + removed) * wi[k]);
+      sa += removed * (wi[k] + hI * tp);
     }
   }
   if (TALLY) {
     dlin += sl * dt;
     dang += sa * dt;
+    dyade += (syl * gamma_lin + sya * gamma_ang) * dt;
   }
 }
 
@@ -154,7 +164,7 @@ double FixLmpdemDampingTally::compute_scalar()
 
 double FixLmpdemDampingTally::compute_vector(int n)
 {
-  double local = (n == 0) ? dlin : dang, all;
+  double local = (n == 0) ? dlin : (n == 1) ? dang : dyade, all;
   MPI_Allreduce(&local, &all, 1, MPI_DOUBLE, MPI_SUM, world);
   return all;
 }
@@ -162,9 +172,9 @@ double FixLmpdemDampingTally::compute_vector(int n)
 void FixLmpdemDampingTally::write_restart(FILE *fp)
 {
   // called on all ranks (Modify::write_restart), so the collective sum is safe here
-  double local[2] = {dlin, dang}, all[2];
-  MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_SUM, world);
-  LMPDEM::write_restart_values(lmp, fp, all, 2);
+  double local[3] = {dlin, dang, dyade}, all[3];
+  MPI_Allreduce(local, all, 3, MPI_DOUBLE, MPI_SUM, world);
+  LMPDEM::write_restart_values(lmp, fp, all, 3);
 }
 
 void FixLmpdemDampingTally::restart(char *buf)
@@ -173,6 +183,7 @@ void FixLmpdemDampingTally::restart(char *buf)
   // keep the global sum: rank 0 carries the restored total
   dlin = (comm->me == 0) ? list[0] : 0.0;
   dang = (comm->me == 0) ? list[1] : 0.0;
+  dyade = (comm->me == 0) ? list[2] : 0.0;
 }
 
 /* ----------------------------------------------------------------------

@@ -28,6 +28,7 @@ class FixLmpdemDampingTally : public Fix {
   double gamma_lin, gamma_ang, inertia;
   int driven;           // force component not tallied (prescribed motion), -1: none
   double dlin, dang;    // this rank's share of the cumulative dissipation (J)
+  double dyade;         // ... as YADE books it, driven components included (J)
   template <bool DAMP, bool TALLY> void pass();
 };
 

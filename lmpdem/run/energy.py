@@ -10,6 +10,10 @@ E_k      kinetic energy, translational and rotational (I = 2/5 m r^2; 2D discs 1
          (adaptive loading): the drive sets it, no force of the specimen does work for it
 D_*      cumulative dissipation: frictional sliding (sliding bonds and contacts), Cundall
          damping (fix lmpdem/damping), and energy released by broken bonds
+D_damping_yade  the damping as YADE's NewtonIntegrator books it (gamma |F_k| |v_k| dt per
+         component, the driven components of plate grains included, where the force removed
+         does no work): not a term of the balance, the paper's numerical damping D_n as its code
+         counted it (``summary``'s ``energy_shares_yade_at_peak``)
 The relative balance error is |W - (E_e + dE_k + D)| / max(|W|, E_e + dE_k + D).
 Each term comes from the law objects (``engine.laws``): with granular contacts the frictional
 dissipation of contacts is not tallied (NaN); with bond_law "bpm-python" the bond terms come
@@ -26,7 +30,7 @@ KE_COMPUTE = "lmpdem_ke"
 EROT_COMPUTE = "lmpdem_erot"
 DAMP_TALLY = "lmpdem_damp"
 TERMS = ("W", "E_n_bond", "E_s_bond", "E_n_contact", "E_s_contact", "E_wall", "E_kin_trans",
-         "E_kin_rot", "D_friction", "D_damping", "D_broken")
+         "E_kin_rot", "D_friction", "D_damping", "D_broken", "D_damping_yade")
 
 
 def energy_commands(dimension: int, mass_2d: str) -> list[str]:
@@ -65,10 +69,12 @@ class EnergyMeter:
         e["E_kin_rot"] = eng.global_scalar(EROT_COMPUTE)
         if sim.model.damping > 0 or sim.model.alpha_angular > 0:
             e["D_damping"] = eng.fix_scalar(DAMP_TALLY)
+            e["D_damping_yade"] = float(eng.fix_vector(DAMP_TALLY, 3)[2])
         if self.plates is not None:
             e["W"] = sum(eng.fix_scalar(fid) for fid in PLATE_FIXES.values())
             if self.plates.model == "grains" and sim.model.damping > 0:
                 e["D_damping"] += sum(eng.fix_scalar(fid) for fid in PLATE_DAMP_TALLIES)
+                e["D_damping_yade"] += sum(float(eng.fix_vector(fid, 3)[2]) for fid in PLATE_DAMP_TALLIES)
             if not self.plates.has_grains:
                 e["E_wall"] = sum(float(eng.fix_vector(fid, 5)[4]) for fid in PLATE_FIXES.values())
         ke = e["E_kin_trans"] + e["E_kin_rot"]

@@ -126,7 +126,7 @@ class Energies(Observable):
     """Every term of the energy balance (``energy``) and its relative error."""
 
     TERMS = ("W", "E_n_bond", "E_s_bond", "E_n_contact", "E_s_contact", "E_wall", "E_kin_trans",
-             "E_kin_rot", "dE_kin", "D_friction", "D_damping", "D_broken", "E_elastic",
+             "E_kin_rot", "dE_kin", "D_friction", "D_damping", "D_broken", "D_damping_yade", "E_elastic",
              "E_internal", "balance_error")
 
     def __init__(self, scene, plates, laws):

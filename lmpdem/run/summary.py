@@ -150,7 +150,24 @@ def summary(path) -> dict:
             "elastic": float(s["E_elastic"][ip] / W), "kinetic": float(s["dE_kin"][ip] / W),
             "friction": float(s["D_friction"][ip] / W), "damping": float(s["D_damping"][ip] / W),
             "broken": float(s["D_broken"][ip] / W)}
+        out.update(_yade_books(s, ip))
     return out
+
+
+def _yade_books(s: dict, ip: int) -> dict:
+    """The energy shares at the peak as the paper's code keeps its books: E = E_e + E_k + D_p +
+    D_n (its Eq. 9; no term for broken bonds), D_n the damping as YADE books it
+    (``energy.D_damping_yade``), each share of E; E over the plates' work W beside them."""
+    if len(s.get("D_damping_yade", ())) <= ip:
+        return {}
+    terms = {"elastic": s["E_elastic"][ip], "kinetic": s["dE_kin"][ip],
+             "plastic": s["D_friction"][ip], "damping": s["D_damping_yade"][ip]}
+    total = sum(float(v) for v in terms.values())
+    if not total > 0:
+        return {}
+    shares = {k: float(v) / total for k, v in terms.items()}
+    shares["total_over_work"] = total / float(s["W"][ip])
+    return {"energy_shares_yade_at_peak": shares}
 
 
 def _peak_over_sections(attrs: dict, peak: float) -> dict:

@@ -149,3 +149,22 @@ def test_fused_damping_is_damping_cundall_and_its_tally_bit_for_bit(driven):
     (a, la, aa), (b, lb, ab) = out
     assert np.array_equal(a, b)
     assert la == lb and aa == ab and la > 0.0 and aa > 0.0
+
+
+def test_yade_damping_book_counts_the_driven_component(L):
+    """Vector element 3 books the damping as YADE's NewtonIntegrator does, gamma |f_k| |v_k| dt
+    per component: a sphere moved at v along y by fix move under a constant force F along y
+    (fix addforce) books gamma F v t there, where the work of the damping (elements 1, 2) is 0."""
+    two_spheres(L, gap=1e-3, dt=1e-8, bonded=False)   # apart: no force between them
+    v, F, gamma, n = 0.02, 3.0, 0.1, 500
+    L.commands_list([f"fix push b addforce 0 {F} 0", f"fix mv b move linear NULL {v} NULL units box",
+                     f"fix dt b lmpdem/damping {gamma} 0.0 driven y", f"run {n}"])
+    assert fix_vector(L, "dt", 0) == 0.0 and fix_vector(L, "dt", 1) == 0.0
+    assert fix_vector(L, "dt", 2) == pytest.approx(gamma * F * v * n * 1e-8, rel=1e-12)
+
+
+def test_yade_damping_book_matches_the_dissipation_of_free_motion(L):
+    """On free degrees of freedom YADE's book and the work of the damping differ only by the
+    velocity each samples (O(dt)): the damped bonded pair of the balance test, within 1e-3."""
+    damped_pair_balance(L, periods=20)
+    assert fix_vector(L, "dt", 2) == pytest.approx(fix_scalar(L, "dt"), rel=1e-3)

@@ -106,3 +106,19 @@ def test_a_dogbone_s_peak_over_the_neck_and_over_the_end_width(tmp_path):
     prism = UniaxialTest(build_specimen(small_spec()), UniaxialLoading(strain_rate=1.0, final_strain=2e-4), Model(),
                          RunOutput(**out)).run(tmp_path / "p.h5")
     assert "peak_stress_over_end" not in prism
+
+
+def test_energy_shares_as_yade_books_them(tmp_path):
+    """The paper's Eq. 9 books (E = E_e + E_k + D_p + D_n, no broken-bond term, D_n as YADE books
+    damping): the shares add up to 1, the damping book is at least the work of the damping
+    (YADE also books the driven components of the plate grains), and E falls short of the
+    plates' work by at most what broken bonds released."""
+    sp = build_specimen(small_spec())
+    loading = UniaxialLoading(strain_rate=1.0, final_strain=0.012, stop_fraction=0.5)
+    d = UniaxialTest(sp, loading, Model(damping=0.08), RunOutput(every=50, progress=False)).run(tmp_path / "r.h5")
+    y, ours = d["energy_shares_yade_at_peak"], d["energy_shares_at_peak"]
+    assert sum(y[k] for k in ("elastic", "kinetic", "plastic", "damping")) == pytest.approx(1.0, abs=1e-12)
+    total = y["total_over_work"]
+    assert y["damping"] * total >= ours["damping"] > 0
+    assert y["elastic"] * total == pytest.approx(ours["elastic"], rel=1e-12)
+    assert total >= 1.0 - ours["broken"] - d["energy_balance_error"] - 1e-9

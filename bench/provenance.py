@@ -1,0 +1,41 @@
+"""Where a result came from: the commit (and whether the tree had changes), the date, the CPU and
+the versions that decide its numbers.  Every results file under bench/ carries this beside the
+numbers, so a reader can tell which machine and which code made them."""
+from __future__ import annotations
+
+import datetime
+import platform
+import subprocess
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _git(*args) -> str:
+    try:
+        return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return ""
+
+
+def cpu_model() -> str:
+    """The CPU's model name and whether it has AVX-512 (NumPy's kernels differed there)."""
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return platform.processor() or platform.machine()
+    name = next((line.split(":", 1)[1].strip() for line in text.splitlines() if line.startswith("model name")),
+                platform.machine())
+    flags = next((line for line in text.splitlines() if line.startswith("flags")), "")
+    return f"{name} ({'AVX-512' if ' avx512f' in flags else 'no AVX-512'})"
+
+
+def provenance() -> dict:
+    import numpy
+
+    import lmpdem
+
+    dirty = bool(_git("status", "--porcelain", "--untracked-files=no"))
+    return {"commit": _git("rev-parse", "HEAD") + ("+changes" if dirty else ""),
+            "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+            "cpu": cpu_model(), "lmpdem": lmpdem.__version__, "numpy": numpy.__version__}
