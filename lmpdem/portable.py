@@ -1,7 +1,7 @@
 """Elementwise math with the same bits on every x86-64 CPU.
 
-NumPy picks its kernels for power, exp and log by the CPU's SIMD level (AVX-512 or AVX2), and
-they differ in the last bit; a radius or a mass one ulp off changes a run after its first
+NumPy picks its kernels for power, exp and log (and so geomspace) by the CPU's SIMD level
+(AVX-512 or AVX2), and they differ in the last bit; a radius or a mass one ulp off changes a run after its first
 breaks, so the same scene gave other results on another machine.  These go through the C
 library one element at a time, as NumPy's own kernels do on a CPU without AVX-512 (the same
 bits as there), fast enough for per-particle inputs.
@@ -35,3 +35,16 @@ def exp(x) -> np.ndarray:
 
 def log(x) -> np.ndarray:
     return _each(math.log, x)
+
+
+def geomspace(start: float, stop: float, num: int) -> np.ndarray:
+    """``num`` points from ``start`` to ``stop`` (both > 0) spaced evenly in log space, as
+    np.geomspace computes them (10 to the power of a linspace of log10s, ends set exactly)."""
+    out = power_of(10.0, np.linspace(math.log10(start), math.log10(stop), num))
+    out[0], out[-1] = start, stop
+    return out
+
+
+def power_of(base: float, y) -> np.ndarray:
+    """base^y elementwise (base a scalar)."""
+    return _each(lambda v: math.pow(base, v), y)

@@ -57,6 +57,26 @@ def test_a_generated_packing_is_the_same_with_and_without_numpys_avx512_kernels(
     assert len(native) == 64 and native == no_avx512
 
 
+#: the settling's inputs computed from the radii: granular contact classes (geomspace edges, each
+#: class's log-mean radius) and the neighbour collections' bounds; with NumPy's own log/exp and
+#: power, the paper's 4 894-grain dog-bone settled into another packing on an AVX-512 CPU
+#: (12 886 bonds against 12 887 without AVX-512; bench/results/cpu_dependence.json)
+SETTLING = ("import sys, numpy as np; from lmpdem.engine import ghosts; from lmpdem.engine.laws.contacts import "
+            "GranularContact; from lmpdem.engine.settings import Model; from lmpdem.model.scene import Scene; "
+            "from lmpdem.model.material import Material; "
+            "r = np.random.default_rng(7).uniform(5e-4, 6e-3, 4096); x = np.zeros((4096, 3)); "
+            "sc = Scene(x, r, (Material(15e9, 0.0, 0.0, 0.0, 0.0, 2500.0),), dimension=2); "
+            "t = GranularContact(sc, Model(contact_law='granular', contact_classes=24)).types(); "
+            "sys.stdout.write(np.asarray(t.radius).tobytes().hex() + ' ' + ghosts.collection_bounds(r).tobytes().hex())")
+
+
+def test_settling_inputs_are_the_same_with_and_without_numpys_avx512_kernels():
+    native, no_avx512 = both_ways(SETTLING)
+    assert native == no_avx512
+    radii, bounds = (np.frombuffer(bytes.fromhex(h)) for h in native.split())
+    assert len(radii) == 24 and np.all(np.diff(bounds) > 0)
+
+
 #: SHA-256 of positions and radii of three small packings (tests/data/packing_hashes.json);
 #: written once, so a packing that changes on any machine, or with any code change, fails here
 HASHES = ("import hashlib, json, os, sys, tempfile; os.environ['LMPDEM_CACHE'] = tempfile.mkdtemp(); "

@@ -30,14 +30,19 @@ def void_ratio_curve(strain, e, path, word):
     return _save(fig, path, dpi=100)
 
 
-def interaction_curves(inter, path, word):
-    """Fig. 15: a) coordination number, b) number of interactions (bonds and contacts)."""
+def interaction_curves(inter, path, word, existing=None):
+    """Fig. 15: a) coordination number, b) number of interactions (bonds and contacts; with
+    ``existing``, the snapshots' count as YADE keeps it: intact bonds and touching pairs)."""
     fig, axes = _axes(2)
     for ax, key, label in zip(axes, ("coordination", "interactions"),
                               ("a) coordination number", "b) contact number")):
-        ax.plot(inter["strain"] * 100, inter[key], "k-")
+        ax.plot(inter["strain"] * 100, inter[key], "k-", label="bonds (intact, sliding) + contacts")
         ax.set_xlabel(f"{word} strain [%]")
         ax.set_title(label, fontsize=9)
+    if existing is not None:
+        axes[1].plot(np.asarray(existing["strain"]) * 100, existing["interactions"], "ro", ms=3,
+                     label="existing (YADE): intact bonds + touching pairs")
+        axes[1].legend(fontsize=7)
     return _save(fig, path, dpi=100)
 
 

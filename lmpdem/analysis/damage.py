@@ -42,6 +42,25 @@ def interaction_series(series: dict) -> dict:
             "coordination": series["coordination"]}
 
 
+def existing_interactions(frame) -> int:
+    """Interactions as YADE counts them (the paper's Fig. 15): those that exist, i.e. intact
+    bonds and the other pairs whose grains touch (centre distance below the sum of radii).  A
+    bond broken between grains that still overlap counts as their contact; one whose grains
+    have parted counts no more (lmpdem's series keep a broken bond 'sliding' until the pair
+    leaves the bond law)."""
+    from scipy.spatial import cKDTree
+
+    pos = frame.x if frame.depth is None else np.column_stack([frame.x[:, 0], frame.depth, frame.x[:, 1]])
+    r = frame.radius
+    pairs = cKDTree(pos).query_pairs(2.0 * float(r.max()), output_type="ndarray")
+    touch = np.linalg.norm(pos[pairs[:, 0]] - pos[pairs[:, 1]], axis=1) < r[pairs[:, 0]] + r[pairs[:, 1]]
+    pairs = np.sort(pairs[touch], axis=1)
+    intact = np.sort(frame.pairs["intact"][0], axis=1) if "intact" in frame.pairs else np.zeros((0, 2), int)
+    n = len(r)
+    touching_bonded = np.isin(pairs[:, 0] * n + pairs[:, 1], intact[:, 0] * n + intact[:, 1])
+    return int(len(intact) + np.count_nonzero(~touching_bonded))
+
+
 def damage_zone_width(x_a, x_b, r_a, r_b, start, end, band: float, x0: float | None = None,
                       gap: float = 0.0) -> dict:
     """Width [m] of the damage zone along the section ``start`` -> ``end`` (2,) [m]: each broken

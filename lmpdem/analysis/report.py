@@ -112,9 +112,13 @@ def _cracks(ctx) -> dict:
                        "grains_lost_bonds": int(damage.damaged(f, b).sum())})
     maps.crack_map(ctx.frames, faces, modes, ctx.path("micro_cracks.png"), ctx.aspect)
     inter = damage.interaction_series(rec.series)
-    curves.interaction_curves(inter, ctx.path("micro_contacts.png"), ctx.word)
+    existing = {"strain": [abs(f.strain) for f in rec.frames],
+                "interactions": [damage.existing_interactions(f) for f in rec.frames]}
+    curves.interaction_curves(inter, ctx.path("micro_contacts.png"), ctx.word, existing)
     return {"at_strains": counts, "interactions_first_last": _first_last(inter["interactions"]),
-            "coordination_first_last": _first_last(inter["coordination"])}
+            "coordination_first_last": _first_last(inter["coordination"]),
+            "existing_interactions": existing,
+            "existing_interactions_first_last": _first_last(existing["interactions"])}
 
 
 def _voids(ctx) -> dict:

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ... import portable
 from ...errors import ParameterError
 from .records import (CONTACT_TALLY, GRANULAR_PAIRS, GRANULAR_TYPES, MAX_ATOM_TYPES, SLOTS_GAP,
                       SLOTS_MIN, SLOTS_SPARE, SNAP_CONTACTS, _g)
@@ -125,11 +126,11 @@ class GranularContact(ContactLaw):
         if classes is not None:
             # approximate stiffness: radii binned in log space, K_n from each bin's mean radius
             r = sc.radii
-            edges = np.geomspace(r.min(), r.max() * (1 + 1e-12), classes + 1)
+            edges = portable.geomspace(float(r.min()), float(r.max()) * (1 + 1e-12), classes + 1)
             b = np.clip(np.searchsorted(edges, r, side="right") - 1, 0, classes - 1)
             keys = sc.phase * classes + b
             uniq, inv = np.unique(keys, return_inverse=True)
-            rep = np.array([np.exp(np.mean(np.log(r[keys == k]))) for k in uniq])
+            rep = portable.exp([np.mean(portable.log(r[keys == k])) for k in uniq])
             return AtomTypes(inv.reshape(-1) + 1, uniq // classes, rep)
         keys = np.stack([sc.phase.astype(float), sc.radii], axis=1)
         uniq, inv = np.unique(keys, axis=0, return_inverse=True)
