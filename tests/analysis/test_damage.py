@@ -1,9 +1,10 @@
 """Cracks and damage: crack faces across broken pairs, the damage-zone width of a hand-built set
-of broken bonds."""
+of broken bonds, the interactions that exist (YADE's count) in a hand-built frame."""
 import numpy as np
 import pytest
 
-from lmpdem.analysis.damage import crack_faces, damage_zone_width
+from lmpdem.analysis.damage import crack_faces, damage_zone_width, existing_interactions
+from lmpdem.analysis.readers import Frame
 
 
 def test_crack_faces_cross_the_broken_pair():
@@ -45,3 +46,17 @@ def test_hand_built_broken_bonds_give_the_damage_zone_width():
     zone = damage_zone_width(xa, xb, ra, rb, (0.05, 0.03), (0.05, 0.09), 0.004, x0=0.02)
     assert zone["hi"] == pytest.approx(0.024)
     assert damage_zone_width(xa, xb, ra, rb, (0.0, 0.0), (0.01, 0.0), 0.002)["width"] == 0.0
+
+
+@pytest.mark.parametrize("dim3", [False, True])
+def test_existing_interactions_are_intact_bonds_and_touching_pairs(dim3):
+    """A-B bonded and touching, A-D bonded but stretched apart, B-C touching unbonded, C-E a
+    bond broken with the grains still overlapping (one contact), E-F parted after a break
+    (none): 2 intact bonds + 2 touching pairs."""
+    r = np.full(6, 1e-3)
+    x = np.array([[0.0, 0.0], [1.99e-3, 0.0], [3.98e-3, 0.0], [0.0, 2.1e-3], [5.9e-3, 0.0], [8.0e-3, 0.0]])
+    intact = np.array([[0, 1], [3, 0]])
+    f = Frame(step=0, time=0.0, strain=0.0, stress=0.0, ids=np.arange(1, 7), x=x, radius=r,
+              role=np.zeros(6, int), depth=np.full(6, 0.5) if dim3 else None,
+              pairs={"intact": (intact, np.zeros(2))})
+    assert existing_interactions(f) == 4

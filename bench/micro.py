@@ -1,0 +1,117 @@
+"""The paper's micro-level analyses (Figs. 13-23) on its 2D one-phase cases at the paper's grain
+counts (layer convention, docs/specimens.md: 3 996 grains in compression, 4 894 in tension),
+with its boundaries (plates.model "grains") and the default law.
+
+Each case is one `lmpdem run` with snapshots and a fluctuation window of 1000 steps (the
+paper's), then `lmpdem analyze`; the numbers go to bench/results/micro.json (with each run's
+summary, commands and provenance), the figures to docs/figures/micro_<mode>_*.png.  Run:
+    .venv/bin/python bench/micro.py --run      # runs what is missing (out/micro), then collects
+    .venv/bin/python bench/micro.py            # collects existing results only
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(HERE))
+
+import compact_json  # noqa: E402
+from bench_env import ENV  # noqa: E402
+from provenance import provenance  # noqa: E402
+from validation import LAYER  # noqa: E402
+
+OUT = ROOT / "out" / "micro"
+FIGS = ROOT / "docs" / "figures"
+RESULTS = HERE / "results" / "micro.json"
+WINDOW = "output.fluctuation_window=1000"
+
+
+def _snapshots(step: float, count: int) -> str:
+    return "output.snapshots=[" + ", ".join(f"{k * step:.6g}" for k in range(count + 1)) + "]"
+
+
+CASES = {
+    # compression at 0.1 /s to the stop rule, snapshots every 0.02 % strain
+    "compression": ("inputs/compression_2d.toml",
+                    ["loading.strain_rate=0.1", *LAYER, _snapshots(2e-4, 20), WINDOW]),
+    # tension at 0.01 /s to 0.06 % without the stop rule, snapshots every 0.002 %
+    "tension": ("inputs/tension_2d.toml",
+                ["loading.strain_rate=0.01", *LAYER, "loading.stop_fraction=0", "loading.final_strain=0.0006",
+                 _snapshots(2e-5, 30), WINDOW]),
+}
+
+
+def commands(name: str) -> tuple[list, list]:
+    scene, sets = CASES[name]
+    run = ["lmpdem", "run", scene, "-o", f"out/micro/{name}.h5", "--json", "--set", "output.progress=false"]
+    for s in sets:
+        run += ["--set", s]
+    return run, ["lmpdem", "analyze", f"out/micro/{name}.h5", "-o", f"out/micro/{name}_an"]
+
+
+def _shell(cmd: list) -> str:
+    return " ".join(f"'{c}'" if " " in c else c for c in cmd)
+
+
+def run(name: str) -> None:
+    OUT.mkdir(parents=True, exist_ok=True)
+    (OUT / f"{name}.provenance.json").write_text(compact_json.dumps(provenance()))
+    bin_dir = ROOT / ".venv" / "bin"
+    for cmd, log in zip(commands(name), ("run", "analyze")):
+        print("running", _shell(cmd), flush=True)
+        with open(OUT / f"{name}.{log}.log", "w") as fo:
+            subprocess.run([str(bin_dir / cmd[0])] + cmd[1:], cwd=ROOT, env=ENV, stdout=fo,
+                           stderr=subprocess.STDOUT, check=True)
+
+
+def collect() -> dict:
+    from lmpdem.run.summary import summary
+
+    rows = {}
+    for name in CASES:
+        an = OUT / f"{name}_an" / "analysis.json"
+        if not an.exists():
+            continue
+        run_cmd, an_cmd = commands(name)
+        prov = OUT / f"{name}.provenance.json"
+        rows[name] = {"command": "LMPDEM_CACHE=out/cache " + _shell(run_cmd), "analyze": _shell(an_cmd),
+                      "provenance": json.loads(prov.read_text()) if prov.exists() else None,
+                      "summary": summary(OUT / f"{name}.h5"), "analysis": json.loads(an.read_text())}
+        FIGS.mkdir(parents=True, exist_ok=True)
+        for png in sorted((OUT / f"{name}_an").glob("micro_*.png")):
+            _reduced_copy(png, FIGS / png.name.replace("micro_", f"micro_{name}_", 1))
+    return rows
+
+
+def _reduced_copy(src: Path, dst: Path) -> None:
+    """The figure with 128 colours (a tenth of the bytes of the full-colour PNG)."""
+    try:
+        from PIL import Image
+    except ImportError:
+        shutil.copyfile(src, dst)
+        return
+    Image.open(src).convert("RGB").quantize(128).save(dst, optimize=True)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--run", action="store_true", help="run the cases whose analysis is missing")
+    a = ap.parse_args()
+    if a.run:
+        for name in CASES:
+            if not (OUT / f"{name}_an" / "analysis.json").exists():
+                run(name)
+    rows = collect()
+    RESULTS.write_text(compact_json.dumps(rows))
+    print(f"wrote {RESULTS.relative_to(ROOT)}: {', '.join(rows) or 'nothing yet'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
