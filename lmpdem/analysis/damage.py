@@ -47,7 +47,8 @@ def existing_interactions(frame) -> int:
     bonds and the other pairs whose grains touch (centre distance below the sum of radii).  A
     bond broken between grains that still overlap counts as their contact; one whose grains
     have parted counts no more (lmpdem's series keep a broken bond 'sliding' until the pair
-    leaves the bond law)."""
+    leaves the bond law).  Two plate grains never interact (docs/conventions.md): their
+    touching pairs are none."""
     from scipy.spatial import cKDTree
 
     pos = frame.x if frame.depth is None else np.column_stack([frame.x[:, 0], frame.depth, frame.x[:, 1]])
@@ -55,6 +56,7 @@ def existing_interactions(frame) -> int:
     pairs = cKDTree(pos).query_pairs(2.0 * float(r.max()), output_type="ndarray")
     touch = np.linalg.norm(pos[pairs[:, 0]] - pos[pairs[:, 1]], axis=1) < r[pairs[:, 0]] + r[pairs[:, 1]]
     pairs = np.sort(pairs[touch], axis=1)
+    pairs = pairs[(frame.role[pairs[:, 0]] == 0) | (frame.role[pairs[:, 1]] == 0)]
     intact = np.sort(frame.pairs["intact"][0], axis=1) if "intact" in frame.pairs else np.zeros((0, 2), int)
     n = len(r)
     touching_bonded = np.isin(pairs[:, 0] * n + pairs[:, 1], intact[:, 0] * n + intact[:, 1])

@@ -52,11 +52,13 @@ def test_hand_built_broken_bonds_give_the_damage_zone_width():
 def test_existing_interactions_are_intact_bonds_and_touching_pairs(dim3):
     """A-B bonded and touching, A-D bonded but stretched apart, B-C touching unbonded, C-E a
     bond broken with the grains still overlapping (one contact), E-F parted after a break
-    (none): 2 intact bonds + 2 touching pairs."""
-    r = np.full(6, 1e-3)
-    x = np.array([[0.0, 0.0], [1.99e-3, 0.0], [3.98e-3, 0.0], [0.0, 2.1e-3], [5.9e-3, 0.0], [8.0e-3, 0.0]])
+    (none), two touching plate grains G-H (none: plate grains never interact): 2 intact bonds
+    + 2 touching pairs."""
+    r = np.full(8, 1e-3)
+    x = np.array([[0.0, 0.0], [1.99e-3, 0.0], [3.98e-3, 0.0], [0.0, 2.1e-3], [5.9e-3, 0.0], [8.0e-3, 0.0],
+                  [0.0, 9e-3], [1.9e-3, 9e-3]])
     intact = np.array([[0, 1], [3, 0]])
-    f = Frame(step=0, time=0.0, strain=0.0, stress=0.0, ids=np.arange(1, 7), x=x, radius=r,
-              role=np.zeros(6, int), depth=np.full(6, 0.5) if dim3 else None,
+    f = Frame(step=0, time=0.0, strain=0.0, stress=0.0, ids=np.arange(1, 9), x=x, radius=r,
+              role=np.array([0, 0, 0, 0, 0, 0, 2, 2]), depth=np.full(8, 0.5) if dim3 else None,
               pairs={"intact": (intact, np.zeros(2))})
     assert existing_interactions(f) == 4
