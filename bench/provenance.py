@@ -1,4 +1,5 @@
-"""Where a result came from: the commit (and whether the tree had changes), the date, the CPU and
+"""Where a result came from: the commit (and whether the package, the scene files or the build
+had uncommitted changes: '+changes'), the date, the CPU and
 the versions that decide its numbers.  Every results file under bench/ carries this beside the
 numbers, so a reader can tell which machine and which code made them."""
 from __future__ import annotations
@@ -35,7 +36,9 @@ def provenance() -> dict:
 
     import lmpdem
 
-    dirty = bool(_git("status", "--porcelain", "--untracked-files=no"))
+    # only what decides a result: the package, the scene files and the build
+    dirty = bool(_git("status", "--porcelain", "--untracked-files=no", "--", "lmpdem", "inputs", "setup.py",
+                      "pyproject.toml"))
     return {"commit": _git("rev-parse", "HEAD") + ("+changes" if dirty else ""),
             "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
             "cpu": cpu_model(), "lmpdem": lmpdem.__version__, "numpy": numpy.__version__}

@@ -127,16 +127,60 @@ def collect(names):
         d = summary(path)
         r = read(path)
         d["energy_shares_at_first_peak"] = shares(r.series, first_peak(r.series["stress"]))
+        ip = int(np.argmax(np.abs(r.series["stress"])))
+        d["work_at_peak"] = float(r.series["W"][ip])
         d["command"] = " ".join(["lmpdem"] + [c for c in command(name)[1:]]).replace(str(ROOT) + "/", "")
         d["coordination_initial"] = float(r.series["coordination"][0])
         d["bond_coordination_specimen"] = float(r.attrs["specimen_stats"]["coordination_bonds_specimen"])
         d["depth_2d"] = float(r.attrs["depth_2d"])
+        d["gauge_length"] = float(r.attrs["gauge_length"])
+        d["plate_thickness"] = float(r.attrs["plate_thickness"])
         d["plates"] = r.attrs.get("plates", "")
         d["file"] = str(path.relative_to(ROOT))
         prov = OUT / f"{name}.provenance.json"
         d["provenance"] = json.loads(prov.read_text()) if prov.exists() else None
         rows[name] = d
     return rows
+
+
+QUANTITIES = ("young_modulus", "peak_stress", "strain_at_peak", "first_peak_stress")
+
+
+def spreads(rows: dict) -> dict:
+    """Mean, sample standard deviation and spread ((max - min) / mean) over the packing seeds of
+    each seeded run (seed 1 is the run without the suffix)."""
+    out = {}
+    for base in sorted({n.rsplit("_seed", 1)[0] for n in rows if "_seed" in n}):
+        runs = [rows[n] for n in [base] + [f"{base}_seed{k}" for k in SEEDS] if rows.get(n, {}).get("complete")]
+        if len(runs) < 2:
+            continue
+        out[base] = {"seeds": len(runs)}
+        for q in QUANTITIES:
+            v = np.abs([r[q] for r in runs])
+            out[base][q] = {"values": v.tolist(), "mean": float(v.mean()), "std": float(v.std(ddof=1)),
+                            "spread": float(np.ptp(v) / v.mean()), "cv": float(v.std(ddof=1) / v.mean())}
+    return out
+
+
+def conventions(rows: dict) -> dict:
+    """The 2D grain-plate pair (compression, tension) of each packing convention under the
+    paper's conventions: f_t over the neck and over the end width, f_c/f_t both ways, the
+    ratio of the plates' work up to the two peaks (no area changes it), E over other depths."""
+    out = {}
+    for case in ("2d", "2dL"):
+        c, t = rows.get(f"compression_{case}_grains_r1e-1"), rows.get(f"tension_{case}_grains_r1e-2")
+        if not (c and t and c.get("complete") and t.get("complete")):
+            continue
+        f_c, neck, end = c["peak_stress"], t.get("peak_stress_over_neck"), t.get("peak_stress_over_end")
+        depth = c["depth_2d"]
+        out[case] = {"f_c": f_c, "f_t_neck": neck, "f_t_end": end, "f_c_over_f_t_neck": f_c / neck,
+                     "f_c_over_f_t_end": f_c / end, "work_ratio_at_peaks": c["work_at_peak"] / t["work_at_peak"],
+                     "E": c["young_modulus"], "depth": depth, "E_times_depth": c["young_modulus"] * depth,
+                     "E_over_1mm": c["young_modulus"] * depth / 1e-3, "E_over_d50": c["young_modulus"] * depth / 2e-3,
+                     "strain_at_peak_c": abs(c["strain_at_peak"]), "strain_at_peak_t": abs(t["strain_at_peak"]),
+                     "shares_c": c["energy_shares_at_peak"], "shares_c_yade": c.get("energy_shares_yade_at_peak"),
+                     "shares_t": t["energy_shares_at_peak"], "shares_t_yade": t.get("energy_shares_yade_at_peak")}
+    return out
 
 
 def _curve(name):
@@ -308,7 +352,8 @@ def main():
         with ThreadPoolExecutor(max_workers=a.jobs) as pool:
             list(pool.map(run, todo))
     rows = collect(list(ALL))
-    (HERE / "validation.json").write_text(compact_json.dumps({"paper": PAPER, "runs": rows}))
+    (HERE / "validation.json").write_text(compact_json.dumps(
+        {"paper": PAPER, "runs": rows, "spreads": spreads(rows), "conventions": conventions(rows)}))
     figures(rows)
     if a.markdown:
         print(markdown(rows, list(RUNS)), "", ratio_table(rows), "", lambda_table(rows), sep="\n")

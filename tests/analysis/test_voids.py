@@ -34,7 +34,9 @@ def test_regular_packing_gives_its_known_void_ratio(kind, exact):
         assert e == pytest.approx(exact, rel=0.01)
 
 
-def test_envelope_fills_the_cusps_of_two_touching_discs():
+def touching_pair():
+    """Two touching discs of radius r, a probe of 1.5 r, a box around them, and the void ratio
+    of the two cusps the rolling disc closes (bench/analysis_accuracy.py measures the same)."""
     r, probe = 2e-3, 3e-3
     c = np.array([[-r, 0.0], [r, 0.0]])
     # the rolling disc rests on both discs with its centre at height h; each cusp it closes
@@ -42,8 +44,12 @@ def test_envelope_fills_the_cusps_of_two_touching_discs():
     h = math.sqrt((r + probe) ** 2 - r ** 2)
     alpha = math.atan2(h, r)
     cusp = r * h - r * r * alpha - 0.5 * probe ** 2 * (math.pi - 2 * alpha)
-    expected = 2 * cusp / (2 * math.pi * r * r)
     box = (-2 * r - 2 * probe, 2 * r + 2 * probe, -r - 2 * probe, r + 2 * probe)
+    return c, r, probe, box, 2 * cusp / (2 * math.pi * r * r)
+
+
+def test_envelope_fills_the_cusps_of_two_touching_discs():
+    c, r, probe, box, expected = touching_pair()
     e = void_ratio(c, np.full(2, r), r / 100, box=box, probe=probe)
     assert e == pytest.approx(expected, rel=0.03)
     # a single disc is convex: nothing to close

@@ -1,0 +1,161 @@
+"""The 2D compression crack pattern (issue 24 item 6): the paper shows several inclined cracks,
+our paper-count prism diffuse damage.  Each hypothesis is one change to the paper-count run
+(compression_2dL_grains_r1e-1 of bench/validation.py), measured on the broken bonds:
+
+* specimen structure: the area convention (no overlapping discs: 1 mm and 0.5 mm d_min) against
+  the layer convention (disc-area fraction above 1);
+* the perfectly smooth ends: rigid plates and frictionless walls (bench/validation.py's runs);
+* the rate: 0.01 /s against 0.1 /s.
+
+Measures at the strain where the stress has fallen to half the peak after it (else at the end):
+the share of bonds broken, and the concentration of the breaks: the share of them in the 20 %
+of 5 d50 cells that hold most (0.2 when spread evenly; a band of cracks crossing the prism
+holds much more), with the crack maps in docs/figures/cracks_hypotheses.png.  Writes
+bench/results/cracks.json.  Run:
+    .venv/bin/python bench/cracks.py --run     # runs its own cases (out/cracks), then collects
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(HERE))
+
+import compact_json  # noqa: E402
+from bench_env import ENV  # noqa: E402
+from provenance import provenance  # noqa: E402
+from validation import LAYER  # noqa: E402
+
+OUT = ROOT / "out" / "cracks"
+VALIDATION = ROOT / "out" / "validation"
+CELL_D50 = 5
+TOP_CELLS = 0.2
+# hypothesis -> (label, results file, scene, --set of its own run or None: a validation run)
+CASES = {
+    "paper_counts": ("layer convention, grain plates, 0.1 /s (the reference)",
+                     VALIDATION / "compression_2dL_grains_r1e-1.h5", None, None),
+    "area_dmin1": ("area convention, d_min 1 mm", VALIDATION / "compression_2d_grains_r1e-1.h5", None, None),
+    "area_dmin05": ("area convention, d_min 0.5 mm", OUT / "area_dmin05.h5", "inputs/compression_2d.toml",
+                    ["loading.strain_rate=0.1", "grading.d_min=0.0005"]),
+    "rigid_plates": ("rigid plates", VALIDATION / "compression_2dL_rigid_r1e-1.h5", None, None),
+    "wall_plates": ("frictionless walls", VALIDATION / "compression_2dL_wall_r1e-1.h5", None, None),
+    "rate_0.01": ("0.01 /s", OUT / "rate_0.01.h5", "inputs/compression_2d.toml",
+                  ["loading.strain_rate=0.01", *LAYER]),
+}
+
+
+def command(name: str) -> list:
+    _, path, scene, sets = CASES[name]
+    cmd = ["lmpdem", "run", scene, "-o", str(path.relative_to(ROOT)), "--json", "--set", "output.progress=false"]
+    for s in sets:
+        cmd += ["--set", s]
+    return cmd
+
+
+def run(name: str) -> None:
+    OUT.mkdir(parents=True, exist_ok=True)
+    (OUT / f"{name}.provenance.json").write_text(compact_json.dumps(provenance()))
+    cmd = command(name)
+    print("running", " ".join(cmd), flush=True)
+    with open(OUT / f"{name}.log", "w") as fo:
+        subprocess.run([str(ROOT / ".venv" / "bin" / "lmpdem")] + cmd[1:], cwd=ROOT, env=ENV, stdout=fo,
+                       stderr=subprocess.STDOUT, check=True)
+
+
+def _at_half_peak(strain, stress) -> int:
+    """Index of the first output after the peak where |stress| <= 0.5 peak (else the last)."""
+    s = np.abs(stress)
+    ip = int(np.argmax(s))
+    after = np.nonzero(s[ip:] <= 0.5 * s[ip])[0]
+    return ip + int(after[0]) if len(after) else len(s) - 1
+
+
+def measure(path: Path) -> dict:
+    from lmpdem.run.results import read
+
+    r = read(path)
+    s, b = r.series, r.breaks
+    i = _at_half_peak(s["strain"], s["stress"])
+    upto = b[b["step"] <= s["step"][i]] if len(b) else b
+    d50 = float(r.attrs["scene"]["grading"]["d50"])
+    cell = CELL_D50 * d50
+    width, height = float(r.attrs["scene"]["specimen"]["width"]), float(r.attrs["scene"]["specimen"]["height"])
+    grid = np.zeros((int(np.ceil(width / cell)), int(np.ceil(height / cell))))
+    if len(upto):
+        ix = np.clip((upto["x"] / cell).astype(int), 0, grid.shape[0] - 1)
+        iy = np.clip((upto["y"] / cell).astype(int), 0, grid.shape[1] - 1)
+        np.add.at(grid, (ix, iy), 1)
+    counts = np.sort(grid.ravel())[::-1]
+    top = max(1, int(round(TOP_CELLS * len(counts))))
+    peak = int(np.argmax(np.abs(s["stress"])))
+    return {"grains": int(r.attrs["n_particles"]), "bonds": int(r.attrs["n_bonds"]),
+            "peak_stress": float(abs(s["stress"][peak])), "strain_at_peak": float(abs(s["strain"][peak])),
+            "strain_measured": float(abs(s["strain"][i])), "breaks": int(len(upto)),
+            "broken_share": len(upto) / float(r.attrs["n_bonds"]),
+            "concentration": float(counts[:top].sum() / max(counts.sum(), 1.0)),
+            "cells": int(len(counts)), "tension_share": float(np.mean(upto["mode"] == 1)) if len(upto) else 0.0}
+
+
+def figure(rows: dict) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from lmpdem.run.results import read
+
+    names = list(rows)
+    fig, axes = plt.subplots(1, len(names), figsize=(2.9 * len(names), 3.4))
+    for ax, name in zip(np.atleast_1d(axes), names):
+        r = read(CASES[name][1])
+        s, b = r.series, r.breaks
+        b = b[b["step"] <= s["step"][_at_half_peak(s["strain"], s["stress"])]]
+        for code, col in ((1, "r"), (2, "b")):
+            sel = b["mode"] == code
+            ax.plot(b["x"][sel] * 1e3, b["y"][sel] * 1e3, ".", color=col, ms=1.5)
+        ax.set_aspect("equal")
+        ax.set_xlim(0, 100)
+        ax.set_ylim(0, 100)
+        d = rows[name]
+        ax.set_title(f"{CASES[name][0]}\n{d['breaks']} breaks, concentration {d['concentration']:.2f}", fontsize=6)
+        ax.tick_params(labelsize=5)
+    fig.tight_layout()
+    fig.savefig(ROOT / "docs" / "figures" / "cracks_hypotheses.png", dpi=110)
+    plt.close(fig)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--run", action="store_true", help="run this script's own cases that are missing")
+    a = ap.parse_args()
+    if a.run:
+        for name, (_, path, scene, _) in CASES.items():
+            if scene and not path.exists():
+                run(name)
+    rows = {}
+    for name, (label, path, scene, _) in CASES.items():
+        if not path.exists():
+            continue
+        rows[name] = {"label": label, "file": str(path.relative_to(ROOT)), **measure(path)}
+        if scene:
+            rows[name]["command"] = "LMPDEM_CACHE=out/cache " + " ".join(command(name))
+            prov = OUT / f"{name}.provenance.json"
+            rows[name]["provenance"] = json.loads(prov.read_text()) if prov.exists() else None
+    figure(rows)
+    (HERE / "results" / "cracks.json").write_text(compact_json.dumps(
+        {"cell_d50": CELL_D50, "top_cells": TOP_CELLS, "runs": rows}))
+    for name, d in rows.items():
+        print(f"{name:14s} {d['breaks']:6d} breaks ({d['broken_share']:.2f} of bonds) concentration "
+              f"{d['concentration']:.2f} at {d['strain_measured'] * 100:.3f} %")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

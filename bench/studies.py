@@ -1,0 +1,66 @@
+"""The paper's parametric studies for docs/paper_reproduction.md: runs `lmpdem study NAME` (full,
+out/studies; --quick, out/studies_quick), then copies each study's JSON to
+bench/results/studies[_quick]/ with the provenance of its run (commit, date, CPU) and its figure
+to docs/figures/study_NAME[_quick].png.  Run:
+    .venv/bin/python bench/studies.py --run [--quick] [--only NAME ...]   # runs what is missing
+    .venv/bin/python bench/studies.py [--quick]                            # copies what exists
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(HERE))
+
+import compact_json  # noqa: E402
+from bench_env import ENV  # noqa: E402
+from doc_tables import STUDIES  # noqa: E402
+from provenance import provenance  # noqa: E402
+
+
+def _provenance_file(src: Path) -> Path:
+    return src.with_suffix(".provenance.json")
+
+
+def _paths(name: str, quick: bool) -> tuple[Path, Path, Path]:
+    stem = f"{name}-quick" if quick else name
+    out = ROOT / "out" / ("studies_quick" if quick else "studies")
+    dest = HERE / "results" / ("studies_quick" if quick else "studies")
+    return out / f"{stem}.json", dest / f"{stem}.json", out / f"{stem}.png"
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--run", action="store_true")
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--only", nargs="*", default=list(STUDIES))
+    a = ap.parse_args()
+    for name in a.only:
+        src, dest, png = _paths(name, a.quick)
+        if a.run and not src.exists():
+            _provenance_file(src).parent.mkdir(parents=True, exist_ok=True)
+            _provenance_file(src).write_text(compact_json.dumps(provenance()))
+            cmd = [str(ROOT / ".venv" / "bin" / "lmpdem"), "study", name, "-o", str(src.parent), "--jobs", "1"]
+            subprocess.run(cmd + (["--quick"] if a.quick else []), cwd=ROOT, env=ENV, check=True)
+        if not src.exists():
+            continue
+        doc = json.loads(src.read_text())
+        prov = _provenance_file(src)
+        doc["provenance"] = json.loads(prov.read_text()) if prov.exists() else None
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        dest.write_text(compact_json.dumps(doc))
+        if png.exists():
+            fig = ROOT / "docs" / "figures" / f"study_{name.replace('-', '_')}{'_quick' if a.quick else ''}.png"
+            shutil.copyfile(png, fig)
+        print("copied", dest.relative_to(ROOT))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
