@@ -5,7 +5,7 @@ our paper-count prism diffuse damage.  Each hypothesis is one change to the pape
 * specimen structure: the area convention (no overlapping discs: 1 mm and 0.5 mm d_min) against
   the layer convention (disc-area fraction above 1);
 * the perfectly smooth ends: rigid plates and frictionless walls (bench/validation.py's runs);
-* the rate: 0.01 /s against 0.1 /s.
+* the rate: 0.02 /s (the strain-rate study's run, bench/studies.py) against 0.1 /s.
 
 Measures at the strain where the stress has fallen to half the peak after it (else at the end):
 the share of bonds broken, and the concentration of the breaks: the share of them in the 20 %
@@ -46,9 +46,19 @@ CASES = {
                     ["loading.strain_rate=0.1", "grading.d_min=0.0005"]),
     "rigid_plates": ("rigid plates", VALIDATION / "compression_2dL_rigid_r1e-1.h5", None, None),
     "wall_plates": ("frictionless walls", VALIDATION / "compression_2dL_wall_r1e-1.h5", None, None),
-    "rate_0.01": ("0.01 /s", OUT / "rate_0.01.h5", "inputs/compression_2d.toml",
-                  ["loading.strain_rate=0.01", *LAYER]),
+    "rate_0.02": ("0.02 /s (the strain-rate study's point)", None, None, None),
 }
+RATE_STUDY = ROOT / "bench" / "results" / "studies" / "strain-rate.json"
+
+
+def _study_point(rate: float) -> Path | None:
+    """The results file of the strain-rate study's point at ``rate`` (bench/studies.py)."""
+    if not RATE_STUDY.exists():
+        return None
+    for p in json.loads(RATE_STUDY.read_text())["points"]:
+        if p["mode"] == "compression" and abs(p["value"] - rate) < 1e-12 and p["runs"]:
+            return ROOT / p["runs"][0]["file"]
+    return None
 
 
 def command(name: str) -> list:
@@ -103,7 +113,7 @@ def measure(path: Path) -> dict:
             "cells": int(len(counts)), "tension_share": float(np.mean(upto["mode"] == 1)) if len(upto) else 0.0}
 
 
-def figure(rows: dict) -> None:
+def figure(rows: dict, paths: dict) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -114,7 +124,7 @@ def figure(rows: dict) -> None:
     names = list(rows)
     fig, axes = plt.subplots(1, len(names), figsize=(2.9 * len(names), 3.4))
     for ax, name in zip(np.atleast_1d(axes), names):
-        r = read(CASES[name][1])
+        r = read(paths[name])
         s, b = r.series, r.breaks
         b = b[b["step"] <= s["step"][_at_half_peak(s["strain"], s["stress"])]]
         for code, col in ((1, "r"), (2, "b")):
@@ -139,16 +149,17 @@ def main() -> int:
         for name, (_, path, scene, _) in CASES.items():
             if scene and not path.exists():
                 run(name)
-    rows = {}
-    for name, (label, path, scene, _) in CASES.items():
-        if not path.exists():
+    rows, paths = {}, {name: case[1] or _study_point(0.02) for name, case in CASES.items()}
+    for name, (label, _, scene, _) in CASES.items():
+        path = paths[name]
+        if path is None or not path.exists():
             continue
         rows[name] = {"label": label, "file": str(path.relative_to(ROOT)), **measure(path)}
         if scene:
             rows[name]["command"] = "LMPDEM_CACHE=out/cache " + " ".join(command(name))
             prov = OUT / f"{name}.provenance.json"
             rows[name]["provenance"] = json.loads(prov.read_text()) if prov.exists() else None
-    figure(rows)
+    figure(rows, paths)
     (HERE / "results" / "cracks.json").write_text(compact_json.dumps(
         {"cell_d50": CELL_D50, "top_cells": TOP_CELLS, "runs": rows}))
     for name, d in rows.items():

@@ -4,7 +4,9 @@ A number matches when some number of those files (a number, or one written in a 
 generated finding, a quoted sentence), times one of SCALES (units: %, MPa, GPa,
 mm, ...), rounds to it at the number of digits printed; the sign is free (docs print
 magnitudes: a compressive strain -0.0015 reads 0.15 %).  Not numbers of the prose: code (fenced
-and inline), HTML comments, link targets, and the references of FREE (figure, equation,
+and inline), HTML comments, link targets, a method's own definitions (its parameters, between
+<!-- method --> and <!-- /method -->: they define what is measured, they are no result), and
+the references of FREE (figure, equation,
 section, issue and item numbers, 2D/3D, list numbering, dates).  Run:
     .venv/bin/python bench/doc_numbers.py docs/validation.md    # lists the numbers not found
 """
@@ -21,7 +23,7 @@ ROOT = Path(__file__).resolve().parent.parent
 SCALES = (1.0, 100.0, 1e-3, 1e3, 1e-6, 1e6, 1e-9, 1e9, 1e-12, 1e4, 1e-2, 1e-4)
 HEADER = re.compile(r"<!-- numbers from: (.*?) -->")
 STRIP = [re.compile(p, re.S | re.M) for p in (
-    r"^```.*?^```", r"`[^`\n]*`", r"<!--.*?-->", r"\]\([^)]*\)", r"https?://\S+")]
+    r"<!-- method -->.*?<!-- /method -->", r"^```.*?^```", r"`[^`\n]*`", r"<!--.*?-->", r"\]\([^)]*\)", r"https?://\S+")]
 FREE = [re.compile(p, re.M) for p in (
     r"\bFigs?\.\s*\d+[A-Za-z]?(?:\s*(?:[-–,]|and)\s*\d+[A-Za-z]?)*",
     r"\bEqs?\.\s*\(?\d+\)?(?:\s*[-–,]\s*\d+)*", r"\b[Ss]ections?\s+\d+(?:\.\d+)*",
@@ -87,6 +89,9 @@ def missing(doc: str) -> list[tuple[int, str]]:
     files = sources(text)
     if not files:
         return [(0, "no '<!-- numbers from: ... -->' header")]
+    absent = [f for f in files if not (ROOT / f).exists()]
+    if absent:
+        return [(0, f"results file {f} does not exist") for f in absent]
     known = known_values(files)
     return [(i, tok) for i, tok in prose_numbers(text) if not _matches(tok, known)]
 

@@ -249,3 +249,14 @@ def studies_quick_summary() -> str:
 
 
 TABLES["studies_quick.summary"] = studies_quick_summary
+
+
+def validation_sphere_counts() -> str:
+    d = _load("bench/results/sphere_counts.json")
+    out = ["| change (`lmpdem plan inputs/compression_3d.toml --json --set ...`) | spheres in the 10 cm cube | of the paper's |",
+           "|---|---|---|"]
+    out += [f"| {k} | {n} | {d['compression_of_paper'][k] * 100:.1f} % |" for k, n in d["compression"].items()]
+    return "\n".join(out)
+
+
+TABLES["validation.sphere_counts"] = validation_sphere_counts

@@ -2,7 +2,7 @@
 out/studies; --quick, out/studies_quick), then copies each study's JSON to
 bench/results/studies[_quick]/ with the provenance of its run (commit, date, CPU) and its figure
 to docs/figures/study_NAME[_quick].png.  Run:
-    .venv/bin/python bench/studies.py --run [--quick] [--only NAME ...]   # runs what is missing
+    .venv/bin/python bench/studies.py --run [--quick] [--only NAME ...] [--values V,...]   # runs what is missing
     .venv/bin/python bench/studies.py [--quick]                            # copies what exists
 """
 from __future__ import annotations
@@ -40,6 +40,7 @@ def main() -> int:
     ap.add_argument("--run", action="store_true")
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--only", nargs="*", default=list(STUDIES))
+    ap.add_argument("--values", help="run only these points of the study (lmpdem study --values)")
     a = ap.parse_args()
     for name in a.only:
         src, dest, png = _paths(name, a.quick)
@@ -47,7 +48,8 @@ def main() -> int:
             _provenance_file(src).parent.mkdir(parents=True, exist_ok=True)
             _provenance_file(src).write_text(compact_json.dumps(provenance()))
             cmd = [str(ROOT / ".venv" / "bin" / "lmpdem"), "study", name, "-o", str(src.parent), "--jobs", "1"]
-            subprocess.run(cmd + (["--quick"] if a.quick else []), cwd=ROOT, env=ENV, check=True)
+            cmd += (["--quick"] if a.quick else []) + (["--values", a.values] if a.values else [])
+            subprocess.run(cmd, cwd=ROOT, env=ENV, check=True)
         if not src.exists():
             continue
         doc = json.loads(src.read_text())
