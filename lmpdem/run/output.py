@@ -14,7 +14,7 @@ STRAIN_LENGTHS = ("between_plates", "height")   # output.strain_length
 class RunOutput:
     """What a run records and how often (SI units)."""
 
-    every: int | None = param(None, "steps between outputs (default: about 400 over the run)", lo=1)
+    every: int | None = param(None, "steps between outputs (default: about 400 over a compression run, 4000 over a tension run, whose brittle failure takes about a thousand steps)", lo=1)
     snapshots: tuple[float, ...] = param((), "strains (magnitudes) at which full snapshots are stored", lo=0)
     dump_every: int = param(0, "also write a LAMMPS dump (dump.lammpstrj for MDAnalysis/OVITO; "
                             "pair/cluster scenes: forces.dump) every N steps (0: none)", lo=0)

@@ -43,6 +43,10 @@ SAFE_TIMESTEP = 0.7    # dt / stability limit above which the balance error pass
 MANY_STEPS = 50_000_000  # planned steps that earn a warning with the estimated wall time
 ADAPTIVE_EVERY = 100     # steps between two decisions of the adaptive loading
 ROWS_TO_BREAK = 20       # default outputs at least up to the strain that breaks the weakest bond
+# default outputs over a run: a dog-bone fails within about a thousand steps (half of the 278
+# breaks of the paper-count tension case fell within 1 000 steps, 68 % within its former
+# interval of 1 692: the run judged itself untrustworthy), a prism over many
+DEFAULT_ROWS = {"compression": 400, "tension": 4000}
 
 
 class Run:
@@ -124,9 +128,9 @@ class UniaxialTest:
         self.stages = uniaxial_stages(loading, self.plates, self.gauge, o.dimension,
                                       self.timestep.dt, self.model.damping)
         self.total_steps = sum(s.steps for s in self.stages)
-        # adaptive loading: about 400 outputs at the fast rate, more where it slows down
+        # adaptive loading: DEFAULT_ROWS outputs at the fast rate, more where it slows down
         fast = loading.strain_rate / (loading.adaptive_rate or loading.strain_rate)
-        self.every = output.every or min(max(1, int(self.total_steps * fast) // 400),
+        self.every = output.every or min(max(1, int(self.total_steps * fast) // DEFAULT_ROWS[loading.mode]),
                                          self._every_to_break(spec.phases.materials[:-1]))
         self.attrs = dict(attrs or {})
         self.observables = [PlateGauge(self.gauge), StressPeaks(self.gauge),
@@ -156,7 +160,7 @@ class UniaxialTest:
     def _every_to_break(self, materials) -> int:
         """The default output interval's cap: ``ROWS_TO_BREAK`` outputs up to the strain at which
         a bond of the weakest phase breaks (a scene with stiff contacts and weak bonds peaks long
-        before the 400th part of its planned run)."""
+        before the DEFAULT_ROWS-th part of its planned run)."""
         lo = self.loading
         strains = [x / (2 * m.E_c) for m in materials for x in (m.tensile, m.cohesion) if x > 0]
         if not strains:
