@@ -165,7 +165,9 @@ def _fit(f: dict) -> str:
     if f is None or not f.get("width"):
         return "too few grains"
     w = f"{f['width'] * 1e3:.2f}"
-    return w if f.get("localized") else f"({w}: no jump)"
+    if not f.get("localized"):
+        return f"({w}: no jump)"
+    return w if f["width"] >= f["gap"] else f"{w} (below the {f['gap'] * 1e3:.2f} mm gap)"
 
 
 def micro_localization() -> str:
