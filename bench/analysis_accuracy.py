@@ -19,8 +19,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path[:0] = [str(HERE), str(ROOT / "tests" / "analysis")]
 
-import compact_json  # noqa: E402
-from provenance import provenance  # noqa: E402
+from provenance import write_result  # noqa: E402
 from test_localization import _coarse_profiles  # noqa: E402
 from test_voids import D, lattice, touching_pair  # noqa: E402
 
@@ -96,7 +95,7 @@ def localization() -> dict:
              for s, sp, x, u in _coarse_profiles(0.01)]
     scatter = {}
     for label, frac in (("s/4", 0.25), ("s/2", 0.5), ("3s/4", 0.75), ("s", 1.0)):
-        sds, past = [], []
+        sds = []
         for seed in range(1, 101):
             fits = [(s, localization_width(x, u)["s"]) for s, sp, x, u in _coarse_profiles(0.01, seed)
                     if abs(sp / s - frac) < 1e-9]
@@ -115,10 +114,8 @@ def localization() -> dict:
 
 
 def main() -> int:
-    out = {"lattices": lattices(), "cusps": cusps(), "specimens": specimen_resolution(), "localization": localization(),
-           "provenance": provenance()}
-    (HERE / "results" / "analysis_accuracy.json").write_text(compact_json.dumps(out))
-    print(compact_json.dumps(out))
+    out = {"lattices": lattices(), "cusps": cusps(), "specimens": specimen_resolution(), "localization": localization()}
+    write_result("analysis_accuracy", out)
     return 0
 
 

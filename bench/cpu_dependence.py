@@ -24,8 +24,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 
-import compact_json  # noqa: E402
-from provenance import provenance  # noqa: E402
+from provenance import write_result  # noqa: E402
 from validation import LAYER  # noqa: E402
 
 SCENE = ("inputs/tension_2d.toml", ["loading.strain_rate=0.01", *LAYER, "plates.model=grains"])
@@ -72,9 +71,8 @@ def main() -> int:
             subprocess.run(["git", "worktree", "remove", "--force", str(tree)], cwd=ROOT, capture_output=True)
     _both(rows, "this checkout", ROOT)
     scene = " ".join([SCENE[0]] + [f"--set {s}" for s in SCENE[1]])
-    out = {"question": "CPU or code: the documented tension_2dL run held 12895 bonds, a rerun 12887",
-           "scene": scene, "disabled_features": NO_FEATURES, "packings": rows, "provenance": provenance()}
-    (HERE / "results" / "cpu_dependence.json").write_text(compact_json.dumps(out))
+    write_result("cpu_dependence", {"question": "CPU or code: the documented tension_2dL run held 12895 bonds, "
+                                    "a rerun 12887", "scene": scene, "disabled_features": NO_FEATURES, "packings": rows})
     return 0
 
 

@@ -8,9 +8,13 @@ our paper-count prism diffuse damage.  Each hypothesis is one change to the pape
 * the rate: 0.02 /s (the strain-rate study's run, bench/studies.py) against 0.1 /s.
 
 Measures at the strain where the stress has fallen to half the peak after it (else at the end):
-the share of bonds broken, and the concentration of the breaks: the share of them in the 20 %
-of 5 d50 cells that hold most (0.2 when spread evenly; a band of cracks crossing the prism
-holds much more), with the crack maps in docs/figures/cracks_hypotheses.png.  Writes
+the share of bonds broken, the concentration of the breaks (the share of them in the 20 % of
+5 d50 cells that hold most: 0.2 when spread evenly), and the band index: the breaks projected
+across every direction (5 deg steps) into strips 2 d50 wide, the largest strip count over the
+mean one, and the direction of that band (deg from the horizontal: a straight crack crossing
+the prism stands out as one strip of many breaks), beside the index of as many breaks spread at
+random over the same box (mean and sd of 20 draws), with the crack maps in
+docs/figures/cracks_hypotheses.png.  Writes
 bench/results/cracks.json.  Run:
     .venv/bin/python bench/cracks.py --run     # runs its own cases (out/cracks), then collects
 """
@@ -31,7 +35,7 @@ sys.path.insert(0, str(HERE))
 import compact_json  # noqa: E402
 from bench_env import ENV  # noqa: E402
 from provenance import provenance  # noqa: E402
-from validation import LAYER  # noqa: E402
+from validation import draw_breaks  # noqa: E402
 
 OUT = ROOT / "out" / "cracks"
 VALIDATION = ROOT / "out" / "validation"
@@ -47,6 +51,8 @@ CASES = {
     "rigid_plates": ("rigid plates", VALIDATION / "compression_2dL_rigid_r1e-1.h5", None, None),
     "wall_plates": ("frictionless walls", VALIDATION / "compression_2dL_wall_r1e-1.h5", None, None),
     "rate_0.02": ("0.02 /s (the strain-rate study's point)", None, None, None),
+    # a contrast with one crack: the dog-bone in tension at the paper's counts
+    "tension_crack": ("tension, the paper's counts (one crack)", VALIDATION / "tension_2dL_grains_r1e-2.h5", None, None),
 }
 RATE_STUDY = ROOT / "bench" / "results" / "studies" / "strain-rate.json"
 
@@ -102,6 +108,12 @@ def measure(path: Path) -> dict:
         ix = np.clip((upto["x"] / cell).astype(int), 0, grid.shape[0] - 1)
         iy = np.clip((upto["y"] / cell).astype(int), 0, grid.shape[1] - 1)
         np.add.at(grid, (ix, iy), 1)
+    pts = np.column_stack([upto["x"], upto["y"]]) if len(upto) else np.zeros((0, 2))
+    band, angle = _band(pts, 2 * d50)
+    # the same count of breaks spread at random over their bounding box: what no band gives
+    rng = np.random.default_rng(0)
+    null = [_band(rng.uniform(pts.min(axis=0), pts.max(axis=0), pts.shape), 2 * d50)[0] for _ in range(20)] \
+        if len(pts) > 1 else [0.0]
     counts = np.sort(grid.ravel())[::-1]
     top = max(1, int(round(TOP_CELLS * len(counts))))
     peak = int(np.argmax(np.abs(s["stress"])))
@@ -110,7 +122,26 @@ def measure(path: Path) -> dict:
             "strain_measured": float(abs(s["strain"][i])), "breaks": int(len(upto)),
             "broken_share": len(upto) / float(r.attrs["n_bonds"]),
             "concentration": float(counts[:top].sum() / max(counts.sum(), 1.0)),
-            "cells": int(len(counts)), "tension_share": float(np.mean(upto["mode"] == 1)) if len(upto) else 0.0}
+            "cells": int(len(counts)), "band_index": band, "band_angle_deg": angle,
+            "band_index_random": float(np.mean(null)), "band_index_random_sd": float(np.std(null)), "tension_share": float(np.mean(upto["mode"] == 1)) if len(upto) else 0.0}
+
+
+def _band(points: np.ndarray, strip: float) -> tuple[float, float]:
+    """(largest strip count over the mean strip count, the band's direction in deg from the
+    horizontal) over directions 0, 5, ... 175 deg."""
+    best = (0.0, float("nan"))
+    if len(points) < 2:
+        return best
+    c = points - points.mean(axis=0)
+    for deg in range(0, 180, 5):
+        t = np.radians(deg)
+        across = c @ np.array([-np.sin(t), np.cos(t)])
+        counts = np.bincount(((across - across.min()) / strip).astype(int))
+        counts = counts[counts > 0] if len(counts) > 2 else counts
+        index = float(counts.max() / counts.mean())
+        if index > best[0]:
+            best = (index, float(deg))
+    return best
 
 
 def figure(rows: dict, paths: dict) -> None:
@@ -126,15 +157,10 @@ def figure(rows: dict, paths: dict) -> None:
     for ax, name in zip(np.atleast_1d(axes), names):
         r = read(paths[name])
         s, b = r.series, r.breaks
-        b = b[b["step"] <= s["step"][_at_half_peak(s["strain"], s["stress"])]]
-        for code, col in ((1, "r"), (2, "b")):
-            sel = b["mode"] == code
-            ax.plot(b["x"][sel] * 1e3, b["y"][sel] * 1e3, ".", color=col, ms=1.5)
-        ax.set_aspect("equal")
-        ax.set_xlim(0, 100)
-        ax.set_ylim(0, 100)
+        draw_breaks(ax, b[b["step"] <= s["step"][_at_half_peak(s["strain"], s["stress"])]], name.startswith("tension"), 1.5)
         d = rows[name]
-        ax.set_title(f"{CASES[name][0]}\n{d['breaks']} breaks, concentration {d['concentration']:.2f}", fontsize=6)
+        ax.set_title(f"{CASES[name][0]}\n{d['breaks']} breaks, concentration {d['concentration']:.2f}, "
+                     f"band {d['band_index']:.2f} at {d['band_angle_deg']:.0f} deg", fontsize=6)
         ax.tick_params(labelsize=5)
     fig.tight_layout()
     fig.savefig(ROOT / "docs" / "figures" / "cracks_hypotheses.png", dpi=110)
@@ -164,7 +190,8 @@ def main() -> int:
         {"cell_d50": CELL_D50, "top_cells": TOP_CELLS, "runs": rows}))
     for name, d in rows.items():
         print(f"{name:14s} {d['breaks']:6d} breaks ({d['broken_share']:.2f} of bonds) concentration "
-              f"{d['concentration']:.2f} at {d['strain_measured'] * 100:.3f} %")
+              f"{d['concentration']:.2f} band {d['band_index']:.2f} (random {d['band_index_random']:.2f}) at {d['band_angle_deg']:.0f} deg, "
+              f"at {d['strain_measured'] * 100:.3f} %")
     return 0
 
 

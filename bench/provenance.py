@@ -42,3 +42,13 @@ def provenance() -> dict:
     return {"commit": _git("rev-parse", "HEAD") + ("+changes" if dirty else ""),
             "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
             "cpu": cpu_model(), "lmpdem": lmpdem.__version__, "numpy": numpy.__version__}
+
+
+def write_result(name: str, doc: dict) -> Path:
+    """bench/results/NAME.json: ``doc`` with the provenance of this process beside it."""
+    import compact_json
+
+    path = ROOT / "bench" / "results" / f"{name}.json"
+    path.write_text(compact_json.dumps({**doc, "provenance": provenance()}))
+    print(f"wrote {path.relative_to(ROOT)}")
+    return path

@@ -14,8 +14,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 
-import compact_json  # noqa: E402
-from provenance import provenance  # noqa: E402
+from provenance import write_result  # noqa: E402
 
 CHANGES = {"none": [], "grading by number": ["grading.basis=number"], "linear in log d": ["grading.axis=log"],
            "aggregate fraction 0.675": ["grading.aggregate_fraction=0.675"],
@@ -38,10 +37,8 @@ def main() -> int:
     out = {"compression": counts, "compression_of_paper": {k: n / paper for k, n in counts.items()},
            "tension": {"none": expected(SCENES["tension"], [])},
            "commands": {k: " ".join(["lmpdem plan", SCENES["compression"], "--json"] + [f"--set {s}" for s in v])
-                        for k, v in CHANGES.items()},
-           "provenance": provenance()}
-    (HERE / "results" / "sphere_counts.json").write_text(compact_json.dumps(out))
-    print(compact_json.dumps(out))
+                        for k, v in CHANGES.items()}}
+    write_result("sphere_counts", out)
     return 0
 
 

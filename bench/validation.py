@@ -225,6 +225,16 @@ def figures(rows):
     lambda_figure(rows, plt)
 
 
+def draw_breaks(ax, b, dogbone: bool, ms: float) -> None:
+    """Broken bonds where they broke [mm] on a 2D specimen's outline: tension red, shear blue."""
+    for code, col in ((1, "r"), (2, "b")):
+        sel = b["mode"] == code
+        ax.plot(b["x"][sel] * 1e3, b["y"][sel] * 1e3, ".", color=col, ms=ms)
+    ax.set_aspect("equal")
+    ax.set_xlim(0, 100)
+    ax.set_ylim(0, 150 if dogbone else 100)
+
+
 def crack_figure(rows, plt):
     """Broken bonds at the end of each 2D run (2D, area convention): tension breaks red, shear
     blue; one panel per plate model and mode."""
@@ -235,14 +245,8 @@ def crack_figure(rows, plt):
     fig, axes = plt.subplots(1, len(names), figsize=(3.2 * len(names), 3.9))
     for ax, name in zip(np.atleast_1d(axes), names):
         r = read(OUT / f"{name}.h5")
-        b = r.breaks
-        for code, col in ((1, "r"), (2, "b")):
-            sel = b["mode"] == code
-            ax.plot(b["x"][sel] * 1e3, b["y"][sel] * 1e3, ".", color=col, ms=2.5)
-        ax.set_aspect("equal")
-        ax.set_xlim(0, 100)
-        ax.set_ylim(0, 150 if name.startswith("tension") else 100)
-        ax.set_title(f"{name}\n{len(b)} breaks, end strain {abs(r.series['strain'][-1]) * 100:.3f} %",
+        draw_breaks(ax, r.breaks, name.startswith("tension"), 2.5)
+        ax.set_title(f"{name}\n{len(r.breaks)} breaks, end strain {abs(r.series['strain'][-1]) * 100:.3f} %",
                      fontsize=7)
         ax.tick_params(labelsize=6)
     fig.tight_layout()
