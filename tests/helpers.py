@@ -16,3 +16,20 @@ def small_spec(mode="compression", dimension=2, phases="one", plate_model="grain
     kw = {"outline": o, "grading": g, "plates": Plates(plate_model, 2e-3),
           "phases": phases if isinstance(phases, PhaseModel) else PhaseModel(phases), **kw}
     return SpecimenSpec(**kw)
+
+
+def compression_sampling(sp, loading, model, out):
+    """``out`` with a tension run sampled as a compression run is by default (DEFAULT_ROWS
+    outputs over the run instead of ten times more), for the tests written against that
+    sampling: at the finer default the stop rule, checked at every output, ends a small fast
+    pull at its first fall, and the first outputs fall into the start-up, where W is nanojoules
+    and the elastic waves of a 1 /s start are resolved."""
+    import dataclasses
+
+    from lmpdem import UniaxialTest
+    from lmpdem.run.uniaxial import DEFAULT_ROWS
+
+    if loading.mode != "tension" or out.every is not None:
+        return out
+    steps = UniaxialTest(sp, loading, model, out).total_steps
+    return dataclasses.replace(out, every=steps // DEFAULT_ROWS["compression"])

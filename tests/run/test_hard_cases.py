@@ -3,7 +3,7 @@ it fails, with the energy balance within 2e-3 of W at every output, no NaN and n
 import numpy as np
 import pytest
 
-from helpers import small_spec
+from helpers import compression_sampling, small_spec
 from lmpdem import (Hold, Material, Model, PhaseModel, Recipe, RunOutput, Simulation, Stage,
                     UniaxialLoading, UniaxialTest, build_specimen, read_results)
 
@@ -25,7 +25,8 @@ SLOW = {"fragments at 5 %", "3D"}
 def test_hard_case_keeps_its_balance_and_its_atoms(tmp_path, name):
     mode, kw, loading, model = CASES[name]
     sp = build_specimen(small_spec(mode, **kw))
-    test = UniaxialTest(sp, loading, model, RunOutput(progress=False, snapshots=(0.0, 1.0)))
+    out = compression_sampling(sp, loading, model, RunOutput(progress=False, snapshots=(0.0, 1.0)))
+    test = UniaxialTest(sp, loading, model, out)
     summary = test.run(tmp_path / "r.h5")
     r = read_results(tmp_path / "r.h5")
     assert summary["complete"] and summary["n_bonds_broken"] > 10

@@ -3,7 +3,7 @@ platens: the energy balance through failure, what each does to the specimen's en
 import numpy as np
 import pytest
 
-from helpers import ROOT, small_spec
+from helpers import ROOT, compression_sampling, small_spec
 from lmpdem import ParameterError
 from lmpdem.run import results
 from lmpdem.io import scenefile
@@ -16,8 +16,8 @@ from lmpdem import RunOutput, UniaxialTest
 def run(tmp_path, mode, plate_model, **out):
     sp = build_specimen(small_spec(mode, plate_model=plate_model))
     strain, stop, damping = (0.012, 0.5, 0.08) if mode == "compression" else (3e-3, 0.2, 0.1)
-    test = UniaxialTest(sp, UniaxialLoading(mode, 1.0, strain, stop), Model(damping=damping),
-                        RunOutput(progress=False, **out))
+    loading, model = UniaxialLoading(mode, 1.0, strain, stop), Model(damping=damping)
+    test = UniaxialTest(sp, loading, model, compression_sampling(sp, loading, model, RunOutput(progress=False, **out)))
     path = tmp_path / f"{mode}_{plate_model}.h5"
     return test.run(path), results.read(path)
 

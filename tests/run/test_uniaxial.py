@@ -10,7 +10,7 @@ import time
 import numpy as np
 import pytest
 
-from helpers import small_spec
+from helpers import compression_sampling, small_spec
 from lmpdem import Model, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
 from lmpdem.run import results
 from lmpdem.run.summary import summary
@@ -23,9 +23,10 @@ def run_small(tmp_path, mode, **kw):
     # (peak about 0.04 %)
     strain, stop = (0.012, 0.5) if mode == "compression" else (3e-3, 0.2)
     damping = 0.08 if mode == "compression" else 0.1
-    test = UniaxialTest(sp, UniaxialLoading(mode, strain_rate=1.0, final_strain=strain,
-                                            stop_fraction=stop),
-                        Model(damping=damping), RunOutput(progress=False, snapshots=(2e-4, 2.3e-3), **kw))
+    loading = UniaxialLoading(mode, strain_rate=1.0, final_strain=strain, stop_fraction=stop)
+    out = compression_sampling(sp, loading, Model(damping=damping),
+                               RunOutput(progress=False, snapshots=(2e-4, 2.3e-3), **kw))
+    test = UniaxialTest(sp, loading, Model(damping=damping), out)
     path = tmp_path / f"{mode}.h5"
     return test.run(path), results.read(path)
 
