@@ -91,6 +91,8 @@ def validation_conventions() -> str:
         ("f_t [MPa] over the end width D = 0.1 m ('vertical normal stress along the top edge')", f"{p['f_t_2d']}", f"{c['f_t_end'] / 1e6:.2f}", "stress_top_edge"),
         ("f_c / f_t, tension over the neck", f"{_paper('f_c_over_f_t_from_values')['value']:.1f}", f"{c['f_c_over_f_t_neck']:.2f}", "f_c_2d, f_t_2d"),
         ("f_c / f_t, tension over the end width", f"{_paper('f_c_over_f_t_from_values')['value']:.1f}", f"{c['f_c_over_f_t_end']:.2f}", "f_c_2d, f_t_2d, stress_top_edge"),
+        ("f_c / f_t of the means over three packing seeds: over the neck / over the end width", f"{_paper('f_c_over_f_t_from_values')['value']:.1f}",
+         f"{c.get('f_c_over_f_t_neck_seed_mean', float('nan')):.2f} / {c.get('f_c_over_f_t_end_seed_mean', float('nan')):.2f}", "f_c_2d, f_t_2d"),
         ("plates' work up to the compressive peak over that up to the tensile peak (no area changes it)", f"almost {p['energy_ratio_c_t']}", f"{c['work_ratio_at_peaks']:.1f}", "energy_ratio_c_t"),
         ("strain at the compressive peak [%]", f"{p['strain_peak_c']}", _pct(c["strain_at_peak_c"]), "strain_peak_c"),
         ("strain at the tensile peak [%]", f"{p['strain_peak_t_fig13']} (Fig. 13) / {p['strain_peak_t_energy']} (energies)", _pct(c["strain_at_peak_t"], 4), "strain_peak_t_fig13, strain_peak_t_energy"),
@@ -134,7 +136,18 @@ def study(name: str, quick: bool) -> str:
     if not (ROOT / rel).exists():
         return f"(not run: {rel} is missing)"
     d = _load(rel)
-    return "\n".join([table(None, d["points"]), "", *[f"* {line}" for line in d["findings"]]])
+    return "\n".join([table(None, _nan(d["points"])), "", *[f"* {line}" for line in d["findings"]]])
+
+
+def _nan(obj):
+    """JSON's nulls back to the NaNs they were written for (lmpdem.studies writes NaN as null)."""
+    if obj is None:
+        return float("nan")
+    if isinstance(obj, dict):
+        return {k: _nan(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_nan(v) for v in obj]
+    return obj
 
 
 TABLES = {"validation.provenance": validation_provenance, "validation.runs": validation_runs,
@@ -262,3 +275,35 @@ def validation_sphere_counts() -> str:
 
 
 TABLES["validation.sphere_counts"] = validation_sphere_counts
+
+
+LABELS = {"strain_at_compressive_peak": "strain at the compressive peak [%] (mean of three seeds)",
+          "strain_at_tensile_peak_vs_fig13": "strain at the tensile peak [%] against Fig. 13",
+          "strain_at_tensile_peak_vs_energy_section": "strain at the tensile peak [%] against the energy section",
+          "f_c_over_f_t_end": "f_c / f_t, tension over the end width (means of three seeds)",
+          "f_c_over_f_t_neck": "f_c / f_t, tension over the neck (means of three seeds)",
+          "work_ratio_c_t": "plates' work to the compressive over the tensile peak",
+          "damping_share_c_peak_yade_books": "damping share at the compressive peak [%], YADE's books",
+          "elastic_share_c_peak_yade_books": "elastic share at the compressive peak [%], YADE's books",
+          "E_over_E_c_layer_depth": "E / E_c, stress over the 3.2 mm layer",
+          "size_effect_75_over_300": "f_t of the 75 mm over the 300 mm dog-bone, less 1 (the paper: 75 over 600 mm)",
+          "f_t_min_size_section3": "f_t from d_min 1 to 0.5 mm, against section 3 (f_t grows with d_min)",
+          "f_t_min_size_conclusions": "f_t from d_min 1 to 0.5 mm, against the Conclusions (grows as d_min falls)",
+          "f_c_rate_0.02_to_0.3": "f_c from 0.02 to 0.3 /s (the paper's curves change from about 2e-2 /s up)"}
+
+
+def verdicts() -> str:
+    d = _load("bench/results/verdicts.json")
+    out = ["| comparison | lmpdem | paper | difference | judged against | verdict |", "|---|---|---|---|---|---|"]
+    for k, c in d["comparisons"].items():
+        if "ours" in c:
+            out.append(f"| {LABELS.get(k, k)} | {c['ours']:.4g} | {c['paper']:.4g} | {c['difference'] * 100:+.1f} % | "
+                       f"± {c['allowed'] * 100:.1f} % | **{c['verdict']}** |")
+        else:
+            out.append(f"| {LABELS.get(k, k)} | {c['first']:.4g} → {c['last']:.4g} ({c['seeds']} seed"
+                       f"{'s' if c['seeds'] > 1 else ''}) | {'up' if c['paper_direction'] > 0 else 'down' if c['paper_direction'] < 0 else 'no change'} | "
+                       f"{c['change'] * 100:+.1f} % | spread {c['spread'] * 100:.1f} % | **{c['verdict']}** |")
+    return "\n".join(out)
+
+
+TABLES["verdicts"] = verdicts

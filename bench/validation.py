@@ -177,10 +177,22 @@ def conventions(rows: dict) -> dict:
                      "f_c_over_f_t_end": f_c / end, "work_ratio_at_peaks": c["work_at_peak"] / t["work_at_peak"],
                      "E": c["young_modulus"], "depth": depth, "E_times_depth": c["young_modulus"] * depth,
                      "E_over_1mm": c["young_modulus"] * depth / 1e-3, "E_over_d50": c["young_modulus"] * depth / 2e-3,
+                     "depth_for_paper_E": c["young_modulus"] * depth / PAPER["E"],
                      "strain_at_peak_c": abs(c["strain_at_peak"]), "strain_at_peak_t": abs(t["strain_at_peak"]),
                      "shares_c": c["energy_shares_at_peak"], "shares_c_yade": c.get("energy_shares_yade_at_peak"),
                      "shares_t": t["energy_shares_at_peak"], "shares_t_yade": t.get("energy_shares_yade_at_peak")}
     return out
+
+
+def seeded(conv: dict, sp: dict) -> None:
+    """f_c/f_t of the means over the packing seeds, beside seed 1's (the neck-to-end ratio of
+    areas from seed 1's tension run: the same outline for every seed)."""
+    for case, c in conv.items():
+        cs, ts = sp.get(f"compression_{case}_grains_r1e-1"), sp.get(f"tension_{case}_grains_r1e-2")
+        if cs and ts:
+            f_c, f_t = cs["peak_stress"]["mean"], ts["peak_stress"]["mean"]
+            end_over_neck = c["f_t_end"] / c["f_t_neck"]
+            c.update(f_c_over_f_t_neck_seed_mean=f_c / f_t, f_c_over_f_t_end_seed_mean=f_c / (f_t * end_over_neck))
 
 
 def _curve(name):
@@ -356,8 +368,10 @@ def main():
         with ThreadPoolExecutor(max_workers=a.jobs) as pool:
             list(pool.map(run, todo))
     rows = collect(list(ALL))
+    sp, conv = spreads(rows), conventions(rows)
+    seeded(conv, sp)
     (HERE / "validation.json").write_text(compact_json.dumps(
-        {"paper": PAPER, "runs": rows, "spreads": spreads(rows), "conventions": conventions(rows)}))
+        {"paper": PAPER, "runs": rows, "spreads": sp, "conventions": conv}))
     figures(rows)
     if a.markdown:
         print(markdown(rows, list(RUNS)), "", ratio_table(rows), "", lambda_table(rows), sep="\n")
