@@ -227,12 +227,14 @@ def micro_other() -> str:
 
 def cracks_hypotheses() -> str:
     d = _load("bench/results/cracks.json")
-    out = ["| run | grains | bonds | peak [MPa] at [%] | measured at [%] | breaks (share of bonds) | concentration | tension breaks |",
-           "|---|---|---|---|---|---|---|---|"]
+    out = ["| run | grains | bonds | peak [MPa] at [%] | measured at [%] | breaks (share of bonds) | concentration | "
+           "band index (at random) | band direction [deg] | tension breaks |", "|---|---|---|---|---|---|---|---|---|---|"]
     for name, r in d["runs"].items():
         out.append(f"| {r['label']} | {r['grains']} | {r['bonds']} | {r['peak_stress'] / 1e6:.2f} at "
                    f"{r['strain_at_peak'] * 100:.3f} | {r['strain_measured'] * 100:.3f} | {r['breaks']} "
-                   f"({r['broken_share'] * 100:.1f} %) | {r['concentration']:.2f} | {r['tension_share'] * 100:.1f} % |")
+                   f"({r['broken_share'] * 100:.1f} %) | {r['concentration']:.2f} | {r['band_index']:.2f} "
+                   f"({r['band_index_random']:.2f} ± {r['band_index_random_sd']:.2f}) | {r['band_angle_deg']:.0f} | "
+                   f"{r['tension_share'] * 100:.1f} % |")
     return "\n".join(out)
 
 
@@ -287,9 +289,14 @@ LABELS = {"strain_at_compressive_peak": "strain at the compressive peak [%] (mea
           "elastic_share_c_peak_yade_books": "elastic share at the compressive peak [%], YADE's books",
           "E_over_E_c_layer_depth": "E / E_c, stress over the 3.2 mm layer",
           "size_effect_75_over_300": "f_t of the 75 mm over the 300 mm dog-bone, less 1 (the paper: 75 over 600 mm)",
-          "f_t_min_size_section3": "f_t from d_min 1 to 0.5 mm, against section 3 (f_t grows with d_min)",
-          "f_t_min_size_conclusions": "f_t from d_min 1 to 0.5 mm, against the Conclusions (grows as d_min falls)",
-          "f_c_rate_0.02_to_0.3": "f_c from 0.02 to 0.3 /s (the paper's curves change from about 2e-2 /s up)"}
+          "f_t_min_size_section3": "f_t [Pa] from d_min 1 to 0.5 mm, against section 3 (f_t grows with d_min)",
+          "f_t_min_size_conclusions": "f_t [Pa] from d_min 1 to 0.5 mm, against the Conclusions (grows as d_min falls)",
+          "energies_c_peak_elastic": "energies study (d_min 0.5 mm): elastic share at the compressive peak [%], our books",
+          "energies_c_peak_plastic": "energies study: plastic (friction) share at the compressive peak [%]",
+          "energies_c_peak_damping": "energies study: damping share at the compressive peak [%], our books",
+          "energies_t_peak_elastic": "energies study: elastic share at the tensile peak [%]",
+          "energies_work_ratio_c_t": "energies study: W at the compressive over W at the tensile peak",
+          "f_c_rate_0.02_to_0.3": "f_c [Pa] from 0.02 to 0.3 /s (the paper's curves change from about 2e-2 /s up)"}
 
 
 def verdicts() -> str:

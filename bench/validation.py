@@ -267,6 +267,8 @@ def crack_figure(rows, plt):
 
 
 def lambda_figure(rows, plt):
+    if not any(n.startswith("lambda") for n in rows):
+        return
     fig, axes = plt.subplots(1, 4, figsize=(15, 3.8))
     for ax, case in zip(axes, ("compression_2dL", "tension_2dL", "compression_3d", "tension_3d")):
         for lam in LAMBDAS[case.split("_")[1]]:

@@ -119,6 +119,18 @@ def main() -> int:
             out["comparisons"]["size_effect_75_over_300"] = magnitude(small[0] / big[0] - 1.0,
                                                                       paper["size_effect"]["value"] / 100,
                                                                       spread["t_peak"])
+    en = _load("bench/results/studies/energies.json")
+    if en:
+        c = next(p["stats"] for p in en["points"] if p["mode"] == "compression")
+        t = next(p["stats"] for p in en["points"] if p["mode"] == "tension")
+        share = lambda st, k: st[k]["mean"] * 100   # noqa: E731
+        for key, st, k, pk in (("c_peak_elastic", c, "elastic_at_peak", "share_c_peak_elastic"),
+                               ("c_peak_plastic", c, "plastic_at_peak", "share_c_peak_plastic"),
+                               ("c_peak_damping", c, "damping_at_peak", "share_c_peak_damping"),
+                               ("t_peak_elastic", t, "elastic_at_peak", "share_t_peak_elastic")):
+            out["comparisons"][f"energies_{key}"] = magnitude(share(st, k), paper[pk]["value"], spread["c_peak"])
+        out["comparisons"]["energies_work_ratio_c_t"] = magnitude(c["work_at_peak"]["mean"] / t["work_at_peak"]["mean"],
+                                                                  paper["energy_ratio_c_t"]["value"], spread["c_peak"])
     write_result("verdicts", out)
     return 0
 
