@@ -288,7 +288,7 @@ LABELS = {"strain_at_compressive_peak": "strain at the compressive peak [%] (mea
           "damping_share_c_peak_yade_books": "damping share at the compressive peak [%], YADE's books",
           "elastic_share_c_peak_yade_books": "elastic share at the compressive peak [%], YADE's books",
           "E_over_E_c_layer_depth": "E / E_c, stress over the 3.2 mm layer",
-          "size_effect_75_over_300": "f_t of the 75 mm over the 300 mm dog-bone, less 1 (the paper: 75 over 600 mm)",
+          "size_effect_smallest_over_largest": "f_t of the smallest over the largest dog-bone run, less 1 (the paper: 75 over 600 mm)",
           "f_t_min_size_section3": "f_t [Pa] from d_min 1 to 0.5 mm, against section 3 (f_t grows with d_min)",
           "f_t_min_size_conclusions": "f_t [Pa] from d_min 1 to 0.5 mm, against the Conclusions (grows as d_min falls)",
           "energies_c_peak_elastic": "energies study (d_min 0.5 mm): elastic share at the compressive peak [%], our books",

@@ -114,11 +114,14 @@ def main() -> int:
             out["comparisons"]["f_c_rate_0.02_to_0.3"] = trend(a[0], b[0], spread["c_peak"], +1, min(a[1], b[1]))
     se = _load("bench/results/studies/size-effect.json")
     if se:
-        small, big = _point(se, "tension", 75.0, "peak_stress"), _point(se, "tension", 300.0, "peak_stress")
+        heights = sorted(p["value"] for p in se["points"] if p["stats"]["n"])
+        small, big = (_point(se, "tension", h, "peak_stress") for h in (heights[0], heights[-1])) \
+            if len(heights) > 1 else (None, None)
         if small and big:
-            out["comparisons"]["size_effect_75_over_300"] = magnitude(small[0] / big[0] - 1.0,
-                                                                      paper["size_effect"]["value"] / 100,
-                                                                      spread["t_peak"])
+            # the paper: the smallest (75 mm) 60 % above the largest (600 mm) dog-bone
+            out["comparisons"]["size_effect_smallest_over_largest"] = {
+                **magnitude(small[0] / big[0] - 1.0, paper["size_effect"]["value"] / 100, spread["t_peak"]),
+                "heights_mm": [heights[0], heights[-1]]}
     en = _load("bench/results/studies/energies.json")
     if en:
         c = next(p["stats"] for p in en["points"] if p["mode"] == "compression")
