@@ -63,7 +63,8 @@ def _study_point(rate: float) -> Path | None:
         return None
     for p in json.loads(RATE_STUDY.read_text())["points"]:
         if p["mode"] == "compression" and abs(p["value"] - rate) < 1e-12 and p["runs"]:
-            return ROOT / p["runs"][0]["file"]
+            f = p["runs"][0]["file"]
+            return ROOT / f[f.index("out/"):]     # the study's file, wherever it ran
     return None
 
 

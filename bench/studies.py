@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -56,7 +57,8 @@ def main() -> int:
         prov = _provenance_file(src)
         doc["provenance"] = json.loads(prov.read_text()) if prov.exists() else None
         dest.parent.mkdir(parents=True, exist_ok=True)
-        dest.write_text(compact_json.dumps(doc))
+        # the runs' files relative to the checkout they ran in (no machine's folders)
+        dest.write_text(re.sub(r'"/[^"]*?/(out/studies[^"]*)"', r'"\1"', compact_json.dumps(doc)))
         if png.exists():
             fig = ROOT / "docs" / "figures" / f"study_{name.replace('-', '_')}{'_quick' if a.quick else ''}.png"
             shutil.copyfile(png, fig)
