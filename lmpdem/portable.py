@@ -24,9 +24,11 @@ def cube(x) -> np.ndarray:
     return power(x, 3.0)
 
 
-def power(x, y: float) -> np.ndarray:
-    """x^y elementwise (y a scalar)."""
-    return _each(lambda v: math.pow(v, y), x)
+def power(x, y) -> np.ndarray:
+    """x^y elementwise, x and y broadcast against each other (either may be a scalar)."""
+    x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+    return np.array([math.pow(a, b) for a, b in zip(x.ravel().tolist(), y.ravel().tolist())],
+                    dtype=float).reshape(x.shape)
 
 
 def exp(x) -> np.ndarray:
@@ -40,11 +42,6 @@ def log(x) -> np.ndarray:
 def geomspace(start: float, stop: float, num: int) -> np.ndarray:
     """``num`` points from ``start`` to ``stop`` (both > 0) spaced evenly in log space, as
     np.geomspace computes them (10 to the power of a linspace of log10s, ends set exactly)."""
-    out = power_of(10.0, np.linspace(math.log10(start), math.log10(stop), num))
+    out = power(10.0, np.linspace(math.log10(start), math.log10(stop), num))
     out[0], out[-1] = start, stop
     return out
-
-
-def power_of(base: float, y) -> np.ndarray:
-    """base^y elementwise (base a scalar)."""
-    return _each(lambda v: math.pow(base, v), y)

@@ -37,7 +37,7 @@ def collection_bounds(radii: np.ndarray) -> np.ndarray:
     """Upper diameter of each collection: 2 r_min RATIO^k up to (just above) 2 r_max."""
     rmin, rmax = float(radii.min()), float(radii.max())
     n = max(1, math.ceil(math.log(rmax / rmin, RATIO) - 1e-9))
-    bounds = 2.0 * rmin * portable.power_of(RATIO, np.arange(1, n + 1, dtype=float))
+    bounds = 2.0 * rmin * portable.power(RATIO, np.arange(1, n + 1, dtype=float))
     bounds[-1] = 2.0 * rmax * (1.0 + 1e-6)    # every grain inside, rounding included
     return bounds
 
