@@ -16,10 +16,10 @@ $(STAMP): pyproject.toml setup.py $(wildcard lmpdem/_plugin/*)
 install: $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/lmpdem demo -o out/demo
+	$(BIN)/lmpdem demo -o out/demo --overwrite
 
 test: $(STAMP)
-	$(BIN)/pytest -q
+	$(BIN)/pytest -q -n auto --dist loadfile
 
 verify: $(STAMP)
 	$(BIN)/lmpdem verify

@@ -95,7 +95,7 @@ def _at_half_peak(strain, stress) -> int:
 
 
 def measure(path: Path) -> dict:
-    from lmpdem.run.results import read
+    from lmpdem.run.reader import read
 
     r = read(path)
     s, b = r.series, r.breaks
@@ -151,7 +151,7 @@ def figure(rows: dict, paths: dict) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from lmpdem.run.results import read
+    from lmpdem.run.reader import read
 
     names = list(rows)
     fig, axes = plt.subplots(1, len(names), figsize=(2.9 * len(names), 3.4))

@@ -5,7 +5,6 @@ numbers, so a reader can tell which machine and which code made them."""
 from __future__ import annotations
 
 import datetime
-import platform
 import subprocess
 from pathlib import Path
 
@@ -19,22 +18,11 @@ def _git(*args) -> str:
         return ""
 
 
-def cpu_model() -> str:
-    """The CPU's model name and whether it has AVX-512 (NumPy's kernels differed there)."""
-    try:
-        text = Path("/proc/cpuinfo").read_text()
-    except OSError:
-        return platform.processor() or platform.machine()
-    name = next((line.split(":", 1)[1].strip() for line in text.splitlines() if line.startswith("model name")),
-                platform.machine())
-    flags = next((line for line in text.splitlines() if line.startswith("flags")), "")
-    return f"{name} ({'AVX-512' if ' avx512f' in flags else 'no AVX-512'})"
-
-
 def provenance() -> dict:
     import numpy
 
     import lmpdem
+    from lmpdem.run.provenance import cpu_model
 
     # only what decides a result: the package, the scene files and the build
     dirty = bool(_git("status", "--porcelain", "--untracked-files=no", "--", "lmpdem", "inputs", "setup.py",
@@ -44,11 +32,13 @@ def provenance() -> dict:
             "cpu": cpu_model(), "lmpdem": lmpdem.__version__, "numpy": numpy.__version__}
 
 
-def write_result(name: str, doc: dict) -> Path:
-    """bench/results/NAME.json: ``doc`` with the provenance of this process beside it."""
+def write_result(name: str, doc: dict, folder=None) -> Path:
+    """``folder``/NAME.json (default bench/results): ``doc`` with the provenance of this process
+    beside it."""
     import compact_json
 
-    path = ROOT / "bench" / "results" / f"{name}.json"
+    path = Path(folder or ROOT / "bench" / "results") / f"{name}.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(compact_json.dumps({**doc, "provenance": provenance()}))
-    print(f"wrote {path.relative_to(ROOT)}")
+    print(f"wrote {path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}")
     return path

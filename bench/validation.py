@@ -28,7 +28,7 @@ from bench_env import ENV  # noqa: E402
 from provenance import provenance  # noqa: E402
 from lmpdem.run.summary import first_peak  # noqa: E402
 from lmpdem.run.summary import summary  # noqa: E402
-from lmpdem.run.results import read  # noqa: E402
+from lmpdem.run.reader import read  # noqa: E402
 
 OUT = ROOT / "out" / "validation"
 FIGS = ROOT / "docs" / "figures"

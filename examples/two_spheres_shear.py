@@ -3,8 +3,6 @@ held normal force until the bond fails: the shear force at failure is C R_min^2 
 
 Run:  .venv/bin/python examples/two_spheres_shear.py
 """
-import numpy as np
-
 import lmpdem
 from lmpdem.model.contact import normal_stiffness, shear_limit
 
@@ -21,20 +19,19 @@ stages = [
     lmpdem.Stage(6000, {"orbit": lmpdem.Orbit("b", radius=RA + RB - delta, angular_velocity=300.0)},
                  remove=("press",)),
 ]
-history = []
 
 
-def record(sim):
-    x, f = sim.engine.atoms("x"), sim.engine.atoms("f")
-    n = (x[1] - x[0]) / np.linalg.norm(x[1] - x[0])
-    fn = f[1] @ n
-    history.append((sim.step, fn, np.linalg.norm(f[1] - fn * n)))
-    return bool(sim.checker.events)  # stop the stage at the break
+def broken(sim):
+    return bool(sim.break_events())  # stop the stage at the break
 
 
 with lmpdem.Simulation(scene, model, stages) as sim:
-    sim.observe(record)
+    sim.observe(broken)
     sim.run()
-    step, _, _, _, mode, *_, fn, fs, energy = sim.checker.events[0]
-print(f"bond broke in {mode} at step {step}: F_n = {fn:.3f} N, |F_s| = {fs:.3f} N")
-print(f"closed form C R^2 + F_n tan(mu) = {float(shear_limit(mat.cohesion, mat.tan_mu, 50.0, RA, RB)):.3f} N")
+    event = sim.break_events()[0]
+limit = float(shear_limit(mat.cohesion, mat.tan_mu, 50.0, RA, RB))
+print(f"bond broke in {event.mode} at step {event.step}: F_n = {event.F_n:.3f} N, |F_s| = {event.F_s:.3f} N")
+print(f"closed form C R^2 + F_n tan(mu) = {limit:.3f} N")
+# what this example claims: a shear break at the closed form's force
+assert event.mode == "shear", event
+assert abs(event.F_s - limit) <= 0.01 * limit, (event.F_s, limit)

@@ -18,7 +18,7 @@ from .model.scene import Scene
 from .run.loading import UniaxialLoading
 from .run.observables import Observable
 from .run.reporters import Reporter
-from .run.results import read as read_results
+from .run.reader import read as read_results
 from .run.summary import summary
 from .run.output import RunOutput
 from .run.uniaxial import UniaxialTest

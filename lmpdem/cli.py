@@ -6,28 +6,30 @@ from __future__ import annotations
 import argparse
 import errno
 import json
+import logging
 import os
 import sys
 import warnings
 from pathlib import Path
 
+from ._version import __version__
 from .engine.runtime import finalize_mpi, launch_rank, launch_size
 from .errors import Interrupted, LmpdemError, ParameterError
 from .cli_export import add_export_parsers
 from .run.signals import handle_sigterm
+from .logs import hide, show
 from .run.summary import format_summary
 
 EXIT_INTERNAL, EXIT_USER, EXIT_INCOMPLETE, EXIT_INTERRUPTED = 1, 2, 3, 130
 
 
+log = logging.getLogger("lmpdem.cli")
+
+
 def _say(line: str) -> None:
-    """One line on stderr, from rank 0 only."""
+    """One line on stderr, from rank 0 only: errors (shown even with -q)."""
     if launch_rank() == 0:
         print(line, file=sys.stderr, flush=True)
-
-
-def _packing_progress(what: str) -> None:
-    _say(f"lmpdem: {what}")
 
 
 def _strains(text: str | None) -> list[float] | None:
@@ -43,8 +45,17 @@ def _verify(args) -> int:
     from . import verify
 
     names = args.case or None
-    results = verify.run_cases(names, bond_law=args.bond_law, isolate=not args.in_process)
-    print(verify.report(results, as_json=args.json))
+    cases = verify.iter_cases(names, bond_law=args.bond_law, isolate=not args.in_process)
+    if args.json:
+        results = list(cases)
+        print(verify.report(results, as_json=True))
+    else:   # the table a row at a time, as each case finishes
+        print(verify.HEADER, flush=True)
+        results = []
+        for r in cases:
+            results.append(r)
+            print(r.row(), flush=True)
+        print(verify.verdict(results))
     return 0 if all(r.passed for r in results) else 1
 
 
@@ -54,25 +65,26 @@ def _run(args) -> int:
     from .run.folder import RunFolder
     from .run.summary import json_safe
 
+    # --json is for programs: no bar beside it
+    sets = (args.set or []) + (["output.progress=false"] if args.json else [])
     if args.resume:
         out = check_output(args.scene, resume=True)
-        spec = scenefile.from_results(out, args.set)
+        spec = scenefile.from_results(out, sets)
     else:
-        spec = scenefile.load(args.scene, args.set)
+        spec = scenefile.load(args.scene, sets)
         out = check_output(args.output or Path(args.scene).with_suffix(".h5").name,
                            inputs=spec.inputs(), overwrite=args.overwrite)
     spec.check_ranks(launch_size())
     _check_limits(spec, args.force)
     # the results file is locked from before the packing to the end of the run
     with RunFolder(out, rank=launch_rank()) as folder:
-        test = spec.uniaxial_test(progress=_packing_progress)
+        test = spec.uniaxial_test()
         for w in test.warnings(out):
             if args.strict:
                 raise LmpdemError(f"{w} (--strict)")
-            _say(f"lmpdem: warning: {w}")
-        _say(f"lmpdem run: {test.scene.n_particles} particles, {test.scene.n_bonds} bonds, "
-             f"dt = {test.model.timestep:.4g} s, {test.total_steps} steps -> {out}"
-             + (" (resumed)" if args.resume else ""))
+            log.warning(w)
+        log.info(f"{test.scene.n_particles} particles, {test.scene.n_bonds} bonds, dt = {test.model.timestep:.4g} "
+                 f"s, {test.total_steps} steps -> {out}" + (" (resumed)" if args.resume else ""), extra={"tag": "run"})
         try:
             summary = test.run(out, resume=args.resume, folder=folder)
         except (KeyboardInterrupt, Interrupted) as exc:
@@ -81,8 +93,11 @@ def _run(args) -> int:
         print(json.dumps(json_safe(summary), indent=2) if args.json else format_summary(summary))
     doubt = summary.get("untrustworthy")
     if doubt:
-        _say(f"lmpdem: {'error' if args.strict else 'warning'}: {out}: the run finished but its "
-             f"result is untrustworthy: {doubt}" + (" (--strict)" if args.strict else ""))
+        what = f"{out}: the run finished but its result is untrustworthy: {doubt}"
+        if args.strict:
+            _say(f"lmpdem: error: {what} (--strict)")
+        else:
+            log.warning(what)
     return 0 if summary["complete"] and not doubt else EXIT_INCOMPLETE
 
 
@@ -99,7 +114,7 @@ def _check_limits(spec, force: bool) -> None:
         raise LmpdemError(f"{found[0]}" + (f" (and {len(found) - 1} more: lmpdem plan)" if len(found) > 1
                                            else "") + "; --force runs it anyway")
     for w in found:
-        _say(f"lmpdem: warning: {w} (--force)")
+        log.warning(f"{w} (--force)")
 
 
 def _summary(args) -> int:
@@ -164,7 +179,7 @@ def _plan(args) -> int:
             if k != "warnings":
                 print(f"{k:>40}: {v:.4g}" if isinstance(v, float) else f"{k:>40}: {v}")
         for w in d["warnings"]:
-            _say(f"lmpdem: warning: {w}")
+            log.warning(w)
     return 0
 
 
@@ -185,15 +200,17 @@ def _study(args) -> int:
     if not args.vary and args.name.endswith(".toml"):
         raise ParameterError(f"{args.name} is a scene file: give --vary section.key=v1,v2,... "
                              f"(named studies: {', '.join(STUDIES)})")
-    states, files = run_study(args.name, args.output, quick=args.quick, seeds=args.seeds,
-                              jobs=args.jobs, sets=args.set or (), values=values, vary=args.vary,
-                              say=_say)
+    try:
+        states, files = run_study(args.name, args.output, quick=args.quick, seeds=args.seeds,
+                                  jobs=args.jobs, sets=args.set or (), values=values, vary=args.vary)
+    except (KeyboardInterrupt, Interrupted) as exc:
+        raise Interrupted(str(exc) or "SIGINT", Path(args.output) / "points") from None
     for f in files:
         print(f)
     left = [t.path.name for t, st in states.items() if st != "complete"]
     if left:
-        _say(f"lmpdem study: {len(left)} runs incomplete (run the same command again to resume): "
-             + ", ".join(left[:5]) + (" ..." if len(left) > 5 else ""))
+        log.warning(f"{len(left)} runs incomplete (run the same command again to resume): "
+                    + ", ".join(left[:5]) + (" ..." if len(left) > 5 else ""), extra={"tag": "study"})
     return EXIT_INCOMPLETE if left else 0
 
 
@@ -218,7 +235,7 @@ def _demo(args) -> int:
     from .demo import run_demo
     from .io.outputs import check_folder_target
 
-    return run_demo(check_folder_target(args.output))
+    return run_demo(check_folder_target(args.output), overwrite=args.overwrite)
 
 
 def _schema(args) -> int:
@@ -259,6 +276,7 @@ def _add_scene_parsers(sub) -> None:
 
     d = sub.add_parser("demo", help="run a small real simulation, write a plot, print a summary")
     d.add_argument("-o", "--output", default="out/demo", help="output folder")
+    d.add_argument("--overwrite", action="store_true", help="replace the results of an earlier demo in that folder")
     d.set_defaults(fn=_demo)
 
     s = sub.add_parser("schema", help="print the scene-file reference (markdown)")
@@ -302,10 +320,12 @@ class _Parser(argparse.ArgumentParser):
 
 def _interrupted_line(exc) -> str:
     """What an interruption left: the results file's record, or nothing written."""
-    from .run.results import read
+    from .run.reader import read
 
     what = str(exc.args[0]) if exc.args and exc.args[0] else "SIGINT"
     out = exc.args[1] if len(exc.args) > 1 else None
+    if out is not None and Path(out).is_dir():   # a study: each run's file says so
+        return f"lmpdem: interrupted ({what}); the runs under {out} say so: run the same command again to resume"
     try:
         recorded = out is not None and read(out).attrs.get("status") == "interrupted"
     except LmpdemError:
@@ -317,14 +337,20 @@ def _interrupted_line(exc) -> str:
 def main(argv=None) -> int:
     p = _Parser(prog="lmpdem", description=__doc__)
     p.add_argument("--debug", action="store_true", help="show the traceback of an internal error")
+    p.add_argument("--version", action="version", version=f"lmpdem {__version__}")
     sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
     _add_scene_parsers(sub)
     _add_results_parsers(sub)
     add_export_parsers(sub)
     _add_study_parser(sub)
+    # -q / -v before or after the command (a command's own default must not reset the main one's)
+    for parser, default in ((p, 0), *((s, argparse.SUPPRESS) for s in sub.choices.values())):
+        parser.add_argument("-q", "--quiet", action="count", default=default, help="only warnings and errors")
+        parser.add_argument("-v", "--verbose", action="count", default=default, help="also debugging messages")
     args = p.parse_args(argv)
     debug = args.debug or bool(os.environ.get("LMPDEM_DEBUG"))
-    warnings.showwarning = lambda message, *a, **k: _say(f"lmpdem: warning: {message}")
+    shown = show(min(logging.ERROR, max(logging.DEBUG, logging.INFO + 10 * (args.quiet - args.verbose))), launch_rank())
+    warnings.showwarning = lambda message, *a, **k: log.warning(str(message))
     # SIGTERM ends any command as Ctrl-C does: files closed, temporary folders removed, exit 130
     handle_sigterm()
     try:
@@ -352,6 +378,7 @@ def main(argv=None) -> int:
               "or LMPDEM_DEBUG=1, for the traceback; please report it)", file=sys.stderr, flush=True)
         return EXIT_INTERNAL
     finally:
+        hide(shown)
         if launch_size() > 1:
             finalize_mpi()
 

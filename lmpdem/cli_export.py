@@ -14,9 +14,11 @@ def _export(args) -> int:
     check_folder_target(args.output, spec.inputs())   # before packing
     d = spec.deck()
     path, note = export_deck(d, args.output, spec.inputs())
+    from .engine.runtime import lmp_executable
+
     print(f"wrote {path} ({len(d.commands)} commands, {d.meta.n_particles} particles, "
-          f"{d.meta.n_bonds} bonds); "
-          f"run it with: lmp -in {path.name}  (in {path.parent})")
+          f"{d.meta.n_bonds} bonds); run it in {path.parent} with lmpdem's own lmp (the LAMMPS "
+          f"build its plugin was compiled against): {lmp_executable()} -in {path.name}")
     if note:
         print(note)
     return 0
@@ -57,7 +59,7 @@ def _export_yade(args) -> int:
 
     spec = scenefile.load(args.scene, args.set)
     script, notes = export_yade(spec, args.output)
-    print(f"wrote {script}; run it with: yade -n -x {script.name}  (in {script.parent})")
+    print(f"wrote {script}; run it with: yade -n -x -j1 {script.name}  (in {script.parent}; -j1: one thread, as lmpdem)")
     for note in notes:
         print(f"note: {note}")
     return 0

@@ -9,7 +9,8 @@ from pathlib import Path
 DEMO_SCENE = Path(__file__).resolve().parent / "presets" / "demo_compression_2d.toml"
 
 
-def run_demo(output: Path, scene_file: Path = DEMO_SCENE) -> int:
+def run_demo(output: Path, scene_file: Path = DEMO_SCENE, overwrite: bool = False) -> int:
+    from .errors import Interrupted
     from .io import scenefile
     from .analysis.plots import plot_all
     from .run.summary import format_summary
@@ -18,7 +19,10 @@ def run_demo(output: Path, scene_file: Path = DEMO_SCENE) -> int:
     spec = scenefile.load(scene_file)
     test = spec.uniaxial_test()
     h5 = output / "demo.h5"
-    summary = test.run(h5)
+    try:
+        summary = test.run(h5, overwrite=overwrite)
+    except (KeyboardInterrupt, Interrupted) as exc:   # the file says so: name it
+        raise Interrupted(str(exc) or "SIGINT", h5) from None
     figures = plot_all(h5, output)
     summary["figures"] = [str(f) for f in figures]
     (output / "summary.json").write_text(json.dumps(summary, indent=2))

@@ -197,6 +197,8 @@ def describe(section: str, classes, defaults=None) -> list[str]:
                 hi = "inf" if m["hi"] is None else f"{m['hi']:g}"
                 rng = ("(" if m["lo_open"] or m["lo"] is None else "[") + f"{lo}, {hi}" + \
                       (")" if m["hi_open"] or m["hi"] is None else "]")
-            out.append(f"| `{section}.{f.name}` | {_type_name(hints[f.name])} | {m.get('unit', '')} | "
-                       f"`{default!r}` | {rng} | {m.get('doc', '')} |")
+            cells = [f"`{section}.{f.name}`", _type_name(hints[f.name]), m.get("unit", ""), f"`{default!r}`", rng,
+                     m.get("doc", "")]
+            # a '|' inside a cell (float | None) would end it: Markdown tables take it escaped
+            out.append("| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |")
     return out

@@ -1,6 +1,8 @@
 """Helpers of the test suite (importable from every test folder: pytest's pythonpath has tests/):
-the repository root and small specimens built on demand."""
+the repository root, small specimens built on demand, a LAMMPS log's thermo table."""
 from pathlib import Path
+
+import numpy as np
 
 from lmpdem import GradingCurve, Outline, PhaseModel, Plates, SpecimenSpec
 
@@ -33,3 +35,16 @@ def compression_sampling(sp, loading, model, out):
         return out
     steps = UniaxialTest(sp, loading, model, out).total_steps
     return dataclasses.replace(out, every=steps // DEFAULT_ROWS["compression"])
+
+
+def thermo(log):
+    """Thermo table of a LAMMPS log: header names and rows (last run only)."""
+    lines = log.read_text().splitlines()
+    start = max(i for i, ln in enumerate(lines) if ln.split()[:1] == ["Step"])
+    names = lines[start].split()
+    rows = []
+    for ln in lines[start + 1:]:
+        if ln.startswith("Loop time"):
+            break
+        rows.append([float(v) for v in ln.split()])
+    return names, np.array(rows)

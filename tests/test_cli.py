@@ -3,6 +3,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 
 def lmpdem(*args, **kw):
     return subprocess.run([sys.executable, "-m", "lmpdem.cli", *args], capture_output=True, text=True, **kw)
@@ -46,6 +48,21 @@ def test_nothing_is_overwritten_and_output_paths_are_checked_first(tmp_path):
     out = lmpdem("run", str(scene), "-o", str(tmp_path / "old.h5"), "--overwrite",
                  "--set", "output.progress=false", "--set", "loading.final_strain=0.0003")
     assert out.returncode == 0, out.stderr
+
+
+def test_version_and_the_quiet_and_verbose_flags(tmp_path):
+    import lmpdem as package
+
+    out = lmpdem("--version")
+    assert out.returncode == 0 and out.stdout.strip() == f"lmpdem {package.__version__}"
+    run = ("run", str(SCENE), "--set", "output.progress=false", "--set", "loading.final_strain=0.0002")
+    talk = lmpdem(*run, "-o", str(tmp_path / "a.h5"), "-v")     # -v after the command too
+    assert talk.returncode == 0 and "lmpdem run: " in talk.stderr, talk.stderr
+    quiet = lmpdem("-q", *run, "-o", str(tmp_path / "b.h5"))
+    assert quiet.returncode == 0 and quiet.stderr.splitlines(), quiet.stderr   # the snapshots' warning
+    assert all(ln.startswith("lmpdem: warning: ") for ln in quiet.stderr.splitlines()), quiet.stderr
+    refused = lmpdem(*run, "-o", str(tmp_path / "b.h5"), "-q")   # errors are shown all the same
+    assert refused.returncode == 2 and refused.stderr.startswith("lmpdem: error: "), refused.stderr
 
 
 def test_one_error_style_for_bad_files_and_arguments(tmp_path):
@@ -347,3 +364,35 @@ def test_a_specimen_without_plate_grains_is_refused_before_the_run(tmp_path):
     out = lmpdem("run", str(SCENE), "-o", str(tmp_path / "r.h5"), "--set", "plates.thickness=1e-9")
     assert out.returncode == 2 and "plates.thickness" in out.stderr and "plate_bottom" in out.stderr
     assert not (tmp_path / "r.h5").exists()
+
+
+def test_an_interrupted_demo_or_study_names_what_it_left(tmp_path, monkeypatch):
+    from lmpdem import UniaxialTest, cli
+    from lmpdem.demo import run_demo
+    from lmpdem.errors import Interrupted
+
+    def ctrl_c(self, path, **kw):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(UniaxialTest, "run", ctrl_c)
+    with pytest.raises(Interrupted) as caught:
+        run_demo(tmp_path)
+    assert caught.value.args == ("SIGINT", tmp_path / "demo.h5")
+    (tmp_path / "points").mkdir()
+    line = cli._interrupted_line(Interrupted("SIGINT", tmp_path / "points"))
+    assert line == f"lmpdem: interrupted (SIGINT); the runs under {tmp_path / 'points'} say so: run the same command again to resume"
+
+
+def test_verify_prints_each_row_as_its_case_finishes():
+    import time
+
+    p = subprocess.Popen([sys.executable, "-m", "lmpdem.cli", "verify", "--case", "normal_stiffness_unbonded",
+                          "--case", "bond_tension_break"], stdout=subprocess.PIPE, text=True)
+    header, first = p.stdout.readline(), p.stdout.readline()
+    t_first = time.perf_counter()
+    rest = p.stdout.read()
+    p.wait(timeout=120)
+    # the second case runs in its own process (seconds) after the first row was printed
+    assert time.perf_counter() - t_first > 0.3 and p.returncode == 0
+    assert header.startswith("case") and first.startswith("normal_stiffness_unbonded") and "PASS" in first
+    assert rest.splitlines()[-1] == "2/2 cases passed"

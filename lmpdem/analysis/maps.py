@@ -23,6 +23,11 @@ def panels(frames, aspect: float, width: float = 3.2):
                              squeeze=False, sharex=True, sharey=True)
     for ax in axes.ravel()[n:]:
         ax.set_visible(False)
+    for k, ax in enumerate(axes.ravel()[:n]):
+        if k >= n - cols:
+            ax.set_xlabel("x [mm]", fontsize=8)
+        if k % cols == 0:
+            ax.set_ylabel("y (loading axis) [mm]", fontsize=8)
     return fig, axes.ravel()[:n]
 
 
@@ -124,16 +129,19 @@ def fluctuation_map(frame, x, du, found, path, aspect, d50):
     for ax, zoom in zip(axes, (False, True)):
         sel = np.ones(len(x), bool)
         if zoom and found:
-            c, rad = found[0]["centre"], found[0]["diameter"]
+            c, rad = found[0]["centre"], 0.5 * found[0]["diameter"]   # the window: 1.5 x the circle
             sel = np.hypot(*(x - c).T) < 1.5 * rad
-            ax.set_xlim((c[0] - 1.5 * rad) * MM, (c[0] + 1.5 * rad) * MM)
-            ax.set_ylim((c[1] - 1.5 * rad) * MM, (c[1] + 1.5 * rad) * MM)
         ax.quiver(x[sel, 0] * MM, x[sel, 1] * MM, du[sel, 0], du[sel, 1], angles="xy",
                   scale_units="xy", scale=scale, width=0.004 if zoom else 0.0022, color="k")
         for j, v in enumerate(found):
             ax.add_patch(plt.Circle(v["centre"] * MM, 0.5 * v["diameter"] * MM, fill=False,
                                     color="red" if j == 0 else "orange", lw=1.2))
         ax.set_aspect("equal")
+        if zoom and found:   # after everything is drawn: the zoom's limits are final
+            ax.set_xlim((c[0] - 1.5 * rad) * MM, (c[0] + 1.5 * rad) * MM)
+            ax.set_ylim((c[1] - 1.5 * rad) * MM, (c[1] + 1.5 * rad) * MM)
+        ax.set_xlabel("x [mm]", fontsize=8)
+        ax.set_ylabel("y (loading axis) [mm]", fontsize=8)
         ax.tick_params(labelsize=7)
     axes[0].set_title(f"a) fluctuations over {frame.window_steps} steps, "
                       f"$\\varepsilon$ = {abs(frame.strain) * 100:.3f} %", fontsize=9)
@@ -148,9 +156,14 @@ def fluctuation_map(frame, x, du, found, path, aspect, d50):
 
 def force_map(frames, networks, path, aspect, top=None):
     """Fig. 20: normal forces as lines between centres, width proportional to |F_n| (the
-    largest ``top`` [N] 2.5 pt wide), red compression, blue tension."""
+    largest ``top`` [N] 2.5 pt wide, the scale in the first panel's legend), red compression,
+    blue tension."""
+    from matplotlib.lines import Line2D
+
     top = top or max(np.abs(f).max(initial=0.0) for _, f in networks) or 1.0
     fig, axes = panels(frames, aspect)
+    scale = [Line2D([], [], color="0.3", lw=2.5 * q, label=f"{q * top:.3g} N") for q in (1.0, 0.5, 0.25)]
+    axes[0].legend(handles=scale, fontsize=6, loc="upper right", title="|F_n|", title_fontsize=6)
     for k, (ax, fr, (seg, f)) in enumerate(zip(axes, frames, networks)):
         order = np.argsort(np.abs(f))
         lines(ax, seg[order], np.where(f[order] > 0, "red", "blue"), 2.5 * np.abs(f[order]) / top)

@@ -5,7 +5,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..run.results import MODE_CODE, read
+from ..run.results import MODE_CODE
+from ..run.reader import read
 
 
 def _plt():
@@ -63,7 +64,9 @@ def plot_all(path, outdir, crack_strains=None) -> list[Path]:
     ax2.plot(eps, s["n_broken_tension"], "r-", label="broken: tension")
     ax2.plot(eps, s["n_broken_shear"], "m-", label="broken: shear")
     ax2.set_ylabel("count")
-    ax2.legend(fontsize=7, loc="center right")
+    # one legend for the curves of both axes
+    lines = ax.get_lines() + ax2.get_lines()
+    ax2.legend(lines, [ln.get_label() for ln in lines], fontsize=7, loc="center right")
     files.append(_save(fig, out / "contacts.png"))
 
     files += crack_maps(r, out, crack_strains)
@@ -91,10 +94,12 @@ def crack_maps(r, out: Path, strains=None) -> list[Path]:
         if len(b):
             for code, col in ((MODE_CODE["tension"], "r"), (MODE_CODE["shear"], "b")):
                 sel = b["mode"] == code
-                ax.plot(b["x"][sel], (b["y"] if axis == 1 else b["z"])[sel], ".", color=col, ms=3,
+                ax.plot(b["x"][sel] * 1e3, (b["y"] if axis == 1 else b["z"])[sel] * 1e3, ".", color=col, ms=3,
                         label=f"{'tension' if code == 1 else 'shear'} ({sel.sum()})")
             ax.legend(fontsize=7, loc="upper right")
         ax.set_aspect("equal")
+        ax.set_xlabel("x [mm]")
+        ax.set_ylabel(f"{'y' if axis == 1 else 'z'} (loading axis) [mm]")
         ax.set_title(f"broken bonds at strain {target * 100:.3f} %")
         files.append(_save(fig, out / f"cracks_{k}.png"))
     return files
@@ -114,10 +119,11 @@ def _outline(ax, spec):
         return
     h = np.linspace(0, o.height, 200)
     inset = o.half_narrowing(h)
-    ax.plot(inset, h, "k-", lw=1)
-    ax.plot(o.width - inset, h, "k-", lw=1)
-    ax.plot([inset[0], o.width - inset[0]], [0, 0], "k-", lw=1)
-    ax.plot([inset[-1], o.width - inset[-1]], [o.height, o.height], "k-", lw=1)
+    mm = 1e3   # the maps are drawn in mm
+    ax.plot(inset * mm, h * mm, "k-", lw=1)
+    ax.plot((o.width - inset) * mm, h * mm, "k-", lw=1)
+    ax.plot([inset[0] * mm, (o.width - inset[0]) * mm], [0, 0], "k-", lw=1)
+    ax.plot([inset[-1] * mm, (o.width - inset[-1]) * mm], [o.height * mm, o.height * mm], "k-", lw=1)
 
 
 def _save(fig, path: Path, dpi: int = 120) -> Path:

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ParameterError
-from ..run.results import read
+from ..run.reader import read
 
 SNAPSHOT_HINT = "output.snapshots = [0.0, ...] (strain magnitudes)"
 WINDOW_HINT = "output.fluctuation_window = 1000 (steps)"
@@ -138,7 +138,7 @@ def load(path) -> Record:
 
 
 def frame(snap: dict, dimension: int) -> Frame:
-    """A ``Frame`` from one snapshot of ``run.results.read``."""
+    """A ``Frame`` from one snapshot of ``run.reader.read``."""
     a, b = plane_axes(dimension)
     ids = snap["id"]
     order = np.argsort(ids)

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ParameterError
-from ..run.results import read
+from ..run.reader import read
 from .rotations import rotation_angle
 
 ROLE_NAMES = ("SPEC", "BOTTOM", "TOP")

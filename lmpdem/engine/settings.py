@@ -9,9 +9,28 @@ from ..params import check, param
 from .laws import BOND_LAWS, CONTACT_LAWS, default_contact
 
 
-#: measured on this machine, plugin law, one core (median-like figures): 2D from the paper's prism
-#: and dog-bone runs at 1e-2 /s (bench/validation.json: 4.3-4.6 M), 3D from bench/speed.md (1.8 M)
-PARTICLE_STEPS_PER_S = {2: 4.0e6, 3: 1.8e6}
+#: one core's throughput with the plugin law, as the benchmark measured it (bench/report.md;
+#: tests/engine/test_settings.py holds these to its files): 2D the median particle-steps/s of the
+#: paper-count speed-against-error runs, whole processes two at a time (bench/results/
+#: speed_error.json, cases cL and tL, 2026-12-25); 3D the time per step A N^b fitted over 6 021 to
+#: 124 838 spheres (bench/results/scaling.json, 2026-12-18), no faster than at its smallest size
+THROUGHPUT_2D = 5.23e6
+STEP_TIME_3D = (1.2367e-08, 1.2937, 6021)
+
+
+def particle_steps_per_s(dimension: int, particles: float) -> float:
+    """One core's throughput [particle-steps/s] for a specimen of ``particles`` (``THROUGHPUT_2D``,
+    ``STEP_TIME_3D``)."""
+    if dimension == 2:
+        return THROUGHPUT_2D
+    a, b, smallest = STEP_TIME_3D
+    n = max(float(particles), smallest)
+    return n / (a * n ** b)
+
+
+def one_core_seconds(dimension: int, particles: float, steps: float) -> float:
+    """Wall time [s] of ``steps`` steps of ``particles`` particles on one core."""
+    return particles * steps / particle_steps_per_s(dimension, particles)
 
 
 @dataclass(frozen=True)

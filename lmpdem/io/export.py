@@ -9,10 +9,12 @@ lmpdem_bpm_builtin 1``: BPM's own, approximate, sum criterion).
 """
 from __future__ import annotations
 
+import datetime
 from pathlib import Path
 
+from .._version import __version__
 from ..engine.deck import DATA_NAME, PLUGIN_FILE, Deck
-from ..engine.runtime import plugin_path
+from ..engine.runtime import lmp_executable, plugin_path
 from ..engine.simulation import replace_file, write_files
 
 DECK_NAME = "in.lmpdem"
@@ -29,5 +31,23 @@ def export_deck(deck: Deck, directory, inputs=()) -> tuple[Path, str]:
         check_file_target(out / name, inputs)
     write_files(deck, out)
     replace_file(out / PLUGIN_FILE, plugin_path().read_bytes())
-    path = replace_file(out / DECK_NAME, deck.text().encode())
+    path = replace_file(out / DECK_NAME, (header(deck, inputs) + deck.text()).encode())
     return path, deck.meta.laws.bond.export(out)
+
+
+def header(deck: Deck, inputs=()) -> str:
+    """The comment lines above the commands: where the deck came from, what its thermo columns
+    are, and which ``lmp`` runs it (only the lammps wheel's, the one the plugin was built for)."""
+    from ..run.reporters import ThermoLog
+
+    made = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+    lines = [f"# lmpdem {__version__} deck, written {made}" + (f" from {inputs[0]}" if inputs else ""),
+             f"# {deck.meta.n_particles} particles, {deck.meta.n_bonds} bonds; SI units (m, kg, s, N, Pa, J)"]
+    if ThermoLog.STRESS in deck.text():
+        lines += [f"# thermo columns: {ThermoLog.STRESS} = the axial stress [Pa], the mean of the two plates'",
+                  "#   reactions over the gauge area (tension positive); "
+                  f"{ThermoLog.STRAIN} = the plates' relative",
+                  "#   displacement over the gauge length (docs/results.md, 'gauge_length', 'area')"]
+    lines += ["# run it with the lmp of lmpdem's own Python environment (the LAMMPS build the plugin",
+              f"#   lmpdemplugin.so was compiled against; another lmp cannot load it): {lmp_executable()} -in {DECK_NAME}"]
+    return "\n".join(lines) + "\n"

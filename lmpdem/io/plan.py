@@ -1,11 +1,13 @@
 """``lmpdem plan``: what a scene will cost, without packing anything heavy.
 
 Counts come from the grading curve and the recipe in closed form (``Recipe.expected_count``), or
-from the imported packing file;
-bonds from the coordination numbers lmpdem's settled packings show (measured on the paper's 2D
-and 3D presets, docs/specimens.md); the time step from the stiffest contact of the smallest
-spheres (a Gershgorin bound with ``Z_MAX`` neighbours, as lmpdem's exact limit is not known before
-packing); memory and wall time from measured per-particle figures of this machine.
+from the imported packing file; bonds from the coordination numbers lmpdem's settled packings
+show (measured on the paper's 2D and 3D presets, docs/specimens.md), or those of the imported
+packing, counted; the time step from the stiffest contact of the smallest spheres (a Gershgorin
+bound with ``Z_MAX`` neighbours, as lmpdem's exact limit is not known before packing); the steps
+to the final strain, and with a stop rule to the strain where it is expected to end the run
+(``PEAK_STRAIN`` scaled by T / E_c, times ``STOP_OVER_PEAK``); memory and wall time from
+measured figures (``engine.settings.particle_steps_per_s``: the benchmark's throughput).
 
 Documented limits (``limit_warnings``): beyond any of them ``lmpdem plan`` warns, naming the scene
 keys to change, and ``lmpdem run`` refuses without ``--force``, before anything is allocated:
@@ -13,7 +15,7 @@ keys to change, and ``lmpdem run`` refuses without ``--force``, before anything 
 * ``MAX_STEPS`` planned loading steps: 1e9, 20 x the count at which a run already warns
   (``run.uniaxial.MANY_STEPS``, 5e7: the paper's 2D compression plans 6.8e7) and half of what
   LAMMPS runs in one command (2^31 - 1); 1e-6 /s on the demo gives 2e11.
-* ``MAX_WALL_H`` hours on one core at ``PARTICLE_STEPS_PER_S`` (measured): 100 h, four days
+* ``MAX_WALL_H`` hours on one core at the measured throughput: 100 h, four days
   (the paper's three-phase 2D compression plans 40 h, its 3D cube at 1e-3 /s 2 300 h); beyond,
   raise the strain rate or the density scaling, or use MPI ranks deliberately.
 * ``MAX_MEMORY_FRACTION`` of this machine's RAM (``machine_ram_bytes``: /proc/meminfo, else
@@ -33,12 +35,21 @@ import math
 import os
 
 from ..specimen.grading import measure_coeff
-from ..engine.settings import PARTICLE_STEPS_PER_S
+from ..engine.settings import one_core_seconds, particle_steps_per_s
 from ..run.loading import Gauge
 from ..model.scene import element_mass, inertia_factor
 
 #: bonds per particle (2 x bonds / particles) of settled frictionless packings at V_I ~ 0.9
 COORDINATION = {2: 4.0, 3: 6.2}
+#: strain at the peak of the paper's one-phase concrete (T = 25 MPa, E_c = 15 GPa) at the
+#: paper's 2D counts, the mean of 3 packing seeds (bench/validation.json: compression_2dL and
+#: tension_2dL runs, 0.176 % and 0.022 %); another material's scales by T / E_c (the
+#: strength follows T, the stiffness E_c: docs/paper_reproduction.md)
+PEAK_STRAIN = {"compression": 1.76e-3, "tension": 2.2e-4}
+PEAK_BASIS = (25e6, 15e9)
+#: where the stop rule (0.3 x peak) ended those runs, over their strain at the peak: 1.09-1.38
+#: in compression, 1.01 in tension; the larger is planned for
+STOP_OVER_PEAK = {"compression": 1.4, "tension": 1.02}
 #: neighbours of the most crowded small sphere (Gershgorin bound of the time step)
 Z_MAX = {2: 6, 3: 12}
 #: resident memory per particle and per bond (LAMMPS arrays, neighbour lists, Python copies)
@@ -117,6 +128,13 @@ def limit_warnings(estimate: dict) -> list[str]:
     return out
 
 
+def expected_peak_strain(mode: str, materials) -> float:
+    """The strain magnitude at which a specimen of ``materials`` (its concrete phases) is expected
+    to peak: ``PEAK_STRAIN`` scaled by the weakest T / E_c against the paper's."""
+    t0, e0 = PEAK_BASIS
+    return PEAK_STRAIN[mode] * min(m.tensile / m.E_c for m in materials) / (t0 / e0)
+
+
 def plan(spec) -> dict:
     """Estimates for a scene file (SceneSpec) of a concrete specimen."""
     from ..errors import ParameterError
@@ -129,17 +147,17 @@ def plan(spec) -> dict:
     o = sp.outline
     g = sp.grading
     r = 0.5 * g.d_min
-    if sp.source.file:   # an imported packing: its own count and smallest sphere
+    dim = o.dimension
+    if sp.source.file:   # an imported packing: its own count, bonds and smallest sphere
+        from ..specimen.builder import roles_and_bonds
         from ..specimen.imported import read_packing
 
-        radii = read_packing(sp.source, o).radii
-        n = float(len(radii))
-        r = float(radii.min())
+        pk = read_packing(sp.source, o)
+        n, r = float(len(pk.radii)), float(pk.radii.min())
+        n_bonds = float(len(roles_and_bonds(sp, pk, pk.radii)[1]))
     else:
         n = sp.expected_count()
-    dim = o.dimension
-    z = COORDINATION[dim]
-    n_bonds = 0.5 * z * n
+        n_bonds = 0.5 * COORDINATION[dim] * n
     mat = sp.phases.materials[0]
     e_max = max(m.E_c for m in sp.phases.materials[:-1])
     m = float(element_mass(r, mat.density, dim, "cylinder")) * model.density_scaling
@@ -153,8 +171,12 @@ def plan(spec) -> dict:
     out = spec.output()
     gauge = Gauge.of(o, sp.plate_t, out.depth_2d or g.d50, out.stress_area, out.strain_length)
     lo = spec.loading()
-    steps = lo.strain_limit / (lo.strain_rate * dt) if dt > 0 else math.inf
+    strain = lo.strain_limit
+    if lo.stop_fraction > 0:   # the stop rule ends the run after the peak
+        strain = min(strain, STOP_OVER_PEAK[lo.mode] * expected_peak_strain(lo.mode, sp.phases.materials[:-1]))
+    steps = strain / (lo.strain_rate * dt) if dt > 0 else math.inf
     steps = int(round(steps)) if math.isfinite(steps) else math.inf
+    wall_s = one_core_seconds(dim, n, steps)
     c, p = measure_coeff(dim)
     return {
         "scene": spec.source,
@@ -163,18 +185,25 @@ def plan(spec) -> dict:
         "size_m": [o.width, o.height] + ([o.depth] if dim == 3 else []),
         "expected_particles": int(round(n)) if math.isfinite(n) else math.inf,
         "expected_bonds": int(round(n_bonds)) if math.isfinite(n_bonds) else math.inf,
-        "coordination_assumed": z,
+        "bonds_basis": "counted in the packing file" if sp.source.file else
+                       f"coordination {COORDINATION[dim]:g} of settled packings (docs/specimens.md)",
         "timestep_s": dt,
         "timestep_basis": "safety x 2/omega, omega^2 = 2 Z_max K_n(R) / m(R), R the smallest radius "
                           "(grading.d_min / 2, or the packing file's)",
         "mode": lo.mode,
         "strain_rate": lo.strain_rate,
         "final_strain": lo.strain_limit,
+        "planned_strain": strain,
+        "planned_strain_basis": "the stop rule's expected end: STOP_OVER_PEAK x the expected peak strain "
+                                f"{expected_peak_strain(lo.mode, sp.phases.materials[:-1]):.3g}" if strain < lo.strain_limit
+                                else "the final strain",
         "plate_velocity_m_s": lo.sign * lo.strain_rate * gauge.length,
         "steps": steps,
         "memory_MB": (n * BYTES_PER_PARTICLE + n_bonds * BYTES_PER_BOND) / 1e6,
-        "wall_time_h_1core": n * steps / PARTICLE_STEPS_PER_S[dim] / 3600,
-        "throughput_assumed_particle_steps_per_s": PARTICLE_STEPS_PER_S[dim],
+        "wall_time_s_1core": wall_s,
+        "wall_time_h_1core": wall_s / 3600,
+        "throughput_particle_steps_per_s": particle_steps_per_s(dim, n),
+        "throughput_basis": "one core, the benchmark's (engine.settings, bench/report.md)",
         "density_scaling": model.density_scaling,
         "smallest_radius_m": r,
         "packing_file": sp.source.file,

@@ -157,7 +157,7 @@ class SceneSpec:
             self.test_spec()
         return self
 
-    def uniaxial_test(self, progress=None):
+    def uniaxial_test(self):
         """The UniaxialTest of this scene file (packs the specimen, or takes it from the cache)."""
         from ..run.uniaxial import UniaxialTest
         from ..specimen.builder import build_specimen
@@ -167,7 +167,7 @@ class SceneSpec:
                                  "specimen (specimen.shape prism or dogbone, or specimen.preset)")
         spec = self.specimen_spec()
         spec.plates.check_mode(self.loading().mode)  # before anything is packed
-        specimen = build_specimen(spec, progress=progress)
+        specimen = build_specimen(spec)
         return UniaxialTest(specimen, self.loading(), self.model(), self.output(),
                             attrs={"scene": self.to_json(), "scene_source": self.source,
                                    "scene_values": json.dumps(self.values, sort_keys=True),
@@ -243,7 +243,7 @@ def from_results(path, overrides=None) -> SceneSpec:
     before anything is packed: the run is not complete, has a checkpoint, ``overrides`` change
     nothing but ``RESUME_FREE`` keys, and the files the scene reads are unchanged (the deck
     itself is checked again when the run starts)."""
-    from ..run.results import read
+    from ..run.reader import read
 
     attrs = read(path).attrs
     if "scene_values" not in attrs:

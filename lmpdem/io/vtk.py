@@ -119,7 +119,7 @@ def write_dump(path, snapshots, broken_counts) -> Path:
 def export_vtk(results_path, directory) -> list[Path]:
     """Write every snapshot of ``results_path`` into ``directory``: the .vtu files, then the
     .pvd and the LAMMPS dump (the last two entries of the returned list)."""
-    from ..run.results import read
+    from ..run.reader import read
 
     res = read(results_path)
     if not res.snapshots:

@@ -12,12 +12,14 @@ from __future__ import annotations
 import sys
 import time
 
+from .. import progress
 from ..engine.deck import Resume
 from ..engine.triggers import Periodic, Scheduled
 from ..errors import DiskFull, LmpdemError, ParameterError
 from ..model.scene import inertia_factor
 from .energy import EROT_COMPUTE
 from .loading import ADAPTIVE_FIX, ADAPTIVE_VELOCITY, PLATE_FIXES
+from .observables import StressPeaks
 
 HALT_FIX = "lmpdem_halt"
 DUMP_NAME = "dump.lammpstrj"
@@ -104,47 +106,45 @@ class SnapshotWriter(Reporter):
 
 
 class ProgressBar(Reporter):
-    """One line, rewritten in place on a terminal (else a line per 5 % of the run): strain,
-    stress, broken bonds, steps/s and the time left.  Rank 0 only."""
+    """tqdm's bar over the run's steps (``tqdm.auto``: a widget in a notebook, else one line
+    fitted to the terminal's width): strain, stress and broken bonds beside the elapsed and the
+    remaining time; a resumed run goes on from its step.  When the run ends one line says how.
+    Nothing where the stream is neither a terminal nor a notebook (a log).  Rank 0 only."""
 
     def __init__(self, every: int, total_steps: int, stream=None):
         self.trigger = Periodic(every)
         self.total = max(int(total_steps), 1)
         self.stream = stream or sys.stderr
-        self.tty = self.stream.isatty()
-        self.step0 = None
-        self.last_pct = -5
+        self.bar = None
 
-    def start(self, run):
+    def _open(self, step: int):
+        # the bar starts at the first output's step (a resumed run's checkpoint), so the rate and
+        # the time left count only the steps of this process
+        self.bar = progress.bar(self.total, step, self.stream, unit="step", unit_scale=True,
+                                bar_format="{percentage:3.0f}%|{bar}| {elapsed}<{remaining} {rate_fmt}{postfix}")
         self.t0 = time.perf_counter()
 
     def report(self, run, row):
         if run.rank != 0:
             return
-        if self.step0 is None:
-            self.step0 = row["step"]
-        done = row["step"] - self.step0
-        elapsed = time.perf_counter() - self.t0
-        rate = done / elapsed if elapsed > 0 and done > 0 else 0.0
-        left = (self.total - done) / rate if rate > 0 else float("nan")
-        pct = 100.0 * done / self.total
-        width = 24
-        fill = int(width * min(pct, 100) / 100)
-        broken = row["n_broken_tension"] + row["n_broken_shear"]
-        line = (f"[{'#' * fill}{'.' * (width - fill)}] {pct:5.1f}%  strain {row['strain'] * 100:+.4f}%  "
-                f"stress {row['stress'] / 1e6:+8.3f} MPa  broken {int(broken):6d}  {rate:8.0f} steps/s  "
-                f"left {left:6.0f} s")
-        if self.tty:
-            self.stream.write("\r" + line)
-            self.stream.flush()
-        elif pct - self.last_pct >= 5 or done >= self.total:
-            self.stream.write(line + "\n")
-            self.stream.flush()
-            self.last_pct = pct
+        step = int(row["step"])
+        if self.bar is None:
+            self._open(step)
+        broken = int(row["n_broken_tension"] + row["n_broken_shear"])
+        self.bar.set_postfix_str(f"strain {row['strain'] * 100:+.4f} %, {row['stress'] / 1e6:+.3f} MPa, "
+                                 f"{broken} broken", refresh=False)
+        self.bar.update(step - self.bar.n)
 
     def finish(self, run):
-        if run.rank == 0 and self.tty:
-            self.stream.write("\n")
+        if self.bar is None:
+            return
+        shown = not self.bar.disable
+        self.bar.close()
+        end = run.end
+        if shown and end:
+            how = end["status"] + (f" ({end['stop_reason']})" if end["status"] == "stopped" else "")
+            self.stream.write(f"{how} at step {self.bar.n} ({100 * self.bar.n / self.total:.0f} % of "
+                              f"{self.total}) after {time.perf_counter() - self.t0:.1f} s\n")
             self.stream.flush()
 
 
@@ -195,16 +195,23 @@ class Checkpoint(Reporter):
 
 
 class ThermoLog(Reporter):
-    """The plates' work, reactions and displacements and the bond tallies in LAMMPS' own log
-    every ``every`` steps, for decks run by ``lmp`` (API runs write no log)."""
+    """The stress and strain the test defines (``STRESS``, ``STRAIN``), the plates' work,
+    reactions and displacements and the bond tallies in LAMMPS' own log every ``every`` steps,
+    for decks run by ``lmp`` (API runs write no log)."""
+
+    STRESS = f"v_{StressPeaks.VARIABLE}"
+    STRAIN = "v_lmpdem_strain_now"
 
     def __init__(self, every: int):
         self.every = every
 
     def commands(self, run):
-        thermo = ["step", "time"] + [f"f_{fid}[{k}]" for fid in PLATE_FIXES.values() for k in (1, 2, 4)]
+        top, bot = PLATE_FIXES["top"], PLATE_FIXES["bottom"]
+        strain = f"variable {self.STRAIN[2:]} equal (f_{top}[4]-f_{bot}[4])/{run.gauge.length!r}"
+        thermo = ["step", "time", self.STRESS, self.STRAIN]
+        thermo += [f"f_{fid}[{k}]" for fid in PLATE_FIXES.values() for k in (1, 2, 4)]
         thermo += run.laws.bond.thermo()
-        return [f"thermo_style custom {' '.join(thermo)}", "thermo_modify format float %.15g",
+        return [strain, f"thermo_style custom {' '.join(thermo)}", "thermo_modify format float %.15g",
                 f"thermo {self.every}"]
 
 
@@ -243,8 +250,6 @@ class StopBelowPeak(Reporter):
         self.reason = ""
 
     def commands(self, run):
-        from .observables import StressPeaks
-
         n = self.every
         broken = run.laws.bond.broken_expression()
         armed = f"*(({broken})>0)" if broken else ""

@@ -1,8 +1,9 @@
-"""The results file of a run (HDF5; schema: docs/results.md): its writer and its reader.
+"""The results file of a run (HDF5; schema: docs/results.md): its writer (its reader:
+``reader``).
 
 ``ResultsFile`` writes attributes, time series extended and flushed at every output (a killed
-run leaves everything up to the last flush readable), snapshots, and the broken-bond log; only
-rank 0 writes.  ``read`` returns everything in a file.  SI units.
+run leaves everything up to the last flush readable), snapshots, and the broken-bond log, each
+with its unit (``units``); only rank 0 writes.  SI units.
 """
 from __future__ import annotations
 
@@ -12,12 +13,12 @@ import os
 import shutil
 import tempfile
 import time
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import DiskFull, ParameterError
+from ..errors import DiskFull
+from .units import ATTRS, BREAKS, SERIES, SNAPSHOT
 
 SERIES_CHUNK = 256
 FLUSH_S = 1.0   # seconds of outputs a killed run may lose at most
@@ -89,6 +90,7 @@ class ResultsFile:
         self.f = h5py.File(self.path, "w")
         for k, v in attrs.items():
             self.f.attrs[k] = v if isinstance(v, (int, float, str, np.ndarray)) else json.dumps(v)
+        self.f.attrs["units"] = json.dumps(ATTRS)   # of the numeric attributes, those written later too
         self.series = self.f.create_group("series")
         self.snapshots = self.f.create_group("snapshots")
         self.breaks = self.f.create_dataset(
@@ -97,6 +99,7 @@ class ResultsFile:
                    ("x", "f8"), ("y", "f8"), ("z", "f8"), ("F_n", "f8"), ("F_s", "f8"),
                    ("energy", "f8")])
         self.breaks.attrs["mode_codes"] = json.dumps(MODE_CODE)
+        self.breaks.attrs["units"] = json.dumps(BREAKS)
         self.f.flush()
 
     def record(self, row: dict, new_breaks=()):
@@ -194,6 +197,8 @@ class ResultsFile:
                 ds = self._ds[key] = self.series.create_dataset(
                     key, shape=(n0,), maxshape=(None,), chunks=(SERIES_CHUNK,), dtype="f8",
                     fillvalue=np.nan, fletcher32=True)
+                if key in SERIES:   # a user's own observable has no entry
+                    ds.attrs["unit"] = SERIES[key]
             ds.resize((self.n,))
             ds[n0:self.n] = [row.get(key, np.nan) for row in self._rows]
         for key, ds in self._ds.items():
@@ -225,9 +230,12 @@ class ResultsFile:
         g = self.snapshots.require_group(f"{index:05d}")
         for k, v in attrs.items():
             g.attrs[k] = v
+        g.attrs["units"] = json.dumps({k: SNAPSHOT[k] for k in g.attrs if k in SNAPSHOT})
         for k, v in arrays.items():
-            g.create_dataset(k, data=v, compression="gzip", compression_opts=4,
-                             fletcher32=np.asarray(v).size > 0)
+            ds = g.create_dataset(k, data=v, compression="gzip", compression_opts=4,
+                                  fletcher32=np.asarray(v).size > 0)
+            if k in SNAPSHOT:
+                ds.attrs["unit"] = SNAPSHOT[k]
         self.f.flush()
 
     def _reopen(self, cp: dict):
@@ -292,106 +300,3 @@ class ResultsFile:
                 self.path.unlink()
                 self.kept_old = True
             self.path = self.final
-
-
-@dataclass
-class Results:
-    attrs: dict
-    series: dict
-    breaks: np.ndarray
-    snapshots: list
-
-    def __getitem__(self, key):
-        return self.series[key]
-
-    def require(self, path, what: str, keys=("step", "strain", "stress")) -> "Results":
-        """These results, if they hold output rows of ``keys``; else ParameterError (``what``
-        needs them)."""
-        missing = [k for k in keys if len(self.series.get(k, ())) == 0]
-        if missing:
-            raise ParameterError(f"{path}: no output rows ({', '.join(missing)} missing; status "
-                                 f"{self.attrs.get('status', 'incomplete')}): nothing to {what}")
-        return self
-
-
-def _open(path):
-    """An lmpdem results file, opened for reading; ParameterError naming the file otherwise."""
-    import h5py
-
-    p = Path(path)
-    if not p.is_file():
-        raise ParameterError(f"results file {str(p)!r} does not exist")
-    try:
-        # no file lock: the file may be open for writing by a run still going on
-        f = h5py.File(p, "r", locking=False)
-    except DAMAGE as exc:
-        raise ParameterError(f"{p}: not an HDF5 results file ({str(exc).split(',')[0]})") from None
-    try:
-        ours = "lmpdem_version" in f.attrs
-    except DAMAGE as exc:
-        f.close()
-        raise damaged(p, exc) from None
-    if not ours:
-        f.close()
-        raise ParameterError(f"{p}: not an lmpdem results file (no lmpdem_version attribute)")
-    return f
-
-
-#: what h5py raises on a damaged file (a checksum that fails, a broken B-tree, a bad header)
-DAMAGE = (OSError, KeyError, ValueError, RuntimeError, TypeError, IndexError)
-
-
-def damaged(path, exc) -> ParameterError:
-    """The one-line error for a results file whose bytes are damaged."""
-    text = str(exc).split("\n")[0][:160] or type(exc).__name__
-    return ParameterError(f"{path}: the results file is damaged ({text}); rerun it, or resume it "
-                          "from its checkpoint if it has one")
-
-
-def read(path) -> Results:
-    """Everything in a results file (also one of a run that was killed: up to its last flush);
-    ParameterError naming the file if it is damaged (every dataset carries a checksum)."""
-    f = _open(path)
-    try:
-        with f:
-            return _read(f)
-    except DAMAGE as exc:
-        raise damaged(path, exc) from None
-
-
-def _read(f) -> Results:
-    attrs = {}
-    for k, v in f.attrs.items():
-        if isinstance(v, bytes):
-            v = v.decode()
-        if isinstance(v, str) and v[:1] in "{[":
-            try:
-                v = json.loads(v)
-            except ValueError:
-                pass
-        attrs[k] = v.item() if isinstance(v, np.generic) else v
-    series = {k: np.array(f["series"][k]) for k in f["series"]} if "series" in f else {}
-    n = min((len(v) for v in series.values()), default=0)
-    series = {k: v[:n] for k, v in series.items()}
-    breaks = np.array(f["breaks"]) if "breaks" in f else np.zeros(0)
-    snaps = []
-    if "snapshots" in f:
-        for name in sorted(f["snapshots"]):
-            g = f["snapshots"][name]
-            snaps.append({"attrs": dict(g.attrs), **{k: np.array(g[k]) for k in g}})
-    return Results(attrs, series, breaks, snaps)
-
-
-def checkpoint_of(path) -> dict | None:
-    """The last checkpoint record of a results file (None if it has none)."""
-    with _open(path) as f:
-        raw = f.attrs.get("checkpoint")
-    if raw is None:
-        return None
-    try:
-        record = json.loads(raw)
-        if not isinstance(record, dict) or not {"step", "restart", "stage", "stage_done"} <= set(record):
-            raise ValueError("not a checkpoint record")
-        return record
-    except (ValueError, TypeError) as exc:
-        raise damaged(path, f"its checkpoint record: {exc}") from None

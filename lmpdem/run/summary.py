@@ -17,7 +17,9 @@ import math
 
 import numpy as np
 
-from .results import MODE_CODE, read
+from .results import MODE_CODE
+from .reader import read
+from .units import shown
 
 E_WINDOW = (0.10, 0.40)  # fractions of the first peak used for Young's modulus
 FIRST_PEAK_DROP = 0.05   # relative fall below the running maximum that marks the first peak
@@ -193,13 +195,19 @@ def _first_peak(s: dict, stress, strain, i1: int) -> dict:
 
 
 def format_summary(d: dict) -> str:
-    """The summary as aligned ``key: value`` lines."""
-    lines = []
+    """The summary for people: aligned ``key: value`` lines with units and engineering prefixes
+    (``units.shown``), strains and energy shares in %; stresses and strains as magnitudes, as
+    the first line says (``--json`` keeps the SI values of ``summary``)."""
+    lines = ["stresses and strains as magnitudes; --json: SI values, strains signed (tension positive)"]
     for k, v in d.items():
         if isinstance(v, float):
-            v = f"{v:.6g}"
+            v = shown(k, v)
+        elif isinstance(v, list) and all(isinstance(x, float) for x in v):
+            v = " .. ".join(shown(k, x) for x in v)
+        elif isinstance(v, dict) and k.startswith("energy_shares"):
+            v = ", ".join(f"{a} {b * 100:.3g} %" for a, b in v.items())
         elif isinstance(v, dict):
-            v = ", ".join(f"{a} {b:.3g}" for a, b in v.items())
+            v = ", ".join(f"{a} {shown(f'{k}.{a}', b)}" for a, b in v.items())
         lines.append(f"{k:>30}: {v}")
     return "\n".join(lines)
 

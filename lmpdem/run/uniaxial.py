@@ -21,15 +21,17 @@ from .._version import __version__
 from ..engine.deck import Deck, Resume, build
 from ..engine.laws import pick
 from ..engine.runtime import launch_rank
-from ..engine.settings import PARTICLE_STEPS_PER_S, Model, resolve_timestep
+from ..engine.settings import Model, one_core_seconds, resolve_timestep
 from ..engine.simulation import Simulation
 from ..errors import Interrupted, ParameterError
+from ..facts import Facts
 from ..specimen.builder import Specimen
 from .folder import RunFolder
 from .judge import judge
 from .signals import handle_sigterm, restore_sigterm
 from .loading import Gauge, UniaxialLoading, plate_commands, plate_velocity, uniaxial_stages, wall_springs
 from .output import LONG_RUN, STRESS_AREAS, RunOutput
+from .provenance import provenance
 from .observables import (Energies, Interactions, LateralStrain, PlateGauge, QuasiStatic, Snapshot,
                           StressPeaks)
 from .reporters import (AdaptiveRate, Checkpoint, DumpWriter, ProgressBar, SeriesWriter, SnapshotWriter,
@@ -62,6 +64,7 @@ class Run:
         self.snapshot = test.snapshot
         self.t0 = time.perf_counter() - wall0   # a resumed run goes on counting
         self._row = None
+        self.end = None   # how the run ended (status, stop_reason), set before the reporters finish
 
     def parts(self) -> list:
         return self.test.observables + self.test._parts()
@@ -97,7 +100,7 @@ class Run:
         return self._row
 
 
-class UniaxialTest:
+class UniaxialTest(Facts):
     def __init__(self, specimen: Specimen, loading: UniaxialLoading, model: Model = Model(),
                  output: RunOutput = RunOutput(), attrs: dict | None = None):
         self.specimen = specimen
@@ -191,7 +194,7 @@ class UniaxialTest:
                        f"{SAFE_TIMESTEP:g} the energy balance degrades): lower model.timestep_safety "
                        "or model.timestep")
         if self.total_steps > MANY_STEPS:
-            hours = self.scene.n_particles * self.total_steps / PARTICLE_STEPS_PER_S[self.scene.dimension] / 3600
+            hours = one_core_seconds(self.scene.dimension, self.scene.n_particles, self.total_steps) / 3600
             out.append(f"{self.total_steps:.3g} planned steps (more than {MANY_STEPS:.0e}), about "
                        f"{hours:.3g} h on one core: raise loading.strain_rate or model.density_scaling, "
                        "or lower loading.final_strain")
@@ -220,6 +223,15 @@ class UniaxialTest:
     def add_observable(self, observable) -> None:
         """Record the quantities of ``observable`` at every output (after the built-in ones)."""
         self.observables.append(observable)
+
+    def facts(self) -> list[tuple[str, str]]:
+        lo, n = self.loading, self.scene.n_particles
+        hours = one_core_seconds(self.scene.dimension, n, self.total_steps) / 3600
+        stop = f", stop below {lo.stop_fraction:g} x peak" if lo.stop_fraction > 0 else ""
+        return [("loading", f"{lo.mode} at {lo.strain_rate:g} /s to {lo.strain_limit * 100:.3g} %{stop}"),
+                ("grains", str(n)), ("bonds", str(self.scene.n_bonds)),
+                ("time step", f"{self.model.timestep * 1e9:.3g} ns"), ("steps", str(self.total_steps)),
+                ("planned", f"{hours * 3600:.0f} s on one core at most" if hours < 1 else f"{hours:.2f} h on one core at most")]
 
     def add_reporter(self, reporter) -> None:
         """Hand the output rows to ``reporter`` at its trigger (before the stop rule)."""
@@ -259,19 +271,24 @@ class UniaxialTest:
                for a in STRESS_AREAS},
             "dimension": self.scene.dimension, "n_particles": self.scene.n_particles,
             "n_bonds": self.scene.n_bonds, "output_every": self.every,
-            "specimen_stats": self.specimen.stats, "workdir": str(workdir), **self.attrs}
+            "specimen_stats": self.specimen.stats, "workdir": str(workdir), **provenance(self.scene), **self.attrs}
 
-    def run(self, h5path, resume: bool = False, folder: RunFolder | None = None) -> dict:
+    def run(self, h5path, resume: bool = False, folder: RunFolder | None = None,
+            overwrite: bool = False) -> dict:
         """Run the test into results file ``h5path`` (its run folder: ``h5path`` with suffix
         .run, locked for the run: ``run.folder.RunFolder``; the CLI passes the ``folder`` it
         locked before packing); returns the summary.  ``resume``: continue the run of that file from its last
         checkpoint.  However the run ends, the file says how (``status``: finished, stopped by
         the stop rule, failed with the error and its step, interrupted by SIGINT/SIGTERM; and
         ``untrustworthy`` where the run's own numbers say so: ``run.judge``); an exception is
-        raised again after the file is closed.  An older ``h5path`` is replaced only once the
-        new run has written its first outputs."""
+        raised again after the file is closed.  An existing ``h5path`` is refused unless
+        ``overwrite`` (or ``resume``), as ``lmpdem run`` refuses it without --overwrite; it is
+        replaced only once the new run has written its first outputs."""
         h5path = Path(h5path)
         own = folder is None
+        if own and h5path.exists() and not (overwrite or resume):
+            raise ParameterError(f"{h5path}: exists; pass overwrite=True to replace it (and its run folder "
+                                 f"{h5path.with_suffix('.run')}), resume=True to continue it, or choose another name")
         folder = (folder or RunFolder(h5path, rank=launch_rank())).open()
         try:
             return self._run(h5path, resume, folder)
@@ -321,6 +338,7 @@ class UniaxialTest:
 
     def _close(self, run, end: dict) -> None:
         wall = time.perf_counter() - run.t0
+        run.end = end
         for rep in self._parts():
             rep.finish(run)
         run.file.write_last()
@@ -337,7 +355,7 @@ class UniaxialTest:
 
     def _checkpoint(self, h5path, folder: RunFolder, deck_hash) -> dict:
         """The checkpoint to resume from, with the run folder's logs cut back to it."""
-        from .results import checkpoint_of, read
+        from .reader import checkpoint_of, read
 
         if self.laws.bond.no_resume:
             raise ParameterError(self.laws.bond.no_resume)

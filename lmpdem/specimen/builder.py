@@ -18,6 +18,7 @@ import numpy as np
 
 from .. import portable
 from ..errors import ParameterError, check_range
+from ..facts import Facts
 from ..params import check, param
 from .geometry import Outline
 from .grading import GradingCurve, Recipe, measure_coeff, snap_to_classes
@@ -91,17 +92,39 @@ class SpecimenSpec:
         return self.recipe.expected_count(self.grading, measure, mdim)
 
 
-@dataclass
-class Specimen:
+@dataclass(repr=False)
+class Specimen(Facts):
     spec: SpecimenSpec
     scene: Scene
     packing: Packing
     stats: dict
 
+    def facts(self) -> list[tuple[str, str]]:
+        o, st = self.spec.outline, self.stats
+        size = " x ".join(f"{v * 1e3:g}" for v in (o.width, o.height, o.depth)[:o.dimension])
+        return [("shape", f"{o.dimension}D {o.shape} {size} mm"),
+                ("grains", f"{st['n_particles']} ({st['n_specimen']} specimen, {st['n_plate']} plate)"),
+                ("bonds", str(st["n_bonds"])), ("coordination", f"{st['coordination']:.2f}"),
+                ("V_I", f"{st['volume_ratio']:.3f}")]
 
-def build_specimen(spec: SpecimenSpec, progress=None) -> Specimen:
+
+def roles_and_bonds(spec: SpecimenSpec, pk, radii) -> tuple[np.ndarray, np.ndarray]:
+    """Each grain's role (0 specimen; 1, 2 the bottom and top plate: the grains whose centres lie
+    within the plate thickness of a face) and the bonds of packing ``pk`` (every pair within
+    ``bond_range``, or the file's own bonds), plate-plate pairs left out."""
+    h = pk.positions[:, spec.outline.axis]
+    role = np.zeros(len(radii), dtype=np.int64)
+    if spec.plates.has_grains:
+        role[h <= spec.plate_t] = 1
+        role[h >= spec.outline.height - spec.plate_t] = 2
+    bonds = pairs_in_range(pk.positions, radii, spec.bond_range) if pk.bonds is None else pk.bonds
+    return role, bonds[~((role[bonds[:, 0]] > 0) & (role[bonds[:, 1]] > 0))]
+
+
+def build_specimen(spec: SpecimenSpec) -> Specimen:
     """The specimen of ``spec``: its packing generated (or taken from the cache), or read from
-    ``spec.source.file``, then phases, plates and bonds."""
+    ``spec.source.file``, then phases, plates and bonds.  A packing being made says how it goes
+    through logger "lmpdem" (INFO: ``logging.basicConfig(level=logging.INFO)`` shows it)."""
     o = spec.outline
     if spec.source.file:
         pk = read_packing(spec.source, o)
@@ -109,19 +132,11 @@ def build_specimen(spec: SpecimenSpec, progress=None) -> Specimen:
     else:
         d = spec.diameters()
         pk = pack(o, d, spec.phases.concrete if spec.phases.kind == "one" else spec.phases.aggregate,
-                  spec.packing, progress=progress)
+                  spec.packing)
     radii = 0.5 * d
     x = pk.positions
-    phase = spec.phases.assign(d)
-    h = x[:, o.axis]
-    role = np.zeros(len(d), dtype=np.int64)
-    if spec.plates.has_grains:
-        role[h <= spec.plate_t] = 1
-        role[h >= o.height - spec.plate_t] = 2
-    phase = np.where(role > 0, spec.phases.plate_phase, phase)
-    bonds = pairs_in_range(x, radii, spec.bond_range) if pk.bonds is None else pk.bonds
-    plate_a, plate_b = role[bonds[:, 0]] > 0, role[bonds[:, 1]] > 0
-    bonds = bonds[~(plate_a & plate_b)]
+    role, bonds = roles_and_bonds(spec, pk, radii)
+    phase = np.where(role > 0, spec.phases.plate_phase, spec.phases.assign(d))
     if isinstance(pk, ImportedPacking):
         check_overlaps(pk, radii, bonds, role, spec.source.max_overlap)
     scene = Scene(x, radii, spec.phases.materials, phase, bonds, ROLES, role, o.dimension,

@@ -18,6 +18,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import logging
 import math
 import os
 import time
@@ -27,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import portable
+from .. import portable, progress
 from ..engine.deck import Model
 from ..engine.runtime import launch_rank, launch_size
 from ..errors import LmpdemError, LmpdemWarning
@@ -38,6 +39,7 @@ from ..model.material import Material
 from ..model.scene import Scene
 
 PACKING_VERSION = 1  # bump when the algorithm changes: invalidates caches
+log = logging.getLogger(__name__)
 PROGRESS_EVERY_S = 5.0  # seconds between two progress messages of a long packing
 
 
@@ -149,9 +151,9 @@ def _settle_timestep(radii, material: Material, dimension: int, masses) -> float
 
 def pack(outline: Outline, diameters: np.ndarray, material: Material,
          settings: PackingSettings = PackingSettings(),
-         workdir=None, progress=None) -> Packing:
-    """Pack ``diameters`` [m] into ``outline`` (see module docstring).  ``progress``: called
-    with a message now and then while a packing is made (not when it comes from the cache)."""
+         workdir=None) -> Packing:
+    """Pack ``diameters`` [m] into ``outline`` (see module docstring).  While a packing is made
+    (not when it comes from the cache) logger "lmpdem.specimen.packing" says how it goes (INFO)."""
     diameters = np.asarray(diameters, dtype=float)
     key = _key(outline, diameters, material, settings)
     path = cache_dir() / f"{key}.npz"
@@ -161,7 +163,7 @@ def pack(outline: Outline, diameters: np.ndarray, material: Material,
             return cached
     if launch_size() > 1:
         return _pack_beside_mpi(outline, diameters, material, settings, path)
-    result = _settle(outline, diameters, material, settings, workdir, progress)
+    result = _settle(outline, diameters, material, settings, workdir)
     if settings.cache:
         _write_cache(path, result)
     return result
@@ -169,13 +171,17 @@ def pack(outline: Outline, diameters: np.ndarray, material: Material,
 
 class _Monitor:
     """Settled when the unbalanced force ratio falls below ``unbalanced_tol`` or the kinetic
-    energy below ``ke_tol`` of its peak (checked after the growth stages)."""
+    energy below ``ke_tol`` of its peak (checked after the growth stages).  Says how it goes: a
+    bar on a terminal or in a notebook (``progress``), else a log message now and then."""
 
-    def __init__(self, settings: PackingSettings, n_grow: int, progress):
-        self.settings, self.n_grow, self.progress = settings, n_grow, progress
+    def __init__(self, settings: PackingSettings, n_grow: int, max_steps: int):
+        self.settings, self.n_grow = settings, n_grow
         self.ke_max, self.unbalanced, self.said = 0.0, math.inf, time.perf_counter()
+        self.bar = progress.bar(max_steps, unit="step", unit_scale=True,
+                                bar_format="packing: {n_fmt} steps, {elapsed}{postfix}")
 
     def __call__(self, sim) -> bool:
+        self.bar.update(sim.step - self.bar.n)
         if sim.stage_index < self.n_grow:
             return False
         eng, st = sim.engine, self.settings
@@ -183,14 +189,16 @@ class _Monitor:
         self.ke_max = max(self.ke_max, ke)
         mean_contact = eng.global_scalar("lmpdem_fcontact")
         self.unbalanced = eng.global_scalar("lmpdem_fres") / mean_contact if mean_contact > 0 else 0.0
-        if self.progress and time.perf_counter() - self.said > PROGRESS_EVERY_S:
+        self.bar.set_postfix_str(f"unbalanced force ratio {self.unbalanced:.2e} -> {st.unbalanced_tol:g}", refresh=False)
+        if time.perf_counter() - self.said > PROGRESS_EVERY_S:
             self.said = time.perf_counter()
-            self.progress(f"settling the packing: step {sim.step}, unbalanced force ratio "
-                          f"{self.unbalanced:.2e} (settled below {st.unbalanced_tol:g})")
+            log.log(logging.DEBUG if not self.bar.disable else logging.INFO,
+                    "settling the packing: step %d, unbalanced force ratio %.2e (settled below %g)",
+                    sim.step, self.unbalanced, st.unbalanced_tol)
         return self.unbalanced < st.unbalanced_tol or (self.ke_max > 0 and ke < st.ke_tol * self.ke_max)
 
 
-def _settle(outline, diameters, material, settings, workdir, progress) -> Packing:
+def _settle(outline, diameters, material, settings, workdir) -> Packing:
     """Random placement of the shrunk particles, then growth and frictionless settling."""
     from ..engine.simulation import Simulation
     from .grading import measure_coeff
@@ -202,18 +210,20 @@ def _settle(outline, diameters, material, settings, workdir, progress) -> Packin
     c, p = measure_coeff(dim)
     vi = float(np.sum(c * portable.power(diameters, p))) / outline.measure()
     s0 = min(1.0, (phi0 / vi) ** (1.0 / dim))
-    if progress:
-        progress(f"placing {len(radii)} particles at random, then settling them (a packing of this "
-                 "size is made once and cached)")
+    log.info("placing %d particles at random, then settling them (a packing of this size is made once "
+             "and cached)", len(radii))
     pos = place(outline, s0 * radii, rng, settings.max_tries)
     n_grow = 0 if s0 >= 1.0 else int(math.ceil(math.log(1.0 / s0) / math.log(settings.growth_per_stage)))
     scene, model, stages, walls = _settling_program(outline, pos, radii, s0, n_grow, material, settings)
-    monitor = _Monitor(settings, n_grow, progress)
-    with Simulation(scene, model, stages, workdir=workdir, outputs=walls) as sim:
-        sim.observe(monitor, every=settings.check_every)
-        sim.run()
-        out = sim.engine.snapshot("x", "radius")
-        steps = sim.step
+    monitor = _Monitor(settings, n_grow, sum(s.steps for s in stages))
+    try:
+        with Simulation(scene, model, stages, workdir=workdir, outputs=walls) as sim:
+            sim.observe(monitor, every=settings.check_every)
+            sim.run()
+            out = sim.engine.snapshot("x", "radius")
+            steps = sim.step
+    finally:
+        monitor.bar.close()
     result = Packing(out["x"], out["radius"], monitor.unbalanced, steps)
     if dim == 2:
         result.positions[:, 2] = 0.0

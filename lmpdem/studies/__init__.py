@@ -12,15 +12,16 @@ from .sweep import Task, tasks
 
 
 def run_study(name: str, outdir, quick: bool = False, seeds: int = 1, jobs: int | None = None,
-              sets=(), values=(), vary: str | None = None, say=print) -> tuple[dict, list[Path]]:
+              sets=(), values=(), vary: str | None = None) -> tuple[dict, list[Path]]:
     """Run a named study (or, with ``vary``, a sweep of scene file ``name``), then write its
-    report into ``outdir``; returns each run's state and the report's files."""
+    report into ``outdir``; returns each run's state and the report's files (how the runs go:
+    logger "lmpdem.studies", INFO)."""
     from . import report, sweep
 
     s = custom(name, vary, sets) if vary else study(name, quick).only(values)
     extra = () if vary else tuple(sets)
     todo = tasks(s, outdir, seeds, extra)
-    states = sweep.run(todo, jobs, say)
+    states = sweep.run(todo, jobs)
     label = s.name + ("-quick" if quick else "")
     return states, report.write(s, todo[: len(s.points)], outdir, label)
 

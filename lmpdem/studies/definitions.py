@@ -10,17 +10,20 @@ horizontally), at the strain rates of ``RATE``.  SI units.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from importlib import resources
 from pathlib import Path
 
 from ..errors import ParameterError
 
-#: the folder of the paper's scene files (a checkout of lmpdem: inputs/ beside the package)
-INPUTS = Path(__file__).resolve().parents[2] / "inputs"
+#: the folder of the paper's scene files: package data (lmpdem/inputs links to the checkout's
+#: inputs/, whose files a wheel carries), resolved so that commands name the checkout's inputs/
+INPUTS = Path(str(resources.files("lmpdem") / "inputs")).resolve()
 
-#: strain rate [1/s] of every point but the strain-rate study's own: at the paper's counts these
-#: rates give E, peak and strain at peak within the measured scatter of the converged references
-#: (bench/report.md, runs cL_rate0.3 and tL_rate0.03: all three within 2.6 %, the dissipated
-#: energy after the peak within 10 %)
+#: strain rate [1/s] of every point but the strain-rate study's own.  Against the converged
+#: references at the paper's counts (bench/report.md, 2026-12-25): tension at 0.03 /s gives E
+#: -0.0 %, the peak -1.4 %; compression at 0.3 /s E -0.0 % but the peak +9.2 %, beyond the
+#: benchmark's 2 % (the peak of one packing moves by several % from rate to rate without a trend
+#: between 0.02 and 0.3 /s: the strain-rate study), within the packing spread (11 %)
 RATE = {"compression": 0.3, "tension": 0.03}
 #: the paper's grain counts (docs/specimens.md): sphere volume over a 3.2 mm layer, stresses
 #: over the same depth

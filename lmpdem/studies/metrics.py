@@ -26,7 +26,7 @@ KEYS = ("young_modulus", "peak_stress", "strain_at_peak", "first_peak_stress", "
 
 def run_metrics(path) -> dict:
     """The numbers of one results file (magnitudes: compression is positive here)."""
-    from ..run.results import read
+    from ..run.reader import read
     from ..run.summary import summary
 
     d = summary(path)
@@ -55,7 +55,7 @@ def run_metrics(path) -> dict:
 
 def curves(path) -> dict:
     """Strain [%] and stress [MPa] magnitudes, and every energy term [J], of a results file."""
-    from ..run.results import read
+    from ..run.reader import read
 
     s = read(path).series
     out = {"strain": np.abs(s["strain"]) * 100, "stress": np.abs(s["stress"]) / 1e6}

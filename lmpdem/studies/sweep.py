@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import os
 import signal
 import subprocess
@@ -20,10 +21,12 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from .. import progress
 from ..errors import LmpdemError
 from ..run.signals import handle_sigterm, restore_sigterm
 from .definitions import Point, Study
 
+log = logging.getLogger(__name__)
 #: settings every point runs with (no progress bar in a log file)
 FIXED = ("output.progress=false",)
 EXIT_USER = 2   # `lmpdem run`: the run was refused (e.g. a checkpoint of another deck)
@@ -58,7 +61,7 @@ class Task:
 
     def state(self) -> str:
         """'complete', 'resumable' (incomplete, with a checkpoint), 'incomplete' or 'missing'."""
-        from ..run.results import checkpoint_of, read
+        from ..run.reader import checkpoint_of, read
 
         if not self.path.is_file():
             return "missing"
@@ -103,18 +106,20 @@ def done_seeds(task: Task) -> list[Task]:
     return sorted(found, key=lambda t: t.seed)
 
 
-def run(todo: list[Task], jobs: int | None = None, say=print) -> dict[Task, str]:
+def run(todo: list[Task], jobs: int | None = None) -> dict[Task, str]:
     """Run the tasks that are not complete, ``jobs`` processes at a time (default: every
     core); returns each task's state afterwards.  Ctrl-C or SIGTERM stops every running point
     (each marks its file interrupted) and is raised again."""
     jobs = max(1, jobs or os.cpu_count() or 1)
     pending = [t for t in todo if t.state() != "complete"]
-    say(f"{len(todo) - len(pending)} of {len(todo)} runs complete already; {len(pending)} to run, "
+    log.info(f"{len(todo) - len(pending)} of {len(todo)} runs complete already; {len(pending)} to run, "
         f"{jobs} at a time")
     for t in pending:
         t.path.parent.mkdir(parents=True, exist_ok=True)
     running: dict[Task, tuple[subprocess.Popen, float, bool]] = {}
     n, started = len(pending), 0
+    # the whole sweep's time left, from the runs done so far (a terminal or a notebook only)
+    bar = progress.bar(n, unit="run", bar_format="study: {n}/{total} runs, {elapsed}<{remaining}")
     old = handle_sigterm()   # SIGTERM raises Interrupted here: the points are stopped below
     try:
         while pending or running:
@@ -122,7 +127,7 @@ def run(todo: list[Task], jobs: int | None = None, say=print) -> dict[Task, str]
                 t = pending.pop(0)
                 started += 1
                 resume = t.state() == "resumable"
-                say(f"[{started}/{n}] {t.point.mode}, {t.point.label}, seed {t.seed}"
+                log.info(f"[{started}/{n}] {t.point.mode}, {t.point.label}, seed {t.seed}"
                     + (" (resumed)" if resume else "") + f" -> {t.path.name}")
                 running[t] = (_start(t, resume), time.perf_counter(), resume)
             time.sleep(0.2)
@@ -133,8 +138,9 @@ def run(todo: list[Task], jobs: int | None = None, say=print) -> dict[Task, str]
                 if resumed and proc.returncode == EXIT_USER:   # refused: run it afresh
                     running[t] = (_start(t, False), time.perf_counter(), False)
                     continue
+                bar.update()
                 why = f": {t.error()}" if proc.returncode else ""
-                say(f"    {t.point.mode}, {t.point.label}, seed {t.seed}: {t.state()} "
+                log.info(f"    {t.point.mode}, {t.point.label}, seed {t.seed}: {t.state()} "
                     f"(exit {proc.returncode}) after {time.perf_counter() - t0:.0f} s{why}")
     except BaseException:
         for proc, _, _ in running.values():
@@ -143,6 +149,7 @@ def run(todo: list[Task], jobs: int | None = None, say=print) -> dict[Task, str]
             proc.wait()
         raise
     finally:
+        bar.close()
         restore_sigterm(old)
     return {t: t.state() for t in todo}
 

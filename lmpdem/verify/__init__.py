@@ -52,26 +52,34 @@ def _worker(args):
     return asdict(run_case(*args))
 
 
-def run_cases(names=None, bond_law: str = "plugin", isolate: bool = True) -> list[CaseResult]:
-    """Run cases; with ``isolate`` each in a fresh process (one LAMMPS instance per process)."""
+def iter_cases(names=None, bond_law: str = "plugin", isolate: bool = True):
+    """The cases' results, each as soon as it is known (an iterator); with ``isolate`` each case
+    runs in a fresh process (one LAMMPS instance per process).  Unknown names fail at once."""
     names = list(names or case_names())
-    for n in names:  # fail fast on unknown names
+    for n in names:
         if n not in case_names():
             run_case(n, bond_law)
-    if not isolate:
-        return [run_case(n, bond_law) for n in names]
+    return (run_case(n, bond_law) for n in names) if not isolate else _isolated(names, bond_law)
+
+
+def _isolated(names, bond_law):
     ctx = mp.get_context("spawn")
-    out = []
     with ctx.Pool(1, maxtasksperchild=1) as pool:
         for d in pool.imap(_worker, [(n, bond_law) for n in names]):
-            out.append(CaseResult(**d))
-    return out
+            yield CaseResult(**d)
+
+
+def run_cases(names=None, bond_law: str = "plugin", isolate: bool = True) -> list[CaseResult]:
+    """Run cases (``iter_cases``); the results in case order."""
+    return list(iter_cases(names, bond_law, isolate))
+
+
+def verdict(results: list[CaseResult]) -> str:
+    n_fail = sum(not r.passed for r in results)
+    return f"{len(results) - n_fail}/{len(results)} cases passed"
 
 
 def report(results: list[CaseResult], as_json: bool = False) -> str:
     if as_json:
         return json.dumps([asdict(r) for r in results], indent=2)
-    lines = [HEADER] + [r.row() for r in results]
-    n_fail = sum(not r.passed for r in results)
-    lines.append(f"{len(results) - n_fail}/{len(results)} cases passed")
-    return "\n".join(lines)
+    return "\n".join([HEADER] + [r.row() for r in results] + [verdict(results)])

@@ -18,7 +18,7 @@ import pytest
 
 from helpers import small_spec
 from lmpdem import Material, Model, PhaseModel, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
-from lmpdem.run import results
+from lmpdem.run import reader
 
 RATE = 0.2  # slow enough that the one-step break delay of the Python check moves the peak < 1 %
 pytestmark = pytest.mark.slow  # about 3 minutes: the Python check runs every step
@@ -52,7 +52,7 @@ def runs(tmp_path_factory):
                             Model(bond_law=law, damping=0.1, check_every=1),
                             RunOutput(progress=False, every=5))
         s = test.run(tmp / f"{law}.h5")
-        out[law] = (s, results.read(s["file"]).series)
+        out[law] = (s, reader.read(s["file"]).series)
     return out
 
 

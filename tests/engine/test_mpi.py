@@ -6,6 +6,7 @@ import sys
 import numpy as np
 import pytest
 
+from helpers import thermo
 from lmpdem.engine import runtime
 
 SCENE = """
@@ -29,19 +30,6 @@ final_strain = 5e-4
 [output]
 every = 50
 """
-
-
-def thermo(log):
-    """Thermo table of a LAMMPS log: header names and rows (last run only)."""
-    lines = log.read_text().splitlines()
-    start = max(i for i, ln in enumerate(lines) if ln.split()[:1] == ["Step"])
-    names = lines[start].split()
-    rows = []
-    for ln in lines[start + 1:]:
-        if ln.startswith("Loop time"):
-            break
-        rows.append([float(v) for v in ln.split()])
-    return names, np.array(rows)
 
 
 @pytest.mark.mpi

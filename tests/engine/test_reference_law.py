@@ -11,7 +11,7 @@ import pytest
 
 from helpers import small_spec
 from lmpdem import Model, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
-from lmpdem.run import results
+from lmpdem.run import reader
 
 STRAIN = 8e-4   # past the first breaks (the first at 4.3e-4), about 8 000 steps
 EVERY = 287     # the demo's output interval (a shorter one sees the start-up transient of both laws)
@@ -35,7 +35,7 @@ def runs(tmp_path_factory):
                             Model(bond_law=law, contact_law=contact, damping=0.08),
                             RunOutput(progress=False, every=EVERY))
         s = test.run(tmp / f"{key.replace('/', '_')}.h5")
-        out[key] = (s, results.read(s["file"]).series)
+        out[key] = (s, reader.read(s["file"]).series)
     return out
 
 

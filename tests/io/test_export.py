@@ -7,7 +7,7 @@ import subprocess
 import sys
 
 import pytest
-from helpers import ROOT
+from helpers import ROOT, thermo
 
 from lmpdem import Simulation
 from lmpdem.engine import runtime
@@ -72,3 +72,31 @@ def test_bpm_python_deck_reproduces_api(tmp_path, scene_file, overrides):
     assert before and after
     assert all(api[s] == lmp[s] for s in before)
     assert any(api[s] != lmp[s] for s in after)
+
+
+def test_a_uniaxial_deck_says_what_it_is_and_its_thermo_gives_the_apis_stress_and_strain(tmp_path):
+    """The header names the lmp that can load the plugin; lmp's thermo columns of stress and
+    strain are the API run's series at the same steps."""
+    import numpy as np
+
+    from lmpdem.io.export import DECK_NAME
+
+    scene = ROOT / "lmpdem" / "presets" / "demo_compression_2d.toml"
+    sets = ["output.progress=false", "loading.final_strain=0.0006", "loading.stop_fraction=0"]
+    spec = scenefile.load(scene, sets)
+    test = spec.uniaxial_test()
+    test.run(tmp_path / "api.h5")
+    series = __import__("lmpdem").read_results(tmp_path / "api.h5").series
+    path, _ = export_deck(test.deck(), tmp_path / "lmp", [scene])
+    text = path.read_text()
+    head = text.split("\nunits ", 1)[0].splitlines()
+    assert all(ln.startswith("#") for ln in head) and f"{runtime.lmp_executable()} -in {DECK_NAME}" in text
+    subprocess.run([str(runtime.lmp_executable()), "-in", DECK_NAME, "-log", "log.lammps", "-screen", "none"],
+                   cwd=path.parent, check=True)
+    names, rows = thermo(path.parent / "log.lammps")
+    table = dict(zip(names, rows.T))
+    at = np.isin(table["Step"], series["step"])
+    keep = np.isin(series["step"], table["Step"])
+    assert at.sum() > 10 and at.sum() == keep.sum()
+    np.testing.assert_allclose(table["v_lmpdem_stress_now"][at], series["stress"][keep], rtol=1e-12, atol=1e-6)
+    np.testing.assert_allclose(table["v_lmpdem_strain_now"][at], series["strain"][keep], rtol=1e-12, atol=1e-18)

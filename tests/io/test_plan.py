@@ -111,3 +111,24 @@ def test_packing_settings_that_never_end_are_refused(key):
         scenefile.load(DEMO, [key])
     with pytest.raises(ParameterError, match=name.replace(".", r"\.")):
         PackingSettings(**{name.split(".")[1]: float(value)})
+
+
+def test_plan_counts_an_imported_packings_bonds_and_ends_at_the_stop_rule(tmp_path):
+    """The bonds of an imported packing are counted, not estimated; with a stop rule the
+    planned steps are those to its expected end (the demo stops near 1.4 x its peak strain),
+    not to the final strain; the wall time is given in seconds and in hours."""
+    from lmpdem.io.packing_files import write_text
+
+    spec = scenefile.load(DEMO, ["output.progress=false"])
+    test = spec.uniaxial_test()
+    write_text(tmp_path / "p.txt", test.specimen.scene.positions, test.specimen.scene.radii)
+    imported = scenefile.load(DEMO, [f"import.file={tmp_path / 'p.txt'}"])
+    p = plan(imported)
+    assert p["expected_bonds"] == imported.uniaxial_test().scene.n_bonds and p["bonds_basis"].startswith("counted")
+    summary = test.run(tmp_path / "demo.h5")
+    assert summary["stop_reason"].startswith("stress below")
+    d = plan(spec)
+    assert d["planned_strain"] < d["final_strain"]
+    assert abs(d["planned_strain"] / abs(summary["final_strain"]) - 1) < 0.3, (d["planned_strain"], summary["final_strain"])
+    assert summary["steps"] <= d["steps"]    # the planned time step is a safe (smaller) bound
+    assert d["wall_time_s_1core"] == pytest.approx(3600 * d["wall_time_h_1core"])

@@ -1,4 +1,6 @@
 """Scene files: unknown keys, wrong types and out-of-range values are refused, naming the key."""
+import re
+
 import pytest
 from helpers import ROOT
 
@@ -32,6 +34,10 @@ def test_overrides(tmp_path):
 def test_docs_schema_is_current():
     doc = ROOT / "docs" / "schema.md"
     assert doc.read_text() == scenefile.schema_markdown(), "regenerate: lmpdem schema > docs/schema.md"
+    # every table row has its six cells: a '|' inside one (float | None) is escaped
+    rows = [ln for ln in doc.read_text().splitlines() if ln.startswith("| `")]
+    assert rows and all(len(re.split(r"(?<!\\)\|", ln)) == 8 for ln in rows), \
+        [ln for ln in rows if len(re.split(r"(?<!\\)\|", ln)) != 8][:3]
 
 
 def test_a_scene_file_and_the_python_api_build_the_same_deck(tmp_path):

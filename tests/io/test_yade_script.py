@@ -106,7 +106,7 @@ def test_cli_export_yade(tmp_path):
     out = subprocess.run([sys.executable, "-m", "lmpdem.cli", "export-yade", "s.toml", "-o", "y/case.py"],
                          capture_output=True, text=True, cwd=tmp_path)
     assert out.returncode == 0, out.stderr
-    assert "yade -n -x case.py" in out.stdout and "note: model.tension_break" in out.stdout
+    assert "yade -n -x -j1 case.py" in out.stdout and "note: model.tension_break" in out.stdout
     for name in ("case.py", "case_spheres.txt", "case_bonds.txt"):
         assert (tmp_path / "y" / name).is_file()
 

@@ -8,7 +8,7 @@ import pytest
 
 from helpers import ROOT
 from lmpdem.run import judge
-from lmpdem.run.results import read
+from lmpdem.run.reader import read
 
 SCENE = ROOT / "lmpdem" / "presets" / "demo_compression_2d.toml"
 

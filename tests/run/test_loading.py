@@ -5,7 +5,7 @@ import pytest
 
 from helpers import ROOT, compression_sampling, small_spec
 from lmpdem import ParameterError
-from lmpdem.run import results
+from lmpdem.run import reader
 from lmpdem.io import scenefile
 from lmpdem import Model
 from lmpdem import Plates, UniaxialLoading
@@ -19,7 +19,7 @@ def run(tmp_path, mode, plate_model, **out):
     loading, model = UniaxialLoading(mode, 1.0, strain, stop), Model(damping=damping)
     test = UniaxialTest(sp, loading, model, compression_sampling(sp, loading, model, RunOutput(progress=False, **out)))
     path = tmp_path / f"{mode}_{plate_model}.h5"
-    return test.run(path), results.read(path)
+    return test.run(path), reader.read(path)
 
 
 @pytest.mark.parametrize("mode, plate_model", [("compression", "grains"), ("compression", "rigid"),
@@ -119,7 +119,7 @@ def test_demo_softens_after_its_peak_like_the_paper(tmp_path):
 def test_the_strain_over_the_whole_height_or_between_the_plates(tmp_path):
     """output.strain_length: the gauge length L0 is H - 2 t_p (default) or H; the strain is the
     plates' relative displacement over it and the top plate moves at strain_rate x L0."""
-    from lmpdem.run.results import read
+    from lmpdem.run.reader import read
 
     sp = build_specimen(small_spec())
     H, t = sp.spec.outline.height, sp.spec.plate_t

@@ -11,7 +11,8 @@ import pytest
 from helpers import ROOT
 from lmpdem.errors import DiskFull
 from lmpdem.run import results
-from lmpdem.run.results import RESERVE, ResultsFile, read
+from lmpdem.run.results import RESERVE, ResultsFile
+from lmpdem.run.reader import read
 
 SCENE = ROOT / "lmpdem" / "presets" / "demo_compression_2d.toml"
 ROW = {"step": 0.0, "strain": 0.0, "stress": 0.0}

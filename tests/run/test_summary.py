@@ -83,7 +83,7 @@ def test_first_peak_does_not_depend_on_the_output_interval(tmp_path):
     assert a["peak_stress_every_step"] == b["peak_stress_every_step"] >= a["peak_stress"]
     assert abs(a["strain_at_first_peak"] - b["strain_at_first_peak"]) < 1e-9
     # over every step the first peak is at least what the dense outputs saw
-    from lmpdem.run.results import read
+    from lmpdem.run.reader import read
 
     s = read(tmp_path / "r23.h5").series
     assert a["first_peak_stress"] >= abs(s["stress"][first_peak(s["stress"])]) * (1 - 1e-12)

@@ -12,7 +12,8 @@ import pytest
 
 from helpers import compression_sampling, small_spec
 from lmpdem import Model, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
-from lmpdem.run import results
+from lmpdem.errors import ParameterError
+from lmpdem.run import reader
 from lmpdem.run.summary import summary
 
 
@@ -28,7 +29,7 @@ def run_small(tmp_path, mode, **kw):
                                RunOutput(progress=False, snapshots=(2e-4, 2.3e-3), **kw))
     test = UniaxialTest(sp, loading, Model(damping=damping), out)
     path = tmp_path / f"{mode}.h5"
-    return test.run(path), results.read(path)
+    return test.run(path), reader.read(path)
 
 
 @pytest.fixture(scope="module")
@@ -174,7 +175,7 @@ def test_killed_run_leaves_readable_file(tmp_path):
             time.sleep(2)
             if out.exists():
                 try:
-                    if len(results.read(out).series.get("step", [])) >= 20:
+                    if len(reader.read(out).series.get("step", [])) >= 20:
                         break
                 except Exception:
                     pass
@@ -184,7 +185,7 @@ def test_killed_run_leaves_readable_file(tmp_path):
     finally:
         if p.poll() is None:
             p.kill()
-    r = results.read(out)
+    r = reader.read(out)
     n = len(r.series["step"])
     assert n >= 20 and np.all(np.diff(r.series["step"]) > 0)
     assert summary(out)["complete"] is False
@@ -201,3 +202,17 @@ def test_bad_scene_refused_before_anything_runs(tmp_path):
                               str(tmp_path / "bad.h5")], capture_output=True, text=True)
         assert out.returncode == 2 and key in out.stderr, out.stderr
         assert not (tmp_path / "bad.h5").exists()
+
+
+def test_the_api_refuses_an_existing_results_file_as_the_cli_does(tmp_path):
+    """test.run(path) on an existing file is refused (naming overwrite=True) before anything
+    runs, and the file is untouched; overwrite=True replaces it."""
+    sp = build_specimen(small_spec("compression"))
+    loading = UniaxialLoading("compression", strain_rate=1.0, final_strain=2e-4)
+    test = UniaxialTest(sp, loading, Model(damping=0.08), RunOutput(progress=False, every=50))
+    path = tmp_path / "kept.h5"
+    path.write_bytes(b"a result of last week")
+    with pytest.raises(ParameterError, match="overwrite=True"):
+        test.run(path)
+    assert path.read_bytes() == b"a result of last week" and not path.with_suffix(".run").exists()
+    assert test.run(path, overwrite=True)["complete"]

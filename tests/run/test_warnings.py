@@ -1,6 +1,7 @@
 """Warnings before a run that cannot be trusted or will not finish, each naming the setting to
 change; `lmpdem run --strict` refuses to run instead."""
 import dataclasses
+import logging
 import subprocess
 import sys
 
@@ -49,12 +50,13 @@ def test_too_few_bonds_to_carry_load_is_named():
     assert not UniaxialTest(sp, UniaxialLoading(), Model(), RunOutput(progress=False)).warnings()
 
 
-def test_a_long_packing_says_how_it_is_going(monkeypatch):
+def test_a_long_packing_says_how_it_is_going_through_the_lmpdem_logger(monkeypatch, caplog):
     from lmpdem.specimen import packing
 
     monkeypatch.setattr(packing, "PROGRESS_EVERY_S", 0.0)
-    said = []
+    caplog.set_level(logging.INFO, logger="lmpdem")
     spec = small_spec(packing=packing.PackingSettings(seed=11, cache=False))
-    build_specimen(spec, progress=said.append)
+    build_specimen(spec)
+    said = [r.getMessage() for r in caplog.records if r.name.startswith("lmpdem")]
     assert said and all("settling the packing" in m or "placing" in m for m in said)
     assert any("unbalanced force ratio" in m for m in said)

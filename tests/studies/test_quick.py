@@ -18,7 +18,7 @@ def folder(tmp_path_factory):
 
 def quick(name, folder, **kw):
     """The report (JSON) of quick study ``name`` after running it."""
-    states, files = run_study(name, folder, quick=True, jobs=os.cpu_count(), say=lambda line: None, **kw)
+    states, files = run_study(name, folder, quick=True, jobs=os.cpu_count(), **kw)
     assert set(states.values()) == {"complete"}, states
     assert [f.suffix for f in files] == [".json", ".md", ".png"]
     return json.loads(files[0].read_text())

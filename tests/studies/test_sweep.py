@@ -2,6 +2,7 @@
 running point (its file says interrupted) and the next sweep continues it from its checkpoint
 (the demo scene, a few seconds a point)."""
 import json
+import logging
 import signal
 import subprocess
 import sys
@@ -11,7 +12,7 @@ import pytest
 
 from helpers import ROOT
 from lmpdem import read_results
-from lmpdem.run.results import checkpoint_of
+from lmpdem.run.reader import checkpoint_of
 from lmpdem.studies import custom, tasks
 from lmpdem.studies import sweep
 
@@ -21,16 +22,18 @@ DEMO = str(ROOT / "lmpdem" / "presets" / "demo_compression_2d.toml")
 SETS = ("loading.final_strain=0.001", "loading.stop_fraction=0")
 
 
-def test_complete_points_are_kept_and_a_cut_file_is_run_again(tmp_path):
+def test_complete_points_are_kept_and_a_cut_file_is_run_again(tmp_path, caplog):
+    caplog.set_level(logging.INFO, logger="lmpdem")
     todo = tasks(custom(DEMO, "model.damping=0.08,0.1", SETS), tmp_path)
-    lines = []
-    assert set(sweep.run(todo, jobs=2, say=lines.append).values()) == {"complete"}
+    assert set(sweep.run(todo, jobs=2).values()) == {"complete"}
+    lines = caplog.messages
     assert lines[0] == "0 of 2 runs complete already; 2 to run, 2 at a time"
     kept = todo[0].path.stat().st_mtime_ns
     todo[1].path.write_bytes(todo[1].path.read_bytes()[:1000])      # a kill during a write
     assert todo[1].state() == "incomplete"
-    lines = []
-    assert set(sweep.run(todo, jobs=2, say=lines.append).values()) == {"complete"}
+    caplog.clear()
+    assert set(sweep.run(todo, jobs=2).values()) == {"complete"}
+    lines = caplog.messages
     assert lines[0].startswith("1 of 2 runs complete already; 1 to run")
     assert todo[0].path.stat().st_mtime_ns == kept
     assert read_results(todo[1].path).attrs["status"] == "finished"
