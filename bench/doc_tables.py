@@ -245,8 +245,19 @@ def validation_cpu() -> str:
     return "\n".join(out)
 
 
+def validation_reproduce() -> str:
+    """Each documented run rerun by its command on another CPU (bench/reproduce.py)."""
+    d = _load("bench/results/reproduce.json")
+    out = ["| run | made on | rerun on | bonds | numbers compared | the same bit for bit |", "|---|---|---|---|---|---|"]
+    for cpu, m in d["machines"].items():
+        out += [f"| {name} | {r['committed_on']} | {cpu} | {r['n_bonds']} | {r['numbers_compared']} | "
+                f"{'yes' if r['identical'] else 'no: ' + ', '.join(r['differ'])} |" for name, r in m["runs"].items()]
+    return "\n".join(out)
+
+
 TABLES.update({"micro.runs": micro_runs, "micro.localization": micro_localization, "micro.other": micro_other,
-               "cracks.hypotheses": cracks_hypotheses, "validation.cpu": validation_cpu})
+               "cracks.hypotheses": cracks_hypotheses, "validation.cpu": validation_cpu,
+               "validation.reproduce": validation_reproduce})
 
 
 def studies_quick_summary() -> str:

@@ -6,23 +6,14 @@ it (relative to the repository root), when and on which commit it was measured, 
 (what limits it where it is missed)."""
 from __future__ import annotations
 
-import datetime as _dt
 import json
-import subprocess
 from pathlib import Path
 
 import compact_json
+from provenance import provenance
 
 HERE = Path(__file__).resolve().parent
 GOALS = HERE / "results" / "goals.json"
-
-
-def _commit() -> str:
-    try:
-        return subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], cwd=HERE, capture_output=True,
-                              text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return ""
 
 
 def load() -> dict:
@@ -34,8 +25,7 @@ def record(name: str, value: float, unit: str, goal: str, reached: bool, command
     """Add or replace goal ``name`` in goals.json (``goal``: the target as text, e.g. "< 60")."""
     goals = load()
     goals[name] = {"value": value, "unit": unit, "goal": goal, "reached": bool(reached), "command": command,
-                   "note": note, "measured": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
-                   "commit": _commit(), **extra}
+                   "note": note, **extra, "provenance": provenance()}
     GOALS.parent.mkdir(exist_ok=True)
     GOALS.write_text(compact_json.dumps(goals))
     return goals[name]

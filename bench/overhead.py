@@ -27,7 +27,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 
-import compact_json  # noqa: E402
+from provenance import write_result  # noqa: E402
 from bench_env import ENV  # noqa: E402
 import goals  # noqa: E402
 from lmpdem.engine import runtime  # noqa: E402
@@ -127,7 +127,7 @@ def main():
     data = {"case": {"scene": SCENE, "overrides": CASE}, "load_average": os.getloadavg(), "variants": rows}
     results = Path(a.results)
     results.mkdir(parents=True, exist_ok=True)
-    (results / "overhead.json").write_text(compact_json.dumps(data))
+    write_result("overhead", data, results)
     d = rows["default"]
     cmd = "python bench/overhead.py" + (" --quick" if a.quick else f" --repeats {a.repeats}")
     if results.resolve() == (HERE / "results").resolve() and not a.quick:

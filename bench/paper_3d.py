@@ -25,7 +25,7 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(HERE))
 
-import compact_json  # noqa: E402
+from provenance import write_result  # noqa: E402
 import goals  # noqa: E402
 from bench_env import ENV  # noqa: E402
 from lmpdem.engine import runtime  # noqa: E402
@@ -108,7 +108,7 @@ def main() -> None:
     figure({f"3D, 10 cm cube ({d3['n_particles']} spheres)": curve_of["3d"],
             f"2D, the paper's counts ({data['cases']['2d']['n_particles']} grains)": curve_of["2d"]},
            ROOT / "docs" / "figures" / "paper_3d_compression.png")
-    (HERE / "results" / "paper_3d.json").write_text(compact_json.dumps(data))
+    write_result("paper_3d", data)
     whole = d3["process_wall_s"] is not None
     hours = (d3["process_wall_s"] if whole else d3["wall_time_s"]) / 3600.0
     past = d3["final_over_peak"] <= PAST

@@ -36,7 +36,7 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(HERE))
 
-import compact_json  # noqa: E402
+from provenance import write_result  # noqa: E402
 from bench_env import ENV  # noqa: E402
 import goals  # noqa: E402
 from lmpdem.engine import runtime  # noqa: E402
@@ -192,8 +192,7 @@ def main() -> None:
     first = seq[0][1]
     data = {"case": {"scene": SCENE, "overrides": SETS, "atoms": first["atoms"], "steps": first["steps"]},
             "load_average": os.getloadavg(), "variants": rows}
-    (HERE / "results").mkdir(exist_ok=True)
-    (HERE / "results" / ("ranks_probes.json" if a.probes else "ranks.json")).write_text(compact_json.dumps(data))
+    write_result("ranks_probes" if a.probes else "ranks", data)
     for v, r in rows.items():
         print(f"{v:28s} {r['median_s']:7.2f} s  speed-up {r['speedup']:.2f}  efficiency {r['efficiency'] * 100:.1f} % "
               f"(runs {min(r['efficiency_paired']) * 100:.0f}-{max(r['efficiency_paired']) * 100:.0f} %)")

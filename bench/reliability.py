@@ -5,7 +5,6 @@
 Runs the demo scene (lmpdem/presets/demo_compression_2d.toml) at each timestep_safety (the time
 step as a fraction of the stability limit 2/omega_max) to half its peak and prints the largest
 energy balance error, the peak and E; writes bench/reliability.json."""
-import json
 import sys
 import tempfile
 from pathlib import Path

@@ -157,7 +157,7 @@ def goals_section(g: dict) -> list[str]:
     out = ["## Goals", "", "From `bench/results/goals.json` (each with the command that reproduces it).", "",
            "| goal | measured | target | reached | note | command |", "|---|---|---|---|---|---|"]
     for name, r in g.items():
-        val = "-" if r["value"] != r["value"] else f"{r['value']:.3g} {r['unit']}"
+        val = "-" if r["value"] is None or r["value"] != r["value"] else f"{r['value']:.3g} {r['unit']}"
         out.append(f"| {name} | {val} | {r['goal']} {r['unit']} | {'yes' if r['reached'] else '**no**'} | "
                    f"{r['note']} | `{r['command']}` |")
     return out + [""]
@@ -336,26 +336,38 @@ PORTABLE_SINCE = "2f3c149"
 
 
 def provenance_section(results: Path) -> list[str]:
-    """When each results file was last written (its last commit) and whether that was before
-    the machine-independent packings: a result made before them holds numbers of a packing
-    that another CPU does not rebuild."""
+    """Which code, on which date and CPU, made each results file (its ``provenance``, or each
+    record's; the last commit that wrote the file where it has none), and whether that code
+    predates the machine-independent packings: a result made before them holds numbers of a
+    packing that another CPU does not rebuild."""
     import subprocess
 
     def git(*args):
         return subprocess.run(["git", *args], cwd=HERE.parent, capture_output=True, text=True).stdout.strip()
 
+    def before(commit):
+        return subprocess.run(["git", "merge-base", "--is-ancestor", PORTABLE_SINCE, commit.split("+")[0]],
+                              cwd=HERE.parent, capture_output=True).returncode != 0
+
     out = ["## Where each result came from", "",
-           f"The last commit that wrote each results file; those written before {PORTABLE_SINCE} (the settling's",
+           f"The code (commit), date and CPU of each results file; those made before {PORTABLE_SINCE} (the settling's",
            "inputs through lmpdem.portable, docs/validation.md \"The same numbers on any machine\") hold runs on",
            "packings that another CPU does not rebuild bit for bit, and are to be rerun with the command of",
-           "their section.", "", "| file | last written by | date | before the machine-independent packings |",
-           "|---|---|---|---|"]
+           "their section.", "", "| file | made by | date | CPU | before the machine-independent packings |",
+           "|---|---|---|---|---|"]
     for f in sorted(results.glob("*.json")):
-        line = git("log", "-1", "--format=%h %ad", "--date=short", "--", str(f))
-        commit, date = (line.split() + ["", ""])[:2] if line else ("not committed", "")
-        before = bool(commit) and commit != "not committed" and \
-            subprocess.run(["git", "merge-base", "--is-ancestor", PORTABLE_SINCE, commit], cwd=HERE.parent).returncode != 0
-        out.append(f"| `{f.relative_to(HERE.parent)}` | {commit} | {date} | {'yes' if before else 'no'} |")
+        d = json.loads(f.read_text())
+        marks = [d["provenance"]] if "provenance" in d else \
+            [v["provenance"] for v in d.values() if isinstance(v, dict) and "provenance" in v]
+        if not marks:   # made before results carried their provenance
+            commit, date = (git("log", "-1", "--format=%h %ad", "--date=short", "--", str(f)).split() + ["", ""])[:2]
+            marks = [{"commit": commit, "date": date, "cpu": "not recorded"}]
+        rows = sorted({(m["commit"][:7], m["date"][:10], m["cpu"]) for m in marks}, key=lambda r: r[1])
+        old = [r for r in rows if r[0] and before(r[0])]
+        commit, date, cpu = rows[-1]
+        what = f"`{commit}`" + (f" (and {len(rows) - 1} more)" if len(rows) > 1 else "")
+        out.append(f"| `{f.relative_to(HERE.parent)}` | {what} | {date} | {cpu} | "
+                   f"{'yes' if len(old) == len(rows) else f'{len(old)} of {len(rows)}' if old else 'no'} |")
     return out + [""]
 
 

@@ -25,7 +25,7 @@ PY = str(ROOT / ".venv" / "bin" / "python")
 RESULTS = HERE / "results"
 sys.path.insert(0, str(HERE))
 
-import compact_json  # noqa: E402
+from provenance import write_result  # noqa: E402
 from bench_env import ENV  # noqa: E402
 import goals  # noqa: E402
 import speed_error  # noqa: E402
@@ -65,7 +65,7 @@ def part_yade(quick: bool, jobs: int) -> None:
     d = json.loads(full.read_text())
     full.unlink()
     keep = {k: d[k] for k in ("started", "command", "machine", "git", "yade", "params", "summary", "ratios")}
-    (results_dir(quick) / "yade.json").write_text(compact_json.dumps(keep))
+    write_result("yade", keep, results_dir(quick))
     if not quick:
         yade_goal(keep)
 

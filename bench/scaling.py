@@ -27,7 +27,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 
-import compact_json  # noqa: E402
+from provenance import write_result  # noqa: E402
 import ranks  # noqa: E402
 from bench_env import ENV  # noqa: E402
 
@@ -118,7 +118,7 @@ def write(rows: list[dict], nsteps: int, load) -> None:
                 "node_h_at_efficiency_flat": {f"{e:g}": flat_h / (NODE * e) for e in (1.0, 0.7, 0.5)},
                 "memory_GB": fits["run_peak_rss_MB"]["prefactor"] * PAPER ** fits["run_peak_rss_MB"]["exponent"] / 1024}}
     (HERE / "results").mkdir(exist_ok=True)
-    (HERE / "results" / "scaling.json").write_text(compact_json.dumps(data))
+    write_result("scaling", data)
     print(json.dumps({"fits": fits, "projection": data["projection"]}, indent=1))
 
 

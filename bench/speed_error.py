@@ -27,7 +27,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 
-import compact_json  # noqa: E402
+from provenance import write_result  # noqa: E402
 from bench_env import ENV  # noqa: E402
 from lmpdem import read_results  # noqa: E402
 from lmpdem.model.timestep import DEFAULT_SAFETY  # noqa: E402
@@ -221,7 +221,7 @@ def main():
     results = Path(a.results)
     results.mkdir(parents=True, exist_ok=True)
     data = collect(runs)
-    (results / "speed_error.json").write_text(compact_json.dumps(data))
+    write_result("speed_error", data, results)
     for name, r in data["runs"].items():
         if "E" in r:
             err = r.get("error", {})
