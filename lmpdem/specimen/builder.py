@@ -25,10 +25,9 @@ from .grading import GradingCurve, Recipe, measure_coeff, snap_to_classes
 from .imported import ImportedPacking, PackingSource, check_overlaps, read_packing
 from .packing import Packing, PackingSettings, pack
 from ..model.phases import PhaseModel
-from .plates import Plates
+from .plates import ROLES, Plates
 from ..model.scene import Scene, pairs_in_range, touching_pairs
 
-ROLES = ("specimen", "plate_bottom", "plate_top")
 MEASURES_2D = ("area", "layer")
 
 

@@ -16,6 +16,8 @@ from ..errors import ParameterError
 from ..params import check, param
 
 PLATE_MODELS = ("grains", "rigid", "wall")
+#: the roles of a specimen's grains: the concrete and the grain layers of the two plates
+ROLES = ("specimen", "plate_bottom", "plate_top")
 
 
 @dataclass(frozen=True)
@@ -52,8 +54,6 @@ class Plates:
         packing) would run to its end with no load on it."""
         if not self.has_grains:
             return
-        from .builder import ROLES
-
         empty = [r for r in ROLES[1:] if r not in scene.roles or not len(scene.indices(r))]
         if empty:
             raise ParameterError(f"the specimen has no grains in {' or '.join(empty)} (no grain "
