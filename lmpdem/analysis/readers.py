@@ -130,10 +130,11 @@ def load(path) -> Record:
                              f"run it with {SNAPSHOT_HINT}")
     dim = int(r.attrs.get("dimension", 2))
     grading = r.attrs.get("scene", {}).get("grading", {}) if isinstance(r.attrs.get("scene"), dict) else {}
-    d = 2 * r.snapshots[0]["radius"][r.snapshots[0]["role"] == 0]
+    snaps = list(r.snapshots)   # each read from the file once
+    d = 2 * snaps[0]["radius"][snaps[0]["role"] == 0]
     d50 = float(grading.get("d50", np.median(d)))
     d_min = float(grading.get("d_min", d.min()))
-    frames = [frame(s, dim) for s in r.snapshots]
+    frames = [frame(s, dim) for s in snaps]
     return Record(str(path), r.attrs, r.series, r.breaks, frames, dim, d50, d_min)
 
 

@@ -63,11 +63,12 @@ def snapshot_universe(path, dimension: int | None = None):
     if not r.snapshots:
         raise ParameterError(f"{path} holds no snapshots: run it with output.snapshots = [...]")
     dim = int(dimension or r.attrs.get("dimension", 2))
-    u, order = _topology(r.snapshots[0])
-    coords = np.array([s["x"][np.argsort(s["id"])] for s in r.snapshots])
-    vels = np.array([s["v"][np.argsort(s["id"])] for s in r.snapshots])
+    snaps = list(r.snapshots)   # each read from the file once
+    u, order = _topology(snaps[0])
+    coords = np.array([s["x"][np.argsort(s["id"])] for s in snaps])
+    vels = np.array([s["v"][np.argsort(s["id"])] for s in snaps])
     data = []
-    for s in r.snapshots:
+    for s in snaps:
         o = np.argsort(s["id"])
         d = {k: float(s["attrs"][k]) for k in ("strain", "stress")}
         d["time_s"] = float(s["attrs"]["time"])     # MDAnalysis' ts.time counts frames here

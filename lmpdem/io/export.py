@@ -31,19 +31,21 @@ def export_deck(deck: Deck, directory, inputs=()) -> tuple[Path, str]:
         check_file_target(out / name, inputs)
     write_files(deck, out)
     replace_file(out / PLUGIN_FILE, plugin_path().read_bytes())
-    path = replace_file(out / DECK_NAME, (header(deck, inputs) + deck.text()).encode())
+    text = deck.text()
+    path = replace_file(out / DECK_NAME, (header(deck, text, inputs) + text).encode())
     return path, deck.meta.laws.bond.export(out)
 
 
-def header(deck: Deck, inputs=()) -> str:
+def header(deck: Deck, text: str, inputs=()) -> str:
     """The comment lines above the commands: where the deck came from, what its thermo columns
-    are, and which ``lmp`` runs it (only the lammps wheel's, the one the plugin was built for)."""
+    are (when ``text``, the deck's commands, has them), and which ``lmp`` runs it (only the lammps
+    wheel's, the one the plugin was built for)."""
     from ..run.reporters import ThermoLog
 
     made = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
     lines = [f"# lmpdem {__version__} deck, written {made}" + (f" from {inputs[0]}" if inputs else ""),
              f"# {deck.meta.n_particles} particles, {deck.meta.n_bonds} bonds; SI units (m, kg, s, N, Pa, J)"]
-    if ThermoLog.STRESS in deck.text():
+    if ThermoLog.STRESS in text:
         lines += [f"# thermo columns: {ThermoLog.STRESS} = the axial stress [Pa], the mean of the two plates'",
                   "#   reactions over the gauge area (tension positive); "
                   f"{ThermoLog.STRAIN} = the plates' relative",

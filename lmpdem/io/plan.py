@@ -171,9 +171,9 @@ def plan(spec) -> dict:
     out = spec.output()
     gauge = Gauge.of(o, sp.plate_t, out.depth_2d or g.d50, out.stress_area, out.strain_length)
     lo = spec.loading()
-    strain = lo.strain_limit
-    if lo.stop_fraction > 0:   # the stop rule ends the run after the peak
-        strain = min(strain, STOP_OVER_PEAK[lo.mode] * expected_peak_strain(lo.mode, sp.phases.materials[:-1]))
+    peak = expected_peak_strain(lo.mode, sp.phases.materials[:-1])
+    # the stop rule ends the run after the peak
+    strain = min(lo.strain_limit, STOP_OVER_PEAK[lo.mode] * peak) if lo.stop_fraction > 0 else lo.strain_limit
     steps = strain / (lo.strain_rate * dt) if dt > 0 else math.inf
     steps = int(round(steps)) if math.isfinite(steps) else math.inf
     wall_s = one_core_seconds(dim, n, steps)
@@ -194,9 +194,8 @@ def plan(spec) -> dict:
         "strain_rate": lo.strain_rate,
         "final_strain": lo.strain_limit,
         "planned_strain": strain,
-        "planned_strain_basis": "the stop rule's expected end: STOP_OVER_PEAK x the expected peak strain "
-                                f"{expected_peak_strain(lo.mode, sp.phases.materials[:-1]):.3g}" if strain < lo.strain_limit
-                                else "the final strain",
+        "planned_strain_basis": f"the stop rule's expected end: STOP_OVER_PEAK x the expected peak strain {peak:.3g}"
+                                if strain < lo.strain_limit else "the final strain",
         "plate_velocity_m_s": lo.sign * lo.strain_rate * gauge.length,
         "steps": steps,
         "memory_MB": (n * BYTES_PER_PARTICLE + n_bonds * BYTES_PER_BOND) / 1e6,

@@ -10,7 +10,6 @@ simulation, the results file, the row of the current step).
 from __future__ import annotations
 
 import sys
-import time
 
 from .. import progress
 from ..engine.deck import Resume
@@ -122,7 +121,6 @@ class ProgressBar(Reporter):
         # the time left count only the steps of this process
         self.bar = progress.bar(self.total, step, self.stream, unit="step", unit_scale=True,
                                 bar_format="{percentage:3.0f}%|{bar}| {elapsed}<{remaining} {rate_fmt}{postfix}")
-        self.t0 = time.perf_counter()
 
     def report(self, run, row):
         if run.rank != 0:
@@ -138,13 +136,13 @@ class ProgressBar(Reporter):
     def finish(self, run):
         if self.bar is None:
             return
-        shown = not self.bar.disable
+        shown, elapsed = not self.bar.disable, self.bar.format_dict["elapsed"]
         self.bar.close()
         end = run.end
         if shown and end:
             how = end["status"] + (f" ({end['stop_reason']})" if end["status"] == "stopped" else "")
             self.stream.write(f"{how} at step {self.bar.n} ({100 * self.bar.n / self.total:.0f} % of "
-                              f"{self.total}) after {time.perf_counter() - self.t0:.1f} s\n")
+                              f"{self.total}) after {elapsed:.1f} s\n")
             self.stream.flush()
 
 
