@@ -232,10 +232,12 @@ def _add_study_parser(sub) -> None:
 
 
 def _demo(args) -> int:
-    from .demo import run_demo
-    from .io.outputs import check_folder_target
+    from .demo import RESULTS_NAME, run_demo
+    from .io.outputs import check_folder_target, check_output
 
-    return run_demo(check_folder_target(args.output), overwrite=args.overwrite)
+    out = check_folder_target(args.output)
+    check_output(out / RESULTS_NAME, overwrite=args.overwrite)   # refused as `lmpdem run` refuses it
+    return run_demo(out, overwrite=args.overwrite)
 
 
 def _schema(args) -> int:

@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 DEMO_SCENE = Path(__file__).resolve().parent / "presets" / "demo_compression_2d.toml"
+RESULTS_NAME = "demo.h5"   # in the output folder
 
 
 def run_demo(output: Path, scene_file: Path = DEMO_SCENE, overwrite: bool = False) -> int:
@@ -18,7 +19,7 @@ def run_demo(output: Path, scene_file: Path = DEMO_SCENE, overwrite: bool = Fals
     output.mkdir(parents=True, exist_ok=True)
     spec = scenefile.load(scene_file)
     test = spec.uniaxial_test()
-    h5 = output / "demo.h5"
+    h5 = output / RESULTS_NAME
     try:
         summary = test.run(h5, overwrite=overwrite)
     except (KeyboardInterrupt, Interrupted) as exc:   # the file says so: name it

@@ -396,3 +396,10 @@ def test_verify_prints_each_row_as_its_case_finishes():
     assert time.perf_counter() - t_first > 0.3 and p.returncode == 0
     assert header.startswith("case") and first.startswith("normal_stiffness_unbonded") and "PASS" in first
     assert rest.splitlines()[-1] == "2/2 cases passed"
+
+
+def test_demo_refuses_to_replace_an_earlier_demo_unless_told(tmp_path):
+    (tmp_path / "demo.h5").write_text("last week's demo")
+    out = lmpdem("demo", "-o", str(tmp_path))
+    assert out.returncode == 2 and "--overwrite" in out.stderr and out.stderr.count("\n") == 1, out.stderr
+    assert (tmp_path / "demo.h5").read_text() == "last week's demo"
