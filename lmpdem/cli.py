@@ -241,7 +241,7 @@ def _demo(args) -> int:
 
 
 def _schema(args) -> int:
-    from .io.scenefile import schema_markdown
+    from .io.schema import schema_markdown
 
     print(schema_markdown(), end="")
     return 0

@@ -64,10 +64,6 @@ def check_positive(name: str, value, unit: str = "") -> float:
     return check_range(name, value, lo=0.0, lo_open=True, unit=unit)
 
 
-def check_nonnegative(name: str, value, unit: str = "") -> float:
-    return check_range(name, value, lo=0.0, unit=unit)
-
-
 def check_int(name: str, value, lo: int | None = None, hi: int | None = None) -> int:
     if isinstance(value, bool) or not isinstance(value, (int,)) and not (
             isinstance(value, float) and value.is_integer()):

@@ -7,10 +7,10 @@ A rank needs a ghost copy of atom j when it owns a partner i of j: a contact can
 while it exists (it breaks in tension at a stretch of micrometres; a sliding bond ends once its
 grains part).  One reach for every atom is set by the largest pair, so with radii spanning a
 factor of 12 every small grain within two large radii of a rank's boundary is sent each step.
-Collections of grains by diameter (bounds doubling from the smallest) give each its own reach:
-on the paper's grading 39 % fewer ghosts and Comm 0.77 -> 0.59 s of a 6.6 s 2-rank loop
-(bench/plugin_speed.md, "Ghost atoms by size").  Run on one rank, nothing is communicated and
-the lists hold the same pairs."""
+Collections of grains by diameter (bounds doubling from the smallest) give each its own reach,
+so on the paper's grading a rank holds fewer ghosts and communicates less (bench/plugin_speed.md,
+"Ghost atoms by size", measures it).  Run on one rank, nothing is communicated and the lists
+hold the same pairs."""
 from __future__ import annotations
 
 import math

@@ -85,10 +85,6 @@ class Engine:
         if not line.startswith(("run ", "bond_coeff ")):
             self._setup_done = False  # anything else may need LAMMPS' init/setup again
 
-    def commands(self, lines) -> None:
-        for line in lines:
-            self.command(line)
-
     def run(self, steps: int, where: str = "") -> None:
         """Advance ``steps`` steps; setup only when something changed since the last run."""
         if steps <= 0 and self._setup_done:
@@ -120,10 +116,6 @@ class Engine:
         return float(self.lmp.extract_global("atime"))
 
     @property
-    def dt(self) -> float:
-        return float(self.lmp.extract_global("dt"))
-
-    @property
     def nprocs(self) -> int:
         return int(self.lmp.extract_setting("world_size"))
 
@@ -152,9 +144,6 @@ class Engine:
             a = np.ctypeslib.as_array(self.lmp.gather_atoms(name, dtype, count))
             out[name] = a.reshape(n, count) if count > 1 else a.copy()
         return out
-
-    def ids(self) -> np.ndarray:
-        return np.sort(np.array(self.lmp.numpy.extract_atom("id")))
 
     def local_array(self, compute_id: str) -> np.ndarray:
         """Local array (rows: bonds/pairs) of a compute; empty (0, k) if none.  Under MPI the

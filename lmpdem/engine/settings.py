@@ -12,8 +12,8 @@ from .laws import BOND_LAWS, CONTACT_LAWS, default_contact
 #: one core's throughput with the plugin law, as the benchmark measured it (bench/report.md;
 #: tests/engine/test_settings.py holds these to its files): 2D the median particle-steps/s of the
 #: paper-count speed-against-error runs, whole processes two at a time (bench/results/
-#: speed_error.json, cases cL and tL, 2026-12-25); 3D the time per step A N^b fitted over 6 021 to
-#: 124 838 spheres (bench/results/scaling.json, 2026-12-18), no faster than at its smallest size
+#: speed_error.json, cases cL and tL); 3D the time per step A N^b fitted over the sizes of
+#: bench/results/scaling.json, no faster than at its smallest size
 THROUGHPUT_2D = 5.23e6
 STEP_TIME_3D = (1.2367e-08, 1.2937, 6021)
 

@@ -13,17 +13,18 @@ Documented limits (``limit_warnings``): beyond any of them ``lmpdem plan`` warns
 keys to change, and ``lmpdem run`` refuses without ``--force``, before anything is allocated:
 
 * ``MAX_STEPS`` planned loading steps: 1e9, 20 x the count at which a run already warns
-  (``run.uniaxial.MANY_STEPS``, 5e7: the paper's 2D compression plans 6.8e7) and half of what
-  LAMMPS runs in one command (2^31 - 1); 1e-6 /s on the demo gives 2e11.
-* ``MAX_WALL_H`` hours on one core at the measured throughput: 100 h, four days
-  (the paper's three-phase 2D compression plans 40 h, its 3D cube at 1e-3 /s 2 300 h); beyond,
+  (``run.uniaxial.MANY_STEPS``, 5e7, about what the paper's 2D compression plans) and half of
+  what LAMMPS runs in one command (2^31 - 1); what the paper's scenes and the demo at 1e-6 /s
+  plan: bench/notes.md.
+* ``MAX_WALL_H`` hours on one core at the measured throughput: 100 h, four days, more than
+  the paper's 2D specimens plan and less than its 3D cube at 1e-3 /s (bench/notes.md); beyond,
   raise the strain rate or the density scaling, or use MPI ranks deliberately.
 * ``MAX_MEMORY_FRACTION`` of this machine's RAM (``machine_ram_bytes``: /proc/meminfo, else
   sysconf, else ``FALLBACK_RAM_BYTES``): 0.5, as building a specimen (packing, bonding, the
   time step) holds copies beside the resident run the estimate counts.
 * ``MAX_PARTICLES``: 1e6, 7x the paper's 3D specimen (about 150 000); the packing alone
-  (random placement about 1 400 grains/s in Python, measured; settling up to about 5e4 steps)
-  takes hours beyond it, which the wall time of the loading does not count.
+  (random placement in Python, bench/notes.md; settling up to about 5e4 steps) takes hours
+  beyond it, which the wall time of the loading does not count.
 * ``PLAUSIBLE`` material values (contact modulus, grain density): ranges wider than any
   material (E_c 1 MPa .. 10 TPa: rubber-like .. beyond diamond's 1.2 TPa; density 100 ..
   25 000 kg/m^3: foams .. osmium); a value outside is a wrong unit or a typo (E_c = 1e30 passes

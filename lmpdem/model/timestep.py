@@ -218,7 +218,7 @@ def network_limit(scene, ground=None) -> StabilityLimit:
     if len(pairs) == 0 and ground is None:
         return StabilityLimit(0.0, True)
     ra, rb = scene.radii[pairs[:, 0]], scene.radii[pairs[:, 1]]
-    # per phase pair, not per particle pair (a Python call per pair took minutes for millions)
+    # per phase pair, not per particle pair: a Python call per pair is slow for millions of pairs
     n_ph = len(scene.phases)
     table = [[scene.interactions(i, j) for j in range(n_ph)] for i in range(n_ph)]
     e_c = np.array([[it.E_c for it in row] for row in table], dtype=float)

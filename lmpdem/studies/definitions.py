@@ -235,7 +235,7 @@ def study(name: str, quick: bool = False) -> Study:
 
 def parse_vary(text: str) -> tuple[str, list]:
     """``section.key=v1,v2,...`` -> (key, values); values in TOML syntax (bare words are strings)."""
-    from ..params import parse_override
+    from ..io.overrides import parse_override
 
     key, _, raw = (x.strip() for x in text.partition("="))
     parts = key.split(".")

@@ -1,19 +1,13 @@
-"""Writes tests/data/renovation_reference.npz: the stress-strain curves (and energies, lateral
+"""Writes tests/data/reference_curves.npz: the stress-strain curves (and energies, lateral
 strain) and break logs of a small 2D and a small 3D compression, the reference that
 tests/run/test_reference_runs.py holds every later version to, bit for bit.  Rerun this only
-when a change of the dynamics is intended, and say so in the commit.
+when a change of the dynamics is intended, and say so in the commit message.
 
 The runs start from packings frozen in tests/data/reference_<case>.txt (x y z r, exact), not
-from a packing generated at test time: the first reference, written on an Intel Xeon before the
-architecture renovation (issue 10), failed on an AMD EPYC (no AVX-512) with the code unchanged,
-its first difference at step 0 of the run, so in the generated packing (suspected, not
-confirmed: NumPy's vectorised power/exp/log, which the grading uses, differ in the last bits
-between CPU feature levels).  That was confirmed on 2026-12-21 on an AMD EPYC with AVX-512,
-where this reference (written by main at 4a1b548 from those files, on an EPYC without AVX-512)
-failed as well and passed with NumPy's AVX-512 kernels switched off
-(NPY_DISABLE_CPU_FEATURES="X86_V4 AVX512_ICL"): the masses, r**3 through NumPy's power, differed
-in the last bit.  They now go through lmpdem.portable (the C library's pow, what NumPy uses
-without AVX-512), and the reference passes on both CPUs unchanged.
+from a packing generated at test time, so that the reference holds the dynamics alone: a
+generated packing follows the last bits of the math behind the grading and the masses, which
+NumPy's kernels compute differently on different CPUs (docs/reliability.md, "The same bits on
+every CPU"; lmpdem.portable and tests/test_portable.py keep packings the same everywhere).
 
     .venv/bin/python tests/data/make_reference.py [--freeze]   (--freeze: new packings first)
 """
@@ -62,4 +56,4 @@ if __name__ == "__main__":
             r = run_case(name, wd)
             out.update({f"{name}_{k}": r.series[k] for k in KEYS})
             out[f"{name}_breaks"] = r.breaks
-    np.savez_compressed(HERE / "renovation_reference.npz", **out)
+    np.savez_compressed(HERE / "reference_curves.npz", **out)

@@ -21,7 +21,7 @@ from lmpdem import Material, Model, PhaseModel, RunOutput, UniaxialLoading, Unia
 from lmpdem.run import reader
 
 RATE = 0.2  # slow enough that the one-step break delay of the Python check moves the peak < 1 %
-pytestmark = pytest.mark.slow  # about 3 minutes: the Python check runs every step
+pytestmark = pytest.mark.slow  # the Python check runs every step
 
 
 def without_overlaps(sp):

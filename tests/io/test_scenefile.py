@@ -5,7 +5,7 @@ import pytest
 from helpers import ROOT
 
 from lmpdem import ParameterError
-from lmpdem.io import scenefile
+from lmpdem.io import scenefile, schema
 
 
 def test_unknown_key_wrong_type_out_of_range(tmp_path):
@@ -33,7 +33,7 @@ def test_overrides(tmp_path):
 
 def test_docs_schema_is_current():
     doc = ROOT / "docs" / "schema.md"
-    assert doc.read_text() == scenefile.schema_markdown(), "regenerate: lmpdem schema > docs/schema.md"
+    assert doc.read_text() == schema.schema_markdown(), "regenerate: lmpdem schema > docs/schema.md"
     # every table row has its six cells: a '|' inside one (float | None) is escaped
     rows = [ln for ln in doc.read_text().splitlines() if ln.startswith("| `")]
     assert rows and all(len(re.split(r"(?<!\\)\|", ln)) == 8 for ln in rows), \

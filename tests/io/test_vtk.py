@@ -18,7 +18,7 @@ STRAINS = (0.0, 1e-3, 2.6e-3)
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    """A 2D compression run past its peak (about 7 s) with snapshots before and after breaks."""
+    """A 2D compression run past its peak with snapshots before and after breaks."""
     d = tmp_path_factory.mktemp("vtk")
     test = UniaxialTest(build_specimen(small_spec()), UniaxialLoading("compression", 1.0, 2.7e-3),
                         Model(), RunOutput(progress=False, snapshots=STRAINS))

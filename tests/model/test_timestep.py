@@ -97,7 +97,7 @@ def test_unassembled_bound_equals_the_assembled_gershgorin_bound(dimension):
 
 def test_bound_never_assembles_the_stiffness_matrix(monkeypatch):
     """Above EXACT_LIMIT no per-pair blocks of all pairs: memory of one chunk plus O(particles)
-    (the assembled K of 2 M pairs took more than 8 GB)."""
+    (assembled, the K of 2 M pairs needs gigabytes)."""
     import tracemalloc
 
     from lmpdem.model import timestep

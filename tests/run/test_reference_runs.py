@@ -1,6 +1,6 @@
 """The dynamics stay as they were: a small 2D and a small 3D compression, from packings frozen in
 tests/data, give the stress-strain curves, energies and break logs of the reference, bit for bit
-(tests/data/make_reference.py says which code wrote it and why the packings are frozen)."""
+(tests/data/make_reference.py writes it and says why the packings are frozen)."""
 import sys
 
 import numpy as np
@@ -11,7 +11,7 @@ from helpers import ROOT
 sys.path.insert(0, str(ROOT / "tests" / "data"))
 from make_reference import KEYS, run_case  # noqa: E402
 
-REFERENCE = np.load(ROOT / "tests" / "data" / "renovation_reference.npz")
+REFERENCE = np.load(ROOT / "tests" / "data" / "reference_curves.npz")
 
 
 @pytest.mark.parametrize("name", ["c2d", pytest.param("c3d", marks=pytest.mark.slow)])

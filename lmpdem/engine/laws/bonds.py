@@ -32,7 +32,6 @@ class BondLaw:
     def __init__(self, scene, model):
         self.scene = scene
         self.model = model
-        self.bonded = scene.n_bonds > 0
 
     def types_and_coeffs(self) -> tuple[np.ndarray, list[str], dict]:
         """(bond type of every bond, bond_coeff arguments, files the deck includes)."""

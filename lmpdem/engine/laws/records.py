@@ -2,7 +2,7 @@
 run layer).  SI units."""
 from __future__ import annotations
 
-from dataclasses import astuple, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 
 BREAK_LOG = "breaks.log"
@@ -42,9 +42,6 @@ class BreakEvent:
     F_n: float
     F_s: float
     energy: float
-
-    def astuple(self) -> tuple:
-        return astuple(self)
 
 
 @dataclass(frozen=True)
