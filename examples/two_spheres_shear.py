@@ -25,7 +25,7 @@ def broken(sim):
     return bool(sim.break_events())  # stop the stage at the break
 
 
-with lmpdem.Simulation(scene, model, stages) as sim:
+with lmpdem.Simulation.of(scene, model, stages) as sim:
     sim.observe(broken)
     sim.run()
     event = sim.break_events()[0]

@@ -60,7 +60,8 @@ def _verify(args) -> int:
 
 
 def _run(args) -> int:
-    from .io import scenefile
+    from .engine.laws import check_ranks
+    from .io import compose, scenefile
     from .io.outputs import check_output
     from .run.folder import RunFolder
     from .run.summary import json_safe
@@ -74,11 +75,11 @@ def _run(args) -> int:
         spec = scenefile.load(args.scene, sets)
         out = check_output(args.output or Path(args.scene).with_suffix(".h5").name,
                            inputs=spec.inputs(), overwrite=args.overwrite)
-    spec.check_ranks(launch_size())
+    check_ranks(spec.model(), launch_size())   # before anything runs
     _check_limits(spec, args.force)
     # the results file is locked from before the packing to the end of the run
     with RunFolder(out, rank=launch_rank()) as folder:
-        test = spec.uniaxial_test()
+        test = compose.uniaxial_test(spec)
         for w in test.warnings(out):
             if args.strict:
                 raise LmpdemError(f"{w} (--strict)")

@@ -6,13 +6,13 @@ from pathlib import Path
 
 
 def _export(args) -> int:
-    from .io import scenefile
+    from .io import compose, scenefile
     from .io.export import export_deck
     from .io.outputs import check_folder_target
 
     spec = scenefile.load(args.scene, args.set)
     check_folder_target(args.output, spec.inputs())   # before packing
-    d = spec.deck()
+    d = compose.deck(spec)
     path, note = export_deck(d, args.output, spec.inputs())
     from .engine.runtime import lmp_executable
 

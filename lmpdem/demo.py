@@ -12,13 +12,13 @@ RESULTS_NAME = "demo.h5"   # in the output folder
 
 def run_demo(output: Path, scene_file: Path = DEMO_SCENE, overwrite: bool = False) -> int:
     from .errors import Interrupted
-    from .io import scenefile
+    from .io import compose, scenefile
     from .analysis.plots import plot_all
     from .run.summary import format_summary
 
     output.mkdir(parents=True, exist_ok=True)
     spec = scenefile.load(scene_file)
-    test = spec.uniaxial_test()
+    test = compose.uniaxial_test(spec)
     h5 = output / RESULTS_NAME
     try:
         summary = test.run(h5, overwrite=overwrite)

@@ -14,12 +14,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..engine import ids
 from ..errors import ParameterError
 from ..run.reader import read
 from .rotations import rotation_angle
 
 ROLE_NAMES = ("SPEC", "BOTTOM", "TOP")
-DUMP_QUAT = [f"c_lmpdem_dump_quat[{k}]" for k in range(1, 5)]
+DUMP_QUAT = [f"c_{ids.DUMP_QUAT}[{k}]" for k in range(1, 5)]
 
 
 def _topology(snap: dict):

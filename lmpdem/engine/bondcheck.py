@@ -25,9 +25,11 @@ import math
 
 import numpy as np
 
-#: compute ids the deck defines for this module
-BOND_COMPUTE = "lmpdem_bond"      # bond/local dist dx dy dz b1 b5 b6 b7
-PROP_COMPUTE = "lmpdem_bprop"     # property/local btype batom1 batom2
+#: compute ids the deck defines for this module (named here, not in ``ids``: an exported deck
+#: runs this file without the package): bond/local dist dx dy dz b1 b5 b6 b7, and
+#: property/local btype batom1 batom2
+BOND_COMPUTE = "lmpdem_bond"
+PROP_COMPUTE = "lmpdem_bprop"
 TINY = 1e-30
 KR_OFF = 1e-200     # K_r of a sliding contact while open (0 would divide inside BPM)
 #: BPM's shear angle is acos of a dot product, resolved to ~2e-8 rad: a bond whose |F_s| is below

@@ -8,14 +8,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from ..errors import ParameterError, check_int, check_positive
+from . import ids
+from .commands import Command, num
 
 
-#: commands that set particle state, which a restart file restores
-STATE_SETTING = ("velocity ", "displace_atoms ")
-
-
-def _num(v) -> str:
-    return "NULL" if v is None else repr(float(v))
+def _state(line: str) -> Command:
+    """A line that sets particle state (velocities, positions), which a restart file restores."""
+    return Command(line, "program", restored=True)
 
 
 @dataclass(frozen=True)
@@ -46,12 +45,6 @@ class Operation:
     def release(self, fix_id: str) -> list[str]:
         return [f"unfix {fix_id}"]
 
-    def resume_commands(self, fix_id: str, step0: int) -> list[str]:
-        """The commands that re-create the operation on a run restarted from a restart file:
-        ``commands`` without those that set the state (velocities, displacements), which the
-        restart file holds; fixes of the same id take their state back from it."""
-        return self.separation() + [c for c in self.commands(fix_id, step0) if not c.startswith(STATE_SETTING)]
-
 
 @dataclass(frozen=True)
 class Move(Operation):
@@ -78,7 +71,7 @@ class Move(Operation):
         return self.rigid
 
     def commands(self, fix_id, step0):
-        v = " ".join(_num(c) for c in self.velocity)
+        v = " ".join(num(c) for c in self.velocity)
         return [f"fix {fix_id} {self.role} move linear {v} units box"]
 
 
@@ -104,7 +97,7 @@ class Orbit(Operation):
         check_positive("Orbit.radius", self.radius, "m")
 
     def commands(self, fix_id, step0):
-        r, w, p = repr(float(self.radius)), repr(float(self.angular_velocity)), repr(float(self.phase0))
+        r, w, p = num(self.radius), num(self.angular_velocity), num(self.phase0)
         # fix move variable takes displacements from the positions the fix starts with; the
         # clock starts at the fix definition (elapsed steps), not at time zero.
         t = f"((step-{int(step0)})*dt)"
@@ -125,7 +118,7 @@ class Force(Operation):
     force: tuple = (0.0, 0.0, 0.0)
 
     def commands(self, fix_id, step0):
-        f = " ".join(_num(c if c is not None else 0.0) for c in self.force)
+        f = " ".join(num(c if c is not None else 0.0) for c in self.force)
         return [f"fix {fix_id} {self.role} addforce {f}"]
 
 
@@ -136,8 +129,8 @@ class Displace(Operation):
     delta: tuple = (0.0, 0.0, 0.0)
 
     def commands(self, fix_id, step0):
-        d = " ".join(_num(c) for c in self.delta)
-        return [f"displace_atoms {self.role} move {d} units box"]
+        d = " ".join(num(c) for c in self.delta)
+        return [_state(f"displace_atoms {self.role} move {d} units box")]
 
     def release(self, fix_id):
         return []
@@ -177,7 +170,7 @@ class Grow(Operation):
         check_int("Grow.steps", self.steps, 1)
 
     def commands(self, fix_id, step0):
-        g = repr(float(self.factor) - 1.0)
+        g = num(float(self.factor) - 1.0)
         n = int(self.steps)
         # ramp (step - step0)/n clamped to [0, 1] without min(): LAMMPS has none in formulas
         t = f"((step-{int(step0)})/{n})"
@@ -191,9 +184,8 @@ class RigidPlates(Operation):
     constant velocity [m/s] along ``axis``, free (driven by the forces on it) in the other
     in-plane directions, without rotation.
 
-    This is the paper's smooth, horizontally free boundary: one `fix rigid molecule` (molecule
-    id = role) with the force along ``axis`` and every torque switched off keeps each plate's
-    preset axial velocity.  One fix for all plates: pair_style granular allows only one."""
+    One `fix rigid molecule` (molecule id = role) with the force along ``axis`` and every torque
+    switched off keeps each plate's preset axial velocity.  One fix for all plates: pair_style granular allows only one."""
 
     others: tuple = ()
     velocities: tuple = ()
@@ -217,8 +209,8 @@ class RigidPlates(Operation):
         cmds = [f"group {group} union {' '.join(self.roles)}"]
         for role, vel in zip(self.roles, self.velocities):
             v = ["0.0", "0.0", "0.0"]
-            v[self.axis] = repr(float(vel))
-            cmds.append(f"velocity {role} set {' '.join(v)} units box")
+            v[self.axis] = num(vel)
+            cmds.append(_state(f"velocity {role} set {' '.join(v)} units box"))
         cmds.append(f"fix {fix_id} {group} rigid molecule force * {' '.join(flags)} "
                     "torque * off off off")
         return cmds
@@ -229,7 +221,7 @@ class PlateGrains(Operation):
     """Every particle of ``role`` moves at ``velocity`` [m/s] along ``axis`` and is free across
     it, each on its own, without rotating; particles of the role do not interact with each other.
 
-    The paper's smooth, horizontally free plate of grains (see ``plates``).  The free components
+    The paper's smooth, horizontally free plate of grains (``apparatus.grain_plates``).  The free components
     get Cundall damping ``damping`` like every other grain (fix ``<id>_damp``, lmpdem/damping,
     which tallies its dissipation).  The axial velocity is set at the start, so the kinetic energy of the
     driven plate is there from step 0."""
@@ -241,25 +233,21 @@ class PlateGrains(Operation):
     kinematic = True
     separates = True
 
-    @staticmethod
-    def tally_id(fix_id: str) -> str:
-        return f"{fix_id}_damp"
-
     def commands(self, fix_id, step0):
         v = ["NULL", "NULL", "NULL"]
-        v[self.axis] = repr(float(self.velocity))
+        v[self.axis] = num(self.velocity)
         v = " ".join(v)
-        cmds = [f"velocity {self.role} set {v} units box"]
+        cmds = [_state(f"velocity {self.role} set {v} units box")]
         if self.velocity_fix:
             # not fix move variable: that re-arms every compute on every step (docs/plugin.md)
             cmds.append(f"fix {fix_id} {self.role} lmpdem/move {'xyz'[self.axis]} {self.velocity_fix}")
         else:
             cmds.append(f"fix {fix_id} {self.role} move linear {v} units box")
         if self.damping > 0:
-            a = repr(float(self.damping))
-            cmds.append(f"fix {self.tally_id(fix_id)} {self.role} lmpdem/damping {a} 0.0 driven {'xyz'[self.axis]}")
+            a = num(self.damping)
+            cmds.append(f"fix {ids.tally(fix_id)} {self.role} lmpdem/damping {a} 0.0 driven {'xyz'[self.axis]}")
         return cmds
 
     def release(self, fix_id):
-        extra = [f"unfix {self.tally_id(fix_id)}"] if self.damping > 0 else []
+        extra = [f"unfix {ids.tally(fix_id)}"] if self.damping > 0 else []
         return extra + [f"unfix {fix_id}"]

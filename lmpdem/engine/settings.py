@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..model.timestep import DEFAULT_SAFETY, StabilityLimit, choose_timestep, network_limit
 from ..params import check, param
 from .laws import BOND_LAWS, CONTACT_LAWS, default_contact
@@ -100,3 +102,11 @@ def resolve_timestep(scene, model: Model, ground=None) -> Timestep:
     (bonds, touching pairs, ``ground`` springs to walls), or safety x the limit if None."""
     limit = network_limit(scene, ground)
     return Timestep(choose_timestep(limit, model.timestep, model.timestep_safety), limit)
+
+
+def settling_timestep(radii, E_c: float, dimension: int, masses) -> float:
+    """The time step [s] of a packing's frictionless settling, whose network changes all the
+    time: 0.2 x 2/omega with omega^2 = 2 z K_n(r, r)/m per particle (z = 6 in 2D, 12 in 3D)."""
+    z = 6 if dimension == 2 else 12
+    omega = np.sqrt(2 * z * (E_c * radii) / masses).max()
+    return float(0.2 * 2.0 / omega)

@@ -1,91 +1,93 @@
-"""Simulation: executes a Deck in LAMMPS, with observers called on their triggers.
+"""Simulation: executes a Deck in LAMMPS, with hooks acting on their triggers.
 
-Order within a step at which anything is due: (1) the bond law's Python-side work (bond_law
-"bpm-python": the exact criterion every ``check_every`` steps), (2) observers in the order they
-were added.  An observer is ``fn(sim)``; returning True ends the current stage early.  Each
-stage starts with LAMMPS' setup (``run 0``) and calls the observers due at its first step once;
-between due steps LAMMPS runs uninterrupted (``run N pre no post no``), so the trajectory
+Order within a step at which anything is due: updaters (the bond law's Python-side criterion,
+``model.bond_law`` "bpm-python"), then the other hooks in the order they were added (``hooks``).
+Each stage starts with LAMMPS' setup (``run 0``) and acts on the hooks due at its first step
+once; between due steps LAMMPS runs uninterrupted (``run N pre no post no``), so the trajectory
 equals one ``run`` command.
 """
 from __future__ import annotations
 
 import os
 import tempfile
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
 from . import deck as deckmod
-from .deck import Deck, Resume, Run
-from .instance import Engine
+from .deck import Deck, Resume, Steps
+from .hooks import Callback, Hook
+from .lammps_engine import Engine
 from .laws import BondState, BreakEvent
 from .operations import Stage
 from .settings import Model, Timestep
-from .triggers import Periodic, Trigger
+from .triggers import Trigger
 from ..model.scene import Scene
 
 
-@dataclass
-class Observer:
-    fn: Callable
-    trigger: Trigger
-
-
 class Simulation:
-    """A scene under a model and a program of stages, run through the LAMMPS Python module.
+    """A built Deck run through the LAMMPS Python module (``of`` builds one from a scene, a
+    model and a program of stages).
 
-    workdir: where the data file, included files and logs go (a temporary folder if None);
-    timestep: the run's time step if already chosen (``settings.resolve_timestep``); resume:
-    continue from a restart file in ``workdir`` (``deck.Resume``): the observers due at the
-    restart's step were called by the run that wrote it and are not called again."""
+    workdir: where the data file, included files and logs go (a temporary folder if None).  A
+    deck that resumes from a restart file in ``workdir`` (``Deck.resumed``) does not act on the
+    hooks due at the restart's step: the run that wrote it did."""
 
-    def __init__(self, scene: Scene, model: Model, stages: list[Stage], workdir=None,
-                 outputs: list[str] | None = None, engine_args: list[str] | None = None, comm=None,
-                 timestep: Timestep | None = None, resume: Resume | None = None):
-        self.scene = scene
-        self.model = model
-        self.stages = list(stages)
+    def __init__(self, deck: Deck, workdir=None, engine_args: list[str] | None = None, comm=None):
         self._tmp = None
         if workdir is None:
             self._tmp = tempfile.TemporaryDirectory(prefix="lmpdem-")
             workdir = self._tmp.name
         self.workdir = Path(workdir)
         self.workdir.mkdir(parents=True, exist_ok=True)
-        self._outputs, self._args, self._comm = outputs, engine_args, comm
-        self.deck: Deck = deckmod.build(scene, model, self.stages, outputs, timestep=timestep,
-                                        resume=resume)
-        self._resumed = resume is not None
+        self._args, self._comm = engine_args, comm
+        self.deck = deck
+        meta = deck.meta
+        self.scene, self.model, self.stages, self.laws = meta.scene, meta.model, list(meta.stages), meta.laws
+        self.dt = meta.timestep.dt   # [s]
+        self._resumed = deck.resume is not None
         self._reload: Resume | None = None
-        self.laws = self.deck.meta.laws
-        write_files(self.deck, self.workdir)
+        write_files(deck, self.workdir)
         self.engine = Engine(self.workdir, engine_args, comm)
-        self.observers: list[Observer] = []
+        updater = self.laws.bond.updater()
+        self.hooks: list[Hook] = [updater] if updater is not None else []
+        self._attached: list[Hook] = []
         self.stage_index = -1
         self.stage_start = 0
         self._entry = 0
         self._last_due = None
-        self.timestep = self.deck.meta.timestep.dt
+
+    @classmethod
+    def of(cls, scene: Scene, model: Model, stages: list[Stage], workdir=None,
+           commands: list[str] | None = None, engine_args: list[str] | None = None, comm=None,
+           timestep: Timestep | None = None) -> "Simulation":
+        """The simulation of ``deck.build(scene, model, stages, commands, timestep=timestep)``."""
+        return cls(deckmod.build(scene, model, stages, commands, timestep=timestep), workdir,
+                   engine_args, comm)
 
     def reload(self, resume: Resume) -> None:
         """Go on from restart file ``resume`` with a new LAMMPS instance, as a run resumed in
-        another process would (asked for by an observer; done once every observer of this
-        step has run).  A checkpointed run and its resumed copy then take the same path."""
+        another process would (asked for by a hook; done once every hook of this step has
+        acted).  A checkpointed run and its resumed copy then take the same path."""
         self._reload = resume
 
     def _do_reload(self) -> None:
         resume, self._reload = self._reload, None
-        self.laws.bond.close()
         self.engine.close()
-        self.deck = deckmod.build(self.scene, self.model, self.stages, self._outputs,
-                                  timestep=self.deck.meta.timestep, resume=resume)
-        self.laws = self.deck.meta.laws
+        self.deck = self.deck.resumed(resume)
         self.engine = Engine(self.workdir, self._args, self._comm)
         self._entry, self._resumed = 0, True
 
     # -- API --------------------------------------------------------------------------------
+    def add(self, hook: Hook) -> None:
+        """Let ``hook`` act at the steps of its trigger (updaters before the others)."""
+        if hook.updater:
+            self.hooks.insert(sum(h.updater for h in self.hooks), hook)
+        else:
+            self.hooks.append(hook)
+
     def observe(self, fn: Callable, every: int = 1, trigger: Trigger | None = None) -> None:
         """Call ``fn(sim)`` at the steps of ``trigger`` (default: every ``every`` steps)."""
-        self.observers.append(Observer(fn, trigger or Periodic(every)))
+        self.add(Callback(fn, trigger, every))
 
     @property
     def lmp(self):
@@ -100,7 +102,7 @@ class Simulation:
         while self._entry < len(self.deck.entries):
             entry = self.deck.entries[self._entry]
             self._entry += 1
-            if isinstance(entry, Run):
+            if isinstance(entry, Steps):
                 self._run_stage(entry)
             else:
                 self.engine.command(entry, where=f"deck line {self._entry}")
@@ -114,6 +116,9 @@ class Simulation:
         return self.laws.bond.state(self)
 
     def close(self) -> None:
+        for hook in self._attached:
+            hook.detach(self)
+        self._attached = []
         self.laws.bond.close()
         self.engine.close()
         if self._tmp is not None:
@@ -131,21 +136,23 @@ class Simulation:
         if step == self._last_due:  # a stage starting where the last one ended
             return False
         self._last_due = step
-        self.laws.bond.check(self)
         stop = False
-        for ob in self.observers:
-            if ob.trigger.due(step) and ob.fn(self):
+        for hook in self.hooks:
+            if hook.trigger.due(step) and hook.act(self):
                 stop = True
         if self._reload is not None and not stop:
             self._do_reload()   # the new deck holds the rest of this stage
             return True
         return stop
 
-    def _run_stage(self, run: Run) -> None:
+    def _run_stage(self, run: Steps) -> None:
         self.stage_index = run.stage
         eng = self.engine
         eng.run(0, where=f"deck line {self._entry} (stage {run.stage} setup)")  # forces of the current state
-        self.laws.bond.start(self)
+        for hook in self.hooks:
+            if hook not in self._attached:
+                hook.attach(self)
+                self._attached.append(hook)
         start = eng.step
         self.stage_start = start - (self.stages[run.stage].steps - run.steps)  # a resumed stage began earlier
         if self._resumed:
@@ -155,11 +162,9 @@ class Simulation:
             return
         step = start
         while step < end:
-            nxt = [end] + [ob.trigger.next_after(step) for ob in self.observers]
-            check = self.laws.bond.next_check(step)
-            if check is not None:
-                nxt.append(check)
-            eng.run(min(nxt) - step, where=f"deck line {self._entry} (stage {run.stage})")
+            # hooks of one interval share a trigger (equal Periodic triggers are one)
+            nxt = min([end] + [trigger.next_after(step) for trigger in {h.trigger for h in self.hooks}])
+            eng.run(nxt - step, where=f"deck line {self._entry} (stage {run.stage})")
             step = eng.step
             if self._due(step):
                 return

@@ -14,16 +14,13 @@ from pathlib import Path
 
 import numpy as np
 
+from ..engine.commands import num
 from ..errors import ParameterError
 from ..model.scene import sphere_volume
 
 FORMATS = ("text", "lammps")
 LAMMPS_SUFFIXES = (".data", ".lmp", ".lammps")
 STYLES = ("bpm/sphere", "sphere")
-
-
-def _g(v) -> str:
-    return repr(float(v))
 
 
 def format_for(path, fmt: str | None) -> str:
@@ -44,7 +41,7 @@ def write_text(path, positions, radii, note: str = "") -> Path:
     sep = "," if csv else " "
     head = ["x,y,z,r"] if csv else ["#format x_y_z_r",
                                     "# lmpdem packing, x y z r [m]" + (f": {note}" if note else "")]
-    rows = (sep.join(_g(v) for v in (*x[k], r[k])) for k in range(len(r)))
+    rows = (sep.join(num(v) for v in (*x[k], r[k])) for k in range(len(r)))
     path.write_text("\n".join([*head, *rows]) + "\n")
     return path
 
@@ -66,12 +63,12 @@ def write_lammps(path, scene, style: str = "bpm/sphere", note: str = "") -> Path
              f"{len(scene.phases)} atom types"]
     if len(bonds):
         lines += [f"{len(bonds)} bonds", "1 bond types"]
-    lines += [""] + [f"{_g(lo[k])} {_g(hi[k])} {a}lo {a}hi" for k, a in enumerate("xyz")]
+    lines += [""] + [f"{num(lo[k])} {num(hi[k])} {a}lo {a}hi" for k, a in enumerate("xyz")]
     lines += ["", f"Atoms # {style}", ""]
     for k in range(n):
         mol = f"{int(scene.role[k])} " if style == "bpm/sphere" else ""
-        lines.append(f"{k + 1} {mol}{int(scene.phase[k]) + 1} {_g(2 * r[k])} {_g(rho[k])} "
-                     f"{_g(x[k, 0])} {_g(x[k, 1])} {_g(x[k, 2])}")
+        lines.append(f"{k + 1} {mol}{int(scene.phase[k]) + 1} {num(2 * r[k])} {num(rho[k])} "
+                     f"{num(x[k, 0])} {num(x[k, 1])} {num(x[k, 2])}")
     if len(bonds):
         lines += ["", "Bonds", ""]
         lines += [f"{b + 1} 1 {int(i) + 1} {int(j) + 1}" for b, (i, j) in enumerate(bonds)]

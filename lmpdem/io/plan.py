@@ -13,7 +13,7 @@ Documented limits (``limit_warnings``): beyond any of them ``lmpdem plan`` warns
 keys to change, and ``lmpdem run`` refuses without ``--force``, before anything is allocated:
 
 * ``MAX_STEPS`` planned loading steps: 1e9, 20 x the count at which a run already warns
-  (``run.uniaxial.MANY_STEPS``, 5e7, about what the paper's 2D compression plans) and half of
+  (``run.prechecks.MANY_STEPS``, 5e7, about what the paper's 2D compression plans) and half of
   what LAMMPS runs in one command (2^31 - 1); what the paper's scenes and the demo at 1e-6 /s
   plan: bench/notes.md.
 * ``MAX_WALL_H`` hours on one core at the measured throughput: 100 h, four days, more than

@@ -3,8 +3,8 @@ declared parameters (``params.param``: type, SI unit, default, allowed range, do
 file and the Python API build the same objects from the same defaults.
 
 ``load(path, overrides)`` reads a file, applies ``section.key=value`` overrides and validates all
-of it before anything runs; ``SceneSpec`` builds the domain objects (``uniaxial_test()`` for a
-concrete specimen, ``deck()`` for any scene).  A file with a [pair] or [cluster] section is a
+of it before anything runs; ``SceneSpec`` builds the domain objects, which ``io.compose`` (the
+composition root) puts together into a test or a deck.  A file with a [pair] or [cluster] section is a
 test scene; any other file describes a specimen.  ``io.schema`` renders docs/schema.md from ``SECTIONS``.
 """
 from __future__ import annotations
@@ -16,7 +16,6 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..engine.deck import Deck, build
 from ..engine.settings import Model
 from ..errors import ParameterError
 from ..model.material import Material
@@ -31,7 +30,7 @@ from ..specimen.grading import GradingCurve, Recipe
 from ..specimen.packing import PackingSettings
 from ..specimen.plates import Plates
 from .overrides import apply_overrides, parse_values
-from .testscenes import ClusterSpec, PairSpec, drive_program
+from .testscenes import ClusterSpec, PairSpec
 
 
 @dataclass(frozen=True)
@@ -108,6 +107,10 @@ class SceneSpec:
             return named_outline(pre.preset, self._get("specimen", Outline).dimension, pre.scale)
         return self._get("specimen", Outline)
 
+    def dimension(self) -> int:
+        """2 or 3 (``specimen.dimension``: also a test scene's)."""
+        return self._get("specimen", Outline).dimension
+
     def material(self, section: str) -> Material:
         """The section's material: its keys over the phase model's default of that phase."""
         default = SECTIONS[section][1][0]
@@ -150,28 +153,13 @@ class SceneSpec:
         self.model(), self.loading(), self.output()
         if self.is_specimen:
             spec = self.specimen_spec()
-            spec.plates.check_mode(self.loading().mode)
+            loading = self.loading()   # the protocol's apparatus check, before anything is packed
+            spec.plates.apparatus.check(loading.mode, loading.adaptive_rate is not None)
             if spec.source.file and not Path(spec.source.file).is_file():
                 raise ParameterError(f"import.file {spec.source.file!r} does not exist")
         else:
             self.test_spec()
         return self
-
-    def uniaxial_test(self):
-        """The UniaxialTest of this scene file (packs the specimen, or takes it from the cache)."""
-        from ..run.uniaxial import UniaxialTest
-        from ..specimen.builder import build_specimen
-
-        if not self.is_specimen:
-            raise ParameterError(f"[{self.test_scene}] is a test scene: `run` needs a concrete "
-                                 "specimen (specimen.shape prism or dogbone, or specimen.preset)")
-        spec = self.specimen_spec()
-        spec.plates.check_mode(self.loading().mode)  # before anything is packed
-        specimen = build_specimen(spec)
-        return UniaxialTest(specimen, self.loading(), self.model(), self.output(),
-                            attrs={"scene": self.to_json(), "scene_source": self.source,
-                                   "scene_values": json.dumps(self.values, sort_keys=True),
-                                   "input_sha256": json.dumps(self.input_digests())})
 
     def inputs(self) -> list[Path]:
         """Every file the scene's commands read: the scene file itself and ``input_files``."""
@@ -186,25 +174,6 @@ class SceneSpec:
         """Files this scene reads besides the scene file (a run must not write over them)."""
         src = self.packing_source() if self.is_specimen else None
         return [Path(src.file)] if src is not None and src.file else []
-
-    def check_ranks(self, nprocs: int) -> None:
-        """Refuse a model that cannot run on ``nprocs`` MPI ranks (before anything runs)."""
-        from ..engine.laws import check_ranks
-
-        check_ranks(self.model(), nprocs)
-
-    def program(self):
-        """(scene, model, stages, outputs) of a test scene."""
-        scene, stages, outputs = drive_program(
-            self.test_spec(), self.material("material"), self._get("specimen", Outline).dimension,
-            self.loading().mode, self.output().dump_every)
-        return scene, self.model(), stages, outputs
-
-    def deck(self) -> Deck:
-        """The deck of this scene: a specimen's uniaxial test, or the program of a test scene."""
-        if self.is_specimen:
-            return self.uniaxial_test().deck()
-        return build(*self.program())
 
     def full(self) -> dict:
         """Every key of every section with its value (given or default)."""

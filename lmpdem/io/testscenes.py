@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..engine.ids import FORCES_DUMP
 from ..engine.operations import Hold, Move, Stage
 from ..errors import ParameterError
 from ..model.material import Material
@@ -91,6 +92,6 @@ def drive_program(spec: PairSpec | ClusterSpec, material: Material, dimension: i
     stages = [Stage(spec.steps, {"hold": Hold(fixed), "drive": Move(driven, tuple(v))}, name=mode)]
     outputs = []
     if dump_every:
-        outputs = [f"dump lmpdem_forces all custom {dump_every} forces.dump id x y z fx fy fz",
-                   "dump_modify lmpdem_forces format float %.17g sort id"]
+        outputs = [f"dump {FORCES_DUMP} all custom {dump_every} forces.dump id x y z fx fy fz",
+                   f"dump_modify {FORCES_DUMP} format float %.17g sort id"]
     return scene, stages, outputs

@@ -32,9 +32,8 @@ from pathlib import Path
 import numpy as np
 
 from .._version import __version__
-from ..errors import ParameterError
+from ..engine.commands import num
 from ..model.scene import inertia_factor
-from ..run.loading import plate_velocity
 
 PLATEN_STIFFNESS_FACTOR = 1e6   # platen young / grain E_c: K_n = 2 E_c R (1 - 1e-6), lmpdem's
 RESULT_COLUMNS = ("step", "time", "strain", "stress", "force_bottom", "force_top", "intact_bonds")
@@ -76,7 +75,7 @@ for x, y, z, r, role, mat, mass, inertia in rows(P["spheres"]):
     b.state.inertia = Vector3(inertia, inertia, inertia)
     b.mask = MASK[int(role)]
     k = O.bodies.append(b)
-    if int(role) and P["plates"] == "grains":
+    if int(role) and P["driven_grains"]:
         b.state.blockedDOFs = P["plate_dofs"]
         plate_ids[int(role)].append(k)
         if int(role) == 2:
@@ -85,7 +84,7 @@ for x, y, z, r, role, mat, mass, inertia in rows(P["spheres"]):
             b.state.vel = Vector3(*v)
     else:
         b.state.blockedDOFs = P["free_dofs"]
-if P["plates"] == "wall":
+if P["platens"]:
     platen = O.materials.append(CohFrictMat(
         young=P["platen_young"], poisson=0.0, frictionAngle=0.0, density=7850.0,
         isCohesive=False, momentRotationLaw=False, label="platen"))
@@ -116,7 +115,7 @@ for a, b, kn, ks, tan_mu, fn_max, fs_max in rows(P["bonds"]):
     i.phys.cohesionBroken = False
     i.phys.fragile = True
     i.phys.unp = i.geom.penetrationDepth   # stress-free at the initial distance (lmpdem's r0)
-if P["plates"] == "wall":   # a grain crossing a platen starts stress-free too (lmpdem's delta_0)
+if P["platens"]:   # a grain crossing a platen starts stress-free too (lmpdem's delta_0)
     for b in list(O.bodies):
         if isinstance(b.shape, Sphere):
             h, r = b.state.pos[AXIS], b.shape.radius
@@ -198,8 +197,8 @@ def _params(test, stem: str) -> dict:
     return {
         "spheres": f"{stem}_spheres.txt", "bonds": f"{stem}_bonds.txt", "results": f"{stem}.csv",
         "columns": list(RESULT_COLUMNS), "dimension": o.dimension, "axis": axis,
-        "plates": spec.plates.model, "plate_dofs": dofs, "free_dofs": "zXY" if o.dimension == 2 else "",
-        "velocity": float(plate_velocity(test.loading, test.gauge)), "timestep": float(test.timestep.dt),
+        "plates": spec.plates.model, **test.apparatus.yade(), "plate_dofs": dofs, "free_dofs": "zXY" if o.dimension == 2 else "",
+        "velocity": float(test.protocol.velocity), "timestep": float(test.timestep.dt),
         "steps": int(test.total_steps), "every": int(test.every), "damping": float(test.model.damping),
         "gauge_length": float(test.gauge.length), "area": float(test.gauge.area),
         "stop_fraction": float(test.loading.stop_fraction), "detection_factor": float(spec.bond_range),
@@ -212,19 +211,13 @@ def _params(test, stem: str) -> dict:
     }
 
 
-def _g(v) -> str:
-    return repr(float(v))
-
-
 def write_yade(test, script, source: str = "", inputs=()) -> tuple[Path, list[str]]:
     """Write the YADE script of ``test`` (``run.uniaxial.UniaxialTest``) and its sphere and
     bond files beside it; returns the script's path and ``notes(test)``.  None of the three may
     be one of ``inputs`` (the files the export reads)."""
     from .outputs import check_file_target
 
-    if test.plates.model == "rigid":
-        raise ParameterError("plates.model = 'rigid' has no YADE counterpart in export-yade: use "
-                             "'grains' (the paper's free plate grains) or 'wall'")
+    test.apparatus.yade()   # refuses an apparatus without a YADE counterpart, before any file
     script = Path(script)
     script.parent.mkdir(parents=True, exist_ok=True)
     stem = script.stem
@@ -235,16 +228,16 @@ def write_yade(test, script, source: str = "", inputs=()) -> tuple[Path, list[st
     x, r, mass = sc.positions, sc.radii, sc.masses()
     inertia = inertia_factor(sc.dimension, sc.mass_2d) * mass * r**2
     lines = ["# x y z r role material mass inertia (lmpdem export-yade; SI units)"]
-    lines += [" ".join(_g(v) for v in (*x[k], r[k])) + f" {int(sc.role[k])} {int(sc.phase[k])} "
-              f"{_g(mass[k])} {_g(inertia[k])}" for k in range(sc.n_particles)]
+    lines += [" ".join(num(v) for v in (*x[k], r[k])) + f" {int(sc.role[k])} {int(sc.phase[k])} "
+              f"{num(mass[k])} {num(inertia[k])}" for k in range(sc.n_particles)]
     (script.parent / P["spheres"]).write_text("\n".join(lines) + "\n")
     lines = ["# id_a id_b kn ks tan_mu normalAdhesion shearAdhesion (0-based; N/m, N/m, -, N, N)"]
     for (a, b), it in zip(sc.bonds, sc.bond_interactions()):
         ra, rb = r[a], r[b]
         kn = float(it.kn(ra, rb))
         rmin2 = min(ra, rb) ** 2
-        lines.append(f"{int(a)} {int(b)} {_g(kn)} {_g(it.nu_c * kn)} {_g(it.tan_mu)} "
-                     f"{_g(it.tensile * rmin2)} {_g(it.cohesion * rmin2)}")
+        lines.append(f"{int(a)} {int(b)} {num(kn)} {num(it.nu_c * kn)} {num(it.tan_mu)} "
+                     f"{num(it.tensile * rmin2)} {num(it.cohesion * rmin2)}")
     (script.parent / P["bonds"]).write_text("\n".join(lines) + "\n")
     found = notes(test)
     text = SCRIPT.substitute(
@@ -260,10 +253,11 @@ def write_yade(test, script, source: str = "", inputs=()) -> tuple[Path, list[st
 def export_yade(spec, script) -> tuple[Path, list[str]]:
     """``write_yade`` of a scene file's test (``io.scenefile.SceneSpec``; packs or reads the
     cache), never over the scene file or the packing it imports."""
+    from .compose import uniaxial_test
     from .outputs import check_file_target
 
     check_file_target(script, spec.inputs())   # before packing
-    return write_yade(spec.uniaxial_test(), script, spec.source, inputs=spec.inputs())
+    return write_yade(uniaxial_test(spec), script, spec.source, inputs=spec.inputs())
 
 
 def read_yade_results(path) -> dict:

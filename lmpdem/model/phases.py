@@ -1,4 +1,4 @@
-"""One- and three-phase concrete, and the rigid plates, as phases with interaction rules.
+"""One- and three-phase concrete, and the plates' grains, as phases with interaction rules.
 
 One phase (section 3): E_c 15 GPa, nu_c 0.2, mu 30 deg, C 140 MPa, T 25 MPa, rho 2500 kg/m^3.
 
@@ -11,8 +11,8 @@ T 15 MPa); aggregate-aggregate -> aggregate; cement-cement -> cement; aggregate-
 series, the smaller mu, C, T (Interaction.between).  The stiffness proportion aggregate : cement :
 ITZ is 10 : 2 : 1 as in the paper.
 
-Plates: grain layers moved as rigid bodies.  Plate-specimen interactions are smooth (no shear
-stiffness, no friction) with the normal stiffness of the specimen grain's phase; a plate bond
+Plates (the grain layers of an apparatus that has them, ``lmpdem.apparatus``; how they move is
+the apparatus'): plate-specimen interactions are smooth (no shear stiffness, no friction) with the normal stiffness of the specimen grain's phase; a plate bond
 (tension test: the specimen is glued) has a tensile strength of GLUE_STRENGTH, i.e. never breaks.
 SI units.
 """

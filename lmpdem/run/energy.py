@@ -23,40 +23,36 @@ from __future__ import annotations
 
 import math
 
+from ..engine import ids
 from ..model.scene import inertia_factor
-from .loading import PLATE_DAMP_TALLIES, PLATE_FIXES
 
-KE_COMPUTE = "lmpdem_ke"
-EROT_COMPUTE = "lmpdem_erot"
-DAMP_TALLY = "lmpdem_damp"
 TERMS = ("W", "E_n_bond", "E_s_bond", "E_n_contact", "E_s_contact", "E_wall", "E_kin_trans",
-         "E_kin_rot", "D_friction", "D_damping", "D_broken", "D_damping_yade")
+         "E_kin_rot", "dE_kin", "D_friction", "D_damping", "D_broken", "D_damping_yade", "E_elastic",
+         "E_internal", "balance_error")
 
 
 def energy_commands(dimension: int, mass_2d: str) -> list[str]:
     """Computes the bookkeeping reads (kinetic energies); the plates' work comes from the
-    plate fixes (``plates.plate_commands``)."""
+    apparatus' fixes."""
     f = inertia_factor(dimension, mass_2d)
-    w = f"c_{EROT_COMPUTE}_w"
-    return [f"compute {KE_COMPUTE} all ke",
-            f"compute {EROT_COMPUTE}_w all property/atom omegax omegay omegaz",
-            f"variable {EROT_COMPUTE}_a atom {f!r}*mass*radius^2*({w}[1]^2+{w}[2]^2+{w}[3]^2)/2",
-            f"compute {EROT_COMPUTE} all reduce sum v_{EROT_COMPUTE}_a"]
+    w = f"c_{ids.EROT_OMEGA}"
+    return [f"compute {ids.KE} all ke",
+            f"compute {ids.EROT_OMEGA} all property/atom omegax omegay omegaz",
+            f"variable {ids.EROT_ATOM} atom {f!r}*mass*radius^2*({w}[1]^2+{w}[2]^2+{w}[3]^2)/2",
+            f"compute {ids.EROT} all reduce sum v_{ids.EROT_ATOM}"]
 
 
 class EnergyMeter:
     """Reads every term from a running Simulation (collective under MPI).
 
-    plates: None (no plate fixes: W = 0), or the specimen.plates.Plates of a uniaxial test."""
+    apparatus: None (no plate fixes: W = 0), or the ``lmpdem.apparatus.Apparatus`` of a test."""
 
-    def __init__(self, sim, plates=None):
+    def __init__(self, sim, apparatus=None):
         self.sim = sim
-        self.plates = plates
+        self.apparatus = apparatus
         self.ke0 = None
         self.v0 = None   # top plate speed at the start [m/s]
-        self.m_top = 0.0
-        if plates is not None and plates.model == "grains":
-            self.m_top = float(sim.scene.masses()[sim.scene.indices("plate_top")].sum())
+        self.m_top = apparatus.driven_mass(sim.scene) if apparatus is not None else 0.0
 
     def read(self) -> dict:
         sim, eng = self.sim, self.sim.engine
@@ -65,20 +61,19 @@ class EnergyMeter:
         e["E_n_bond"], e["E_s_bond"], e["D_broken"] = b.E_n, b.E_s, b.D_broken
         e["E_n_contact"], e["E_s_contact"], slip = sim.laws.contact.energies(sim)
         e["D_friction"] = b.D_friction + slip   # NaN where the contact law tallies no slip
-        e["E_kin_trans"] = eng.global_scalar(KE_COMPUTE)
-        e["E_kin_rot"] = eng.global_scalar(EROT_COMPUTE)
+        e["E_kin_trans"] = eng.global_scalar(ids.KE)
+        e["E_kin_rot"] = eng.global_scalar(ids.EROT)
         if sim.model.damping > 0 or sim.model.alpha_angular > 0:
-            e["D_damping"] = eng.fix_scalar(DAMP_TALLY)
-            e["D_damping_yade"] = float(eng.fix_vector(DAMP_TALLY, 3)[2])
-        if self.plates is not None:
-            e["W"] = sum(eng.fix_scalar(fid) for fid in PLATE_FIXES.values())
-            if self.plates.model == "grains" and sim.model.damping > 0:
-                e["D_damping"] += sum(eng.fix_scalar(fid) for fid in PLATE_DAMP_TALLIES)
-                e["D_damping_yade"] += sum(float(eng.fix_vector(fid, 3)[2]) for fid in PLATE_DAMP_TALLIES)
-            if not self.plates.has_grains:
-                e["E_wall"] = sum(float(eng.fix_vector(fid, 5)[4]) for fid in PLATE_FIXES.values())
+            e["D_damping"] = eng.fix_scalar(ids.DAMP)
+            e["D_damping_yade"] = float(eng.fix_vector(ids.DAMP, ids.DAMP_VECTOR.upto("yade"))[-1])
+        if self.apparatus is not None:
+            e["W"] = self.apparatus.work(eng)
+            for term, value in self.apparatus.energies(eng, sim.model.damping).items():
+                e[term] += value
         ke = e["E_kin_trans"] + e["E_kin_rot"]
-        v = float(eng.fix_vector(PLATE_FIXES["top"], 4)[2]) if self.m_top else 0.0
+        v = 0.0
+        if self.m_top:
+            v = float(eng.fix_vector(ids.PLATE_FIXES["top"], ids.PLATE_VECTOR.upto("velocity"))[-1])
         if self.ke0 is None:
             self.ke0, self.v0 = ke, v
         # zero at constant rate: the driven plate's kinetic energy is no state of the specimen

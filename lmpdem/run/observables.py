@@ -11,10 +11,8 @@ import math
 import numpy as np
 
 from ..model.scene import sphere_volume
-from .energy import EnergyMeter, energy_commands
-from .loading import PLATE_FIXES
-
-EDGE_GROUPS = ("lmpdem_edge_lo", "lmpdem_edge_hi")
+from ..engine import ids
+from .energy import TERMS, EnergyMeter, energy_commands
 
 
 class Observable:
@@ -34,21 +32,21 @@ class Observable:
 
 class PlateGauge(Observable):
     """Time, strain, stress, the plates' axial reactions and their relative displacement (from the
-    plate fixes, whose vector is (work, force, velocity, displacement)); see ``run.loading``."""
+    apparatus' plate fixes, ``ids.PLATE_VECTOR``); see ``run.loading``."""
 
     def __init__(self, gauge):
         self.gauge = gauge
 
     def read(self, sim, row):
-        eng = sim.engine
-        top = eng.fix_vector(PLATE_FIXES["top"], 4)
-        bot = eng.fix_vector(PLATE_FIXES["bottom"], 4)
-        disp = float(top[3]) - float(bot[3])
-        f_top, f_bot = float(top[1]), float(bot[1])
+        eng, n, at = sim.engine, ids.PLATE_VECTOR.upto("displacement"), ids.PLATE_VECTOR.index
+        top = eng.fix_vector(ids.PLATE_FIXES["top"], n)
+        bot = eng.fix_vector(ids.PLATE_FIXES["bottom"], n)
+        disp = float(top[at("displacement")]) - float(bot[at("displacement")])
+        f_top, f_bot = float(top[at("force")]), float(bot[at("force")])
         return {"step": eng.step, "time": eng.time, "strain": disp / self.gauge.length,
                 "stress": 0.5 * (-f_top + f_bot) / self.gauge.area,
                 "force_top": f_top, "force_bottom": f_bot, "displacement": disp,
-                "velocity_top": float(top[2])}
+                "velocity_top": float(top[at("velocity")])}
 
 
 class StressPeaks(Observable):
@@ -56,23 +54,20 @@ class StressPeaks(Observable):
     kept by LAMMPS (plugin fix ``lmpdem/peaks``), so neither depends on ``output.every``; the
     last row holds the run's values (and the steps they were reached at)."""
 
-    FIX = "lmpdem_peaks"
-    VARIABLE = "lmpdem_stress_now"
-
     def __init__(self, gauge):
         self.gauge = gauge
 
     def commands(self):
         from .summary import FIRST_PEAK_DROP, FIRST_PEAK_FLOOR
 
-        top, bot = PLATE_FIXES["top"], PLATE_FIXES["bottom"]
-        return [f"variable {self.VARIABLE} equal 0.5*(-f_{top}[2]+f_{bot}[2])/{self.gauge.area!r}",
+        top, bot = (ids.PLATE_VECTOR.ref(ids.PLATE_FIXES[end], "force") for end in ("top", "bottom"))
+        return [f"variable {ids.STRESS_NOW} equal 0.5*(-{top}+{bot})/{self.gauge.area!r}",
                 # plate forces only: no energy tally needed on every step
-                f"fix {self.FIX} all lmpdem/peaks 1 v_{self.VARIABLE} {FIRST_PEAK_DROP!r} {FIRST_PEAK_FLOOR!r} "
+                f"fix {ids.PEAKS} all lmpdem/peaks 1 v_{ids.STRESS_NOW} {FIRST_PEAK_DROP!r} {FIRST_PEAK_FLOOR!r} "
                 "tallies no"]
 
     def read(self, sim, row):
-        peak, peak_step, first, first_step = sim.engine.fix_vector(self.FIX, 4)
+        peak, peak_step, first, first_step = sim.engine.fix_vector(ids.PEAKS, ids.PEAKS_VECTOR.upto("first_peak_step"))
         return {"peak_stress_every_step": peak, "peak_step": peak_step,
                 "first_peak_stress_every_step": first, "first_peak_step": first_step}
 
@@ -97,13 +92,13 @@ class LateralStrain(Observable):
 
     def commands(self):
         cmds = []
-        for name, sel in zip(EDGE_GROUPS, self.sides):
+        for name, sel in zip(ids.EDGE_GROUPS, self.sides):
             cmds += [f"group {name} id {_id_list(np.flatnonzero(sel) + 1)}",
                      f"compute {name} {name} reduce ave x"]
         return cmds
 
     def read(self, sim, row):
-        width = sim.engine.global_scalar(EDGE_GROUPS[1]) - sim.engine.global_scalar(EDGE_GROUPS[0])
+        width = sim.engine.global_scalar(ids.EDGE_GROUPS[1]) - sim.engine.global_scalar(ids.EDGE_GROUPS[0])
         lateral = (width - self.width0) / self.width0
         return {"lateral_strain": lateral,
                 "volumetric_strain": row["strain"] + (self.dimension - 1) * lateral}
@@ -125,13 +120,11 @@ class Interactions(Observable):
 class Energies(Observable):
     """Every term of the energy balance (``energy``) and its relative error."""
 
-    TERMS = ("W", "E_n_bond", "E_s_bond", "E_n_contact", "E_s_contact", "E_wall", "E_kin_trans",
-             "E_kin_rot", "dE_kin", "D_friction", "D_damping", "D_broken", "D_damping_yade", "E_elastic",
-             "E_internal", "balance_error")
+    TERMS = TERMS
 
-    def __init__(self, scene, plates, laws):
+    def __init__(self, scene, apparatus, laws):
         self.scene = scene
-        self.plates = plates
+        self.apparatus = apparatus
         self.laws = laws
         self.meter = None
 
@@ -140,10 +133,9 @@ class Energies(Observable):
 
     def read(self, sim, row):
         if self.meter is None:
-            self.meter = EnergyMeter(sim, self.plates)
+            self.meter = EnergyMeter(sim, self.apparatus)
             self.meter.ke0, self.meter.v0 = self.ke0, self.v0
-        e = self.meter.read()
-        return {k: e[k] for k in self.TERMS}
+        return self.meter.read()
 
     ke0 = v0 = None   # kinetic energy and top plate speed at the start (restored on resume)
 

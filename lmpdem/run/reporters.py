@@ -2,50 +2,46 @@
 due step; what LAMMPS can carry itself (its log, dumps, the stop rule) a reporter also brings as
 deck commands, so an exported deck does the same.
 
-A reporter: ``commands(run)`` (deck lines), ``trigger`` (None: deck lines only), ``start(run)``,
-``report(run, row)`` (True ends the stage: a stop rule) and ``finish(run)``.  A user adds one
-with ``UniaxialTest.add_reporter``; ``run`` is the running test (``uniaxial.Run``: the
-simulation, the results file, the row of the current step).
+A reporter is a hook of the simulation (``engine.hooks.Hook``) bound to the running test:
+``commands(run)`` (deck lines), ``trigger`` (None: deck lines only), ``start(run)`` (binds it),
+``report(run, row)`` at each due step (True ends the stage: a stop rule) and ``finish(run)``.
+It reads the row and the simulation's public interface (``sim.engine``), never LAMMPS itself.
+A user adds one with ``UniaxialTest.add_reporter``; ``run`` is the running test
+(``uniaxial.Run``: the simulation, the results file, the row of the current step).
 """
 from __future__ import annotations
 
 import sys
 
 from .. import progress
+from ..apparatus import PLATE_ROLES
+from ..engine import ids
 from ..engine.deck import Resume
+from ..engine.hooks import Hook
 from ..engine.triggers import Periodic, Scheduled
 from ..errors import DiskFull, LmpdemError, ParameterError
 from ..model.scene import inertia_factor
-from .energy import EROT_COMPUTE
-from .loading import ADAPTIVE_FIX, ADAPTIVE_VELOCITY, PLATE_FIXES
-from .observables import StressPeaks
 
-HALT_FIX = "lmpdem_halt"
 DUMP_NAME = "dump.lammpstrj"
-STOP_FIX = "lmpdem_stop"
-DUMP_QUAT = "lmpdem_dump_quat"
 
 
-class Reporter:
+class Reporter(Hook):
     trigger = None
+    run = None   # the running test, once started
 
     def commands(self, run) -> list[str]:
         return []
 
     def start(self, run) -> None:
-        pass
+        self.run = run
+
+    def act(self, sim) -> bool | None:
+        return self.report(self.run, self.run.row())
 
     def report(self, run, row: dict) -> bool | None:
         return None
 
     def finish(self, run) -> None:
-        pass
-
-    def state(self) -> dict:
-        """What a checkpoint must keep of this reporter to resume it (JSON-able)."""
-        return {}
-
-    def restore(self, state: dict) -> None:
         pass
 
 
@@ -183,7 +179,8 @@ class Checkpoint(Reporter):
         record = {"step": int(row["step"]), "restart": name, "stage": sim.stage_index,
                   "stage_done": int(row["step"] - sim.stage_start)}
         run.file.checkpoint({**record, "wall_time": row["wall_time"], "state": run.state()})
-        sim.reload(Resume(name, record["stage"], record["stage_done"]))
+        if not run.laws.bond.no_resume:   # a law that cannot resume goes on in this instance
+            sim.reload(Resume(name, record["stage"], record["stage_done"]))
 
     def state(self):
         return {"count": self.count}
@@ -197,17 +194,17 @@ class ThermoLog(Reporter):
     reactions and displacements and the bond tallies in LAMMPS' own log every ``every`` steps,
     for decks run by ``lmp`` (API runs write no log)."""
 
-    STRESS = f"v_{StressPeaks.VARIABLE}"
-    STRAIN = "v_lmpdem_strain_now"
+    STRESS = f"v_{ids.STRESS_NOW}"
+    STRAIN = f"v_{ids.STRAIN_NOW}"
 
     def __init__(self, every: int):
         self.every = every
 
     def commands(self, run):
-        top, bot = PLATE_FIXES["top"], PLATE_FIXES["bottom"]
-        strain = f"variable {self.STRAIN[2:]} equal (f_{top}[4]-f_{bot}[4])/{run.gauge.length!r}"
+        strain = f"variable {ids.STRAIN_NOW} equal {_displacement()}/{run.gauge.length!r}"
         thermo = ["step", "time", self.STRESS, self.STRAIN]
-        thermo += [f"f_{fid}[{k}]" for fid in PLATE_FIXES.values() for k in (1, 2, 4)]
+        thermo += [ids.PLATE_VECTOR.ref(fid, k) for fid in ids.PLATE_FIXES.values()
+                   for k in ("work", "force", "displacement")]
         thermo += run.laws.bond.thermo()
         return [strain, f"thermo_style custom {' '.join(thermo)}", "thermo_modify format float %.15g",
                 f"thermo {self.every}"]
@@ -224,11 +221,11 @@ class DumpWriter(Reporter):
 
     def commands(self, run):
         # appended: a resumed run goes on writing the dump (cut back to its checkpoint)
-        quat = " ".join(f"c_{DUMP_QUAT}[{k}]" for k in range(1, 5))
-        return [f"compute {DUMP_QUAT} all property/atom quatw quati quatj quatk",
-                f"dump lmpdem_dump all custom {self.every} {self.name} "
+        quat = " ".join(f"c_{ids.DUMP_QUAT}[{k}]" for k in range(1, 5))
+        return [f"compute {ids.DUMP_QUAT} all property/atom quatw quati quatj quatk",
+                f"dump {ids.DUMP} all custom {self.every} {self.name} "
                 f"id type mol x y z radius vx vy vz fx fy fz omegax omegay omegaz {quat}",
-                "dump_modify lmpdem_dump sort id append yes"]
+                f"dump_modify {ids.DUMP} sort id append yes"]
 
 
 class StopBelowPeak(Reporter):
@@ -251,13 +248,13 @@ class StopBelowPeak(Reporter):
         n = self.every
         broken = run.laws.bond.broken_expression()
         armed = f"*(({broken})>0)" if broken else ""
-        return [f"variable lmpdem_stress equal v_{StressPeaks.VARIABLE}{armed}",
-                f"fix {STOP_FIX} all lmpdem/peakstop {n} v_lmpdem_stress {self.fraction!r}",
-                f"variable {STOP_FIX} equal f_{STOP_FIX}",
-                f"fix {HALT_FIX} all halt {n} v_{STOP_FIX} > 0.5 error continue message no"]
+        return [f"variable {ids.STOP_STRESS} equal v_{ids.STRESS_NOW}{armed}",
+                f"fix {ids.STOP} all lmpdem/peakstop {n} v_{ids.STOP_STRESS} {self.fraction!r}",
+                f"variable {ids.STOP} equal f_{ids.STOP}",
+                f"fix {ids.HALT} all halt {n} v_{ids.STOP} > 0.5 error continue message no"]
 
     def report(self, run, row):
-        if run.sim.engine.fix_scalar(STOP_FIX) > 0.5:
+        if run.sim.engine.fix_scalar(ids.STOP) > 0.5:
             self.reason = f"stress below {self.fraction:g} x peak"
             return True
         return None
@@ -282,18 +279,18 @@ class AdaptiveRate(Reporter):
             raise ParameterError("loading.adaptive_rate needs the plugin laws (model.bond_law and "
                                  "model.contact_law 'plugin'): the others keep their energies in Python")
         sc, ax = run.scene, run.gauge.axis
-        z0, z1 = (float(sc.positions[sc.indices(r), ax].mean()) for r in ("plate_bottom", "plate_top"))
+        z0, z1 = (float(sc.positions[sc.indices(r), ax].mean()) for r in PLATE_ROLES.values())
         names = ("x", "y", "z")[:sc.dimension]
-        parts = [f"(v{a}-v_{ADAPTIVE_VELOCITY}*({a}-{z0!r})/{z1 - z0!r})^2" if i == ax else f"v{a}^2"
+        parts = [f"(v{a}-v_{ids.ADAPT_VELOCITY}*({a}-{z0!r})/{z1 - z0!r})^2" if i == ax else f"v{a}^2"
                  for i, a in enumerate(names)]
         parts.append(f"{inertia_factor(sc.dimension, sc.mass_2d)!r}*radius^2*("
-                     + "+".join(f"c_{EROT_COMPUTE}_w[{k}]^2" for k in (1, 2, 3)) + ")")
-        return [f"variable lmpdem_ke_nonaffine atom mass*({'+'.join(parts)})/2",
-                "compute lmpdem_ke_specimen specimen reduce sum v_lmpdem_ke_nonaffine",
-                f"variable lmpdem_kinetic_ratio equal c_lmpdem_ke_specimen/({bond}+{contact}+1e-300)",
-                f"fix {ADAPTIVE_FIX} all lmpdem/adaptive {self.every} v_lmpdem_kinetic_ratio "
+                     + "+".join(f"c_{ids.EROT_OMEGA}[{k}]^2" for k in (1, 2, 3)) + ")")
+        return [f"variable {ids.KE_NONAFFINE} atom mass*({'+'.join(parts)})/2",
+                f"compute {ids.KE_SPECIMEN} specimen reduce sum v_{ids.KE_NONAFFINE}",
+                f"variable {ids.KINETIC_RATIO} equal c_{ids.KE_SPECIMEN}/({bond}+{contact}+1e-300)",
+                f"fix {ids.ADAPT} all lmpdem/adaptive {self.every} v_{ids.KINETIC_RATIO} "
                 f"{self.target!r} {self.fast!r} {self.slow!r}",
-                f"variable {ADAPTIVE_VELOCITY} equal f_{ADAPTIVE_FIX}"]
+                f"variable {ids.ADAPT_VELOCITY} equal f_{ids.ADAPT}"]
 
 
 class StopAtStrain(Reporter):
@@ -305,10 +302,15 @@ class StopAtStrain(Reporter):
         self.every, self.final, self.length = every, final, length
 
     def commands(self, run):
-        top, bot = PLATE_FIXES["top"], PLATE_FIXES["bottom"]
-        return [f"variable lmpdem_strain_reached equal abs(f_{top}[4]-f_{bot}[4])/{self.length!r}>={self.final!r}",
-                f"fix lmpdem_final_strain all halt {self.every} v_lmpdem_strain_reached > 0.5 error continue message no"]
+        return [f"variable {ids.STRAIN_REACHED} equal abs{_displacement()}/{self.length!r}>={self.final!r}",
+                f"fix {ids.FINAL_STRAIN} all halt {self.every} v_{ids.STRAIN_REACHED} > 0.5 error continue message no"]
 
     def report(self, run, row):
-        return run.sim.lmp.extract_variable("lmpdem_strain_reached") > 0.5
+        return run.sim.engine.variable(ids.STRAIN_REACHED) > 0.5
+
+
+def _displacement() -> str:
+    """The top plate's axial displacement relative to the bottom plate's, as LAMMPS computes it."""
+    top, bottom = (ids.PLATE_VECTOR.ref(ids.PLATE_FIXES[end], "displacement") for end in ("top", "bottom"))
+    return f"({top}-{bottom})"
 

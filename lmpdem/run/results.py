@@ -44,8 +44,8 @@ def free_bytes(path) -> int:
 
 class ResultsFile:
     """Writes one results file (rank 0 only; the other ranks' calls do nothing).  Rows are held
-    back and written in blocks (at least every FLUSH_S seconds): one row at a time, HDF5's
-    per-dataset bookkeeping cost 70 ms per output.
+    back and written in blocks (at least every FLUSH_S seconds): one row at a time would pay
+    HDF5's per-dataset bookkeeping at every output.
 
     ``resume``: the checkpoint record of an existing file (``checkpoint_of``) whose run goes on:
     the file is opened for appending, cut back to what it held at that checkpoint.

@@ -1,12 +1,15 @@
 """Uniaxial compression and tension of a specimen: the main job of the package.
 
 ``UniaxialTest(specimen, loading, model, output).run("out.h5")`` composes a run from parts: the
-plates' loading (``loading``: stages and plate fixes), observables that bring their own LAMMPS
-commands and read named quantities (``observables``: strain and stress, lateral strain, contacts
-and bonds, every energy term, quasi-static indicators) and reporters with their own triggers
+specimen, the apparatus of its plates (``lmpdem.apparatus``: grain layers, platens: their fixes
+and energy terms), the protocol (``protocol.Monotonic``: the stages and the rules that steer and
+end them), observables that bring their own LAMMPS commands and read named quantities
+(``observables``: strain and stress, lateral strain, contacts and bonds, every energy term,
+quasi-static indicators) and reporters, hooks of the simulation with their own triggers
 (``reporters``: the results file's series and snapshots, the progress bar, LAMMPS' log and
-dumps, the stop rule).  ``add_observable`` / ``add_reporter`` extend a test without editing the
-package.  ``deck()`` is the deck the run executes (and ``lmpdem export`` writes).  SI units.
+dumps, checkpoints).  ``add_observable`` / ``add_reporter`` extend a test without editing the
+package.  ``deck()`` is the deck the run executes (and ``lmpdem export`` writes), built once,
+with the test's one set of law objects.  SI units.
 """
 from __future__ import annotations
 
@@ -18,7 +21,9 @@ from pathlib import Path
 import numpy as np
 
 from .._version import __version__
-from ..engine.deck import Deck, Resume, build
+from ..engine import deck as deckmod
+from ..engine.commands import tagged
+from ..engine.deck import Deck, Resume
 from ..engine.laws import pick
 from ..engine.runtime import launch_rank
 from ..engine.settings import Model, one_core_seconds, resolve_timestep
@@ -27,23 +32,20 @@ from ..errors import Interrupted, ParameterError
 from ..facts import Facts
 from ..specimen.builder import Specimen
 from .folder import RunFolder
+from . import prechecks
 from .judge import judge
 from .signals import handle_sigterm, restore_sigterm
-from .loading import Gauge, UniaxialLoading, plate_commands, plate_velocity, uniaxial_stages, wall_springs
+from .loading import Gauge, UniaxialLoading
 from .output import LONG_RUN, STRESS_AREAS, RunOutput
 from .provenance import provenance
 from .observables import (Energies, Interactions, LateralStrain, PlateGauge, QuasiStatic, Snapshot,
                           StressPeaks)
-from .reporters import (AdaptiveRate, Checkpoint, DumpWriter, ProgressBar, SeriesWriter, SnapshotWriter,
-                        StopAtStrain, StopBelowPeak, ThermoLog)
-from .results import ResultsFile, free_bytes
+from .protocol import Monotonic
+from .reporters import Checkpoint, DumpWriter, ProgressBar, SeriesWriter, SnapshotWriter, ThermoLog
+from .results import ResultsFile
 from .summary import summary
 
 
-SAFE_TIMESTEP = 0.7    # dt / stability limit above which the balance error passes 1e-3 (measured:
-                       # docs/reliability.md)
-MANY_STEPS = 50_000_000  # planned steps that earn a warning with the estimated wall time
-ADAPTIVE_EVERY = 100     # steps between two decisions of the adaptive loading
 ROWS_TO_BREAK = 20       # default outputs at least up to the strain that breaks the weakest bond
 # default outputs over a run: a dog-bone fails within about a thousand steps (half of the 278
 # breaks of the paper-count tension case fell within 1 000 steps, 68 % within its former
@@ -101,8 +103,12 @@ class Run:
 
 
 class UniaxialTest(Facts):
+    """A specimen, the apparatus that loads it and a monotonic protocol (``loading``:
+    ``run.protocol``), with what the run records (``output``).  apparatus: an
+    ``lmpdem.apparatus.Apparatus`` (default the one ``specimen.spec.plates`` names)."""
+
     def __init__(self, specimen: Specimen, loading: UniaxialLoading, model: Model = Model(),
-                 output: RunOutput = RunOutput(), attrs: dict | None = None):
+                 output: RunOutput = RunOutput(), attrs: dict | None = None, apparatus=None):
         self.specimen = specimen
         self.loading = loading
         self.output = output
@@ -115,21 +121,22 @@ class UniaxialTest(Facts):
         self.scene = scene
         self.depth_2d = output.depth_2d if output.depth_2d is not None else spec.grading.d50
         self.plates = spec.plates
-        self.plates.check_mode(loading.mode)
-        self.plates.check_grains(scene)
+        self.apparatus = spec.plates.apparatus if apparatus is None else apparatus
+        self.apparatus.check_grains(scene)
         self.gauge = Gauge.of(o, spec.plate_t, self.depth_2d, output.stress_area, output.strain_length)
+        self.protocol = Monotonic(loading, self.gauge)
+        self.protocol.check(self.apparatus)
         # E_c of each grain against a platen: the phase's contact with the plate phase
         plate = spec.phases.plate_phase
         wall_e = np.array([scene.interactions(int(p), plate).E_c for p in range(len(scene.phases))])
-        ground = wall_springs(self.plates, o, scene.positions, scene.radii, wall_e[scene.phase])
+        ground = self.apparatus.wall_springs(o.axis, o.height, scene.positions, scene.radii, wall_e[scene.phase])
         self.timestep = resolve_timestep(scene, model, None if ground is None else (*ground, o.axis))
         # snapshots and dumps carry the orientations (rotation analysis): integrate them
         self.model = dataclasses.replace(model, timestep=self.timestep.dt, orientation=model.orientation
                                          or bool(output.snapshots) or bool(output.dump_every))
-        self.laws = pick(scene, self.model)
+        self.laws = pick(scene, self.model)   # the run's one set of law objects
         self.wall_moduli = wall_e[self.laws.contact.types().phase].tolist()
-        self.stages = uniaxial_stages(loading, self.plates, self.gauge, o.dimension,
-                                      self.timestep.dt, self.model.damping)
+        self.stages = self.protocol.stages(self.apparatus, o.dimension, self.timestep.dt, self.model.damping)
         self.total_steps = sum(s.steps for s in self.stages)
         # adaptive loading: DEFAULT_ROWS outputs at the fast rate, more where it slows down
         fast = loading.strain_rate / (loading.adaptive_rate or loading.strain_rate)
@@ -138,7 +145,7 @@ class UniaxialTest(Facts):
         self.attrs = dict(attrs or {})
         self.observables = [PlateGauge(self.gauge), StressPeaks(self.gauge),
                             LateralStrain(scene, o, spec.grading.d_max),
-                            Interactions(), Energies(scene, self.plates, self.laws),
+                            Interactions(), Energies(scene, self.apparatus, self.laws),
                             QuasiStatic(scene, loading.strain_rate, spec.grading.d50)]
         self.snapshot = Snapshot()
         self.reporters = [SeriesWriter(self.every), SnapshotWriter(self.every, output.snapshots,
@@ -148,17 +155,14 @@ class UniaxialTest(Facts):
         self.reporters.append(ThermoLog(self.every))
         if output.dump_every:
             self.reporters.append(DumpWriter(output.dump_every))
-        self.stop = StopBelowPeak(self.every, loading.stop_fraction, self.gauge.area) \
-            if loading.stop_fraction > 0 else None
-        if loading.adaptive_rate is not None:
-            speed = [plate_velocity(loading, self.gauge, r) for r in (loading.adaptive_rate, loading.strain_rate)]
-            self.reporters += [AdaptiveRate(min(self.every, ADAPTIVE_EVERY), loading.adaptive_target, *speed),
-                               StopAtStrain(self.every, loading.strain_limit, self.gauge.length)]
+        self.reporters += self.protocol.steering(self.every)
+        self.stop = self.protocol.stop(self.every)
         cp = output.checkpoint_every
         if cp is None:
             cp = self.total_steps // 10 if self.total_steps > LONG_RUN else 0
         if cp:
             self.reporters.append(Checkpoint(-(-cp // self.every) * self.every))
+        self._deck = None
 
     def _every_to_break(self, materials) -> int:
         """The default output interval's cap: ``ROWS_TO_BREAK`` outputs up to the strain at which
@@ -171,54 +175,11 @@ class UniaxialTest(Facts):
         steps_per_strain = 1.0 / ((lo.adaptive_rate or lo.strain_rate) * self.timestep.dt)
         return max(1, int(min(strains) / ROWS_TO_BREAK * steps_per_strain))
 
-    def estimated_bytes(self) -> int:
-        """Disk space the run's outputs will take, roughly (``warnings``): series, snapshots,
-        breaks, checkpoints (two restart files) and dumps."""
-        n, m = self.scene.n_particles, self.scene.n_bonds
-        rows = self.total_steps // self.every + 1
-        out = rows * 64 * 8 + len(self.output.snapshots) * (n * 40 + m * 8) * 8 + m * 200
-        if any(isinstance(r, Checkpoint) for r in self.reporters):
-            out += 2 * (n * 2000 + m * 100)
-        if self.output.dump_every:
-            out += self.total_steps // self.output.dump_every * n * 200
-        return out
-
     def warnings(self, results=None) -> list[str]:
-        """What makes this run untrustworthy or too long, each naming the setting to change
-        (the CLI prints them; ``--strict`` refuses to run); with the path of its ``results``
-        file also too little free space there.  docs/reliability.md has the cases."""
-        out = []
-        ratio = self.timestep.dt / self.timestep.limit.dt_limit
-        if ratio > SAFE_TIMESTEP:
-            out.append(f"the time step is {ratio:.2f} x the stability limit 2/omega_max (above "
-                       f"{SAFE_TIMESTEP:g} the energy balance degrades): lower model.timestep_safety "
-                       "or model.timestep")
-        if self.total_steps > MANY_STEPS:
-            hours = one_core_seconds(self.scene.dimension, self.scene.n_particles, self.total_steps) / 3600
-            out.append(f"{self.total_steps:.3g} planned steps (more than {MANY_STEPS:.0e}), about "
-                       f"{hours:.3g} h on one core: raise loading.strain_rate or model.density_scaling, "
-                       "or lower loading.final_strain")
-        st, pk = self.specimen.stats, self.specimen.spec.packing
-        if st["unbalanced_force"] > pk.unbalanced_tol:
-            out.append(f"the packing is not settled (unbalanced force ratio {st['unbalanced_force']:.3g} > "
-                       f"packing.unbalanced_tol = {pk.unbalanced_tol:g}): raise packing.max_relax_steps")
-        z = st["coordination_bonds_specimen"]
-        if z < self.scene.dimension + 1:
-            out.append(f"the specimen has {z:.2f} bonds per grain, below {self.scene.dimension + 1} "
-                       "(too few to carry load): raise grading.volume_ratio or specimen.bond_range")
-        beyond = [e for e in self.output.snapshots if abs(e) > self.loading.strain_limit]
-        if beyond:
-            out.append(f"output.snapshots {beyond} lie beyond the final strain "
-                       f"{self.loading.strain_limit:g}: they will not be written")
-        folder = Path(results).parent if results is not None else None
-        need, free = self.estimated_bytes(), folder and _free_space(folder)
-        if free and need > free:
-            out.append(f"the run's outputs may need about {need / 1e6:.3g} MB, {free / 1e6:.3g} MB "
-                       f"are free in {folder}: free space or write elsewhere (a full disk ends "
-                       "the run, its file kept up to the last output)")
-        if self.laws.bond.no_resume and any(isinstance(r, Checkpoint) for r in self.reporters):
-            out.append(f"checkpoints are written but cannot be resumed: {self.laws.bond.no_resume}")
-        return out
+        """What makes this run untrustworthy or too long (``run.prechecks``; the CLI prints
+        them, ``--strict`` refuses to run); with the path of its ``results`` file also too
+        little free space there."""
+        return prechecks.warnings(self, results)
 
     def add_observable(self, observable) -> None:
         """Record the quantities of ``observable`` at every output (after the built-in ones)."""
@@ -241,29 +202,37 @@ class UniaxialTest(Facts):
         return self.reporters + ([self.stop] if self.stop else [])
 
     def commands(self) -> list[str]:
-        """The deck lines of the test: plate fixes, observables, snapshots, reporters."""
-        cmds = plate_commands(self.plates, self.specimen.spec.outline,
-                              plate_velocity(self.loading, self.gauge), self.wall_moduli)
+        """The deck lines of the test, tagged: the apparatus' fixes, observables, snapshots,
+        reporters."""
+        o = self.specimen.spec.outline
+        cmds = tagged(self.apparatus.fixes(o.axis, o.height, self.protocol.velocity, self.wall_moduli), "forces")
         for obs in self.observables:
-            cmds += obs.commands()
-        cmds += self.snapshot.commands(self.laws)
+            cmds += tagged(obs.commands(), "computes")
+        cmds += tagged(self.snapshot.commands(self.laws), "computes")
         for rep in self._parts():
-            cmds += rep.commands(self)
+            cmds += tagged(rep.commands(self), "output")
         return cmds
 
     def deck(self) -> Deck:
-        return build(self.scene, self.model, self.stages, self.commands(), timestep=self.timestep)
+        """The deck the run executes (and ``lmpdem export`` writes), built once: observables
+        and reporters added later join a new one."""
+        parts = len(self.observables) + len(self._parts())
+        if self._deck is None or self._deck[0] != parts:
+            deck = deckmod.build(self.scene, self.model, self.stages, self.commands(),
+                                 timestep=self.timestep, laws=self.laws)
+            self._deck = (parts, deck)
+        return self._deck[1]
 
     def _attrs(self, sim, workdir) -> dict:
         m, lo = self.model, self.loading
         return {
-            "lmpdem_version": __version__, "lammps_version": str(sim.lmp.version()),
+            "lmpdem_version": __version__, "lammps_version": str(sim.engine.lammps_version),
             "bond_law": m.bond_law, "contact_law": m.contact_law,
             "timestep": m.timestep, "stability_limit_dt": self.timestep.limit.dt_limit,
             "stability_limit_exact": int(self.timestep.limit.exact), "timestep_safety": m.timestep_safety,
             "density_scaling": m.density_scaling, "damping": m.damping,
             "mode": lo.mode, "strain_rate": lo.strain_rate,
-            "plates": self.plates.model, "plate_thickness": self.specimen.spec.plate_t,
+            "plates": self.apparatus.name, "plate_thickness": self.specimen.spec.plate_t,
             "final_strain": lo.strain_limit, "stop_fraction": lo.stop_fraction,
             "gauge_length": self.gauge.length, "area": self.gauge.area, "depth_2d": self.depth_2d,
             "stress_area": self.output.stress_area, "strain_length": self.output.strain_length,
@@ -298,12 +267,14 @@ class UniaxialTest(Facts):
 
     def _run(self, h5path: Path, resume: bool, folder: RunFolder) -> dict:
         workdir = folder.path
-        deck_hash = hashlib.sha256(self.deck().text().encode()).hexdigest()
+        deck = self.deck()
+        deck_hash = hashlib.sha256(deck.text().encode()).hexdigest()
         cp = self._checkpoint(h5path, folder, deck_hash) if resume else None
         if not resume:
             folder.clear()
-        sim = Simulation(self.scene, self.model, self.stages, workdir=workdir, outputs=self.commands(),
-                         timestep=self.timestep, resume=cp and Resume(cp["restart"], cp["stage"], cp["stage_done"]))
+        if cp:
+            deck = deck.resumed(Resume(cp["restart"], cp["stage"], cp["stage_done"]))
+        sim = Simulation(deck, workdir=workdir)
         attrs = {**self._attrs(sim, workdir), "deck_sha256": deck_hash}
         try:
             file = ResultsFile(h5path, attrs, sim.engine.rank, resume=cp, ballast=folder.ballast)
@@ -314,9 +285,9 @@ class UniaxialTest(Facts):
         if cp:
             run.restore(cp["state"])
         for rep in self._parts():
-            if rep.trigger is not None:
-                sim.observe(lambda s, rep=rep: rep.report(run, run.row()), trigger=rep.trigger)
             rep.start(run)
+            if rep.trigger is not None:
+                sim.add(rep)
         end = {"status": "finished", "stop_reason": "final strain"}
         old = handle_sigterm()
         try:
@@ -380,11 +351,4 @@ def _step(sim) -> int | None:
     try:
         return sim.step
     except Exception:   # the engine is gone (closed or never started)
-        return None
-
-
-def _free_space(folder) -> int | None:
-    try:
-        return free_bytes(folder)
-    except OSError:   # the folder does not exist yet: nothing to compare
         return None

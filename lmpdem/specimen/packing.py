@@ -15,7 +15,6 @@ SI units.
 """
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 import json
 import logging
@@ -29,9 +28,10 @@ from pathlib import Path
 import numpy as np
 
 from .. import portable, progress
-from ..engine.deck import Model
-from ..engine.runtime import launch_rank, launch_size
-from ..errors import LmpdemError, LmpdemWarning
+from ..engine import ids
+from ..engine.settings import Model, settling_timestep
+from ..engine.runtime import launch_size
+from ..errors import LmpdemWarning
 from ..params import check, param
 from .geometry import Outline
 from ..engine.operations import Grow, Stage
@@ -51,7 +51,7 @@ class PackingSettings:
     placement_ratio: float | None = param(None, "measure ratio of the shrunk random placement; "
                                           "default 0.45 (2D) / 0.30 (3D)", lo=0.05, hi=0.8)
     # upper bounds: far above any useful value (100-2500 x the defaults), low enough that a typo
-    # (1e20) is refused instead of a packing that never ends (issue 25)
+    # (1e20) is refused instead of a packing that never ends
     max_tries: int = param(40, "random spots tried per particle before the least overlapping one",
                            lo=1, hi=100_000)
     # lower bound 1.001: a few hundred stages at most (1 + 1e-9 made 3e8 stages, a silent hang)
@@ -141,14 +141,6 @@ def _overlaps(cand, r, pos, radii, done, recent, tree, rmax) -> np.ndarray:
     return worst
 
 
-def _settle_timestep(radii, material: Material, dimension: int, masses) -> float:
-    """0.2 x 2/omega with omega^2 = 2 z K_n(r, r)/m per particle (z = 6 in 2D, 12 in 3D)."""
-    z = 6 if dimension == 2 else 12
-    kn = material.E_c * radii
-    omega = np.sqrt(2 * z * kn / masses).max()
-    return float(0.2 * 2.0 / omega)
-
-
 def pack(outline: Outline, diameters: np.ndarray, material: Material,
          settings: PackingSettings = PackingSettings(),
          workdir=None) -> Packing:
@@ -158,11 +150,13 @@ def pack(outline: Outline, diameters: np.ndarray, material: Material,
     key = _key(outline, diameters, material, settings)
     path = cache_dir() / f"{key}.npz"
     if settings.cache and path.is_file():
-        cached = _read_cache(path, diameters, outline)
+        cached = read_cache(path, diameters, outline)
         if cached is not None:
             return cached
     if launch_size() > 1:
-        return _pack_beside_mpi(outline, diameters, material, settings, path)
+        from .packing_job import pack_beside_mpi
+
+        return pack_beside_mpi(outline, diameters, material, settings, path)
     result = _settle(outline, diameters, material, settings, workdir)
     if settings.cache:
         _write_cache(path, result)
@@ -185,10 +179,10 @@ class _Monitor:
         if sim.stage_index < self.n_grow:
             return False
         eng, st = sim.engine, self.settings
-        ke = eng.global_scalar("lmpdem_ke")
+        ke = eng.global_scalar(ids.KE)
         self.ke_max = max(self.ke_max, ke)
-        mean_contact = eng.global_scalar("lmpdem_fcontact")
-        self.unbalanced = eng.global_scalar("lmpdem_fres") / mean_contact if mean_contact > 0 else 0.0
+        mean_contact = eng.global_scalar(ids.FORCE_CONTACT)
+        self.unbalanced = eng.global_scalar(ids.FORCE_RESULTANT) / mean_contact if mean_contact > 0 else 0.0
         self.bar.set_postfix_str(f"unbalanced force ratio {self.unbalanced:.2e} -> {st.unbalanced_tol:g}", refresh=False)
         if time.perf_counter() - self.said > PROGRESS_EVERY_S:
             self.said = time.perf_counter()
@@ -217,7 +211,7 @@ def _settle(outline, diameters, material, settings, workdir) -> Packing:
     scene, model, stages, walls = _settling_program(outline, pos, radii, s0, n_grow, material, settings)
     monitor = _Monitor(settings, n_grow, sum(s.steps for s in stages))
     try:
-        with Simulation(scene, model, stages, workdir=workdir, outputs=walls) as sim:
+        with Simulation.of(scene, model, stages, workdir=workdir, commands=walls) as sim:
             sim.observe(monitor, every=settings.check_every)
             sim.run()
             out = sim.engine.snapshot("x", "radius")
@@ -240,7 +234,7 @@ def _settling_program(outline, pos, radii, s0, n_grow, material, settings):
     masses = m_ref * radii / radii.max()
     scene = Scene(pos, s0 * radii, (Material(material.E_c, 0.0, 0.0, 0.0, 0.0, material.density),),
                   dimension=dim, mass=masses)
-    dt = _settle_timestep(radii, material, dim, masses)
+    dt = settling_timestep(radii, material.E_c, dim, masses)
     model = Model(bond_law="bpm-python", contact_law="granular", damping=settings.damping,
                   timestep=dt, contact_classes=24, dynamic_radius=True,
                   skin=0.4 * float(radii.max()) * (g - 1) + 0.2 * float(radii.min()))
@@ -248,63 +242,18 @@ def _settling_program(outline, pos, radii, s0, n_grow, material, settings):
                     remove=("grow",) if k else (), name=f"grow{k}") for k in range(n_grow)]
     stages.append(Stage(settings.max_relax_steps, remove=("grow",) if n_grow else (), name="relax"))
     # wall stiffness of the smallest particle's contact: stable for every particle at this dt
-    walls = outline.region_commands("lmpdem_outline") + [
-        f"fix lmpdem_walls all wall/gran/region granular hooke {2 * material.E_c * float(radii.min())!r} 0 "
-        "tangential linear_nohistory 0 0 damping mass_velocity region lmpdem_outline",
+    walls = outline.region_commands(ids.OUTLINE) + [
+        f"fix {ids.WALLS} all wall/gran/region granular hooke {2 * material.E_c * float(radii.min())!r} 0 "
+        f"tangential linear_nohistory 0 0 damping mass_velocity region {ids.OUTLINE}",
         # weak viscous drag stops rattlers, on which Cundall damping (force-proportional) cannot act
-        f"fix lmpdem_drag all viscous {float(masses.min()) / (200 * dt)!r}",
+        f"fix {ids.DRAG} all viscous {float(masses.min()) / (200 * dt)!r}",
         # the unbalanced force ratio: mean |resultant| over mean |contact force| (global sums)
-        "variable lmpdem_fres atom sqrt(fx*fx+fy*fy+fz*fz)",
-        "compute lmpdem_fres all reduce ave v_lmpdem_fres",
-        "compute lmpdem_pairs all pair/local force",
-        "compute lmpdem_fcontact all reduce aveabs c_lmpdem_pairs inputs local",
-        "compute lmpdem_ke all ke"]
+        f"variable {ids.FORCE_RESULTANT} atom sqrt(fx*fx+fy*fy+fz*fz)",
+        f"compute {ids.FORCE_RESULTANT} all reduce ave v_{ids.FORCE_RESULTANT}",
+        f"compute {ids.PAIRS} all pair/local force",
+        f"compute {ids.FORCE_CONTACT} all reduce aveabs c_{ids.PAIRS} inputs local",
+        f"compute {ids.KE} all ke"]
     return scene, model, stages, walls
-
-
-def _pack_beside_mpi(outline, diameters, material, settings, path: Path) -> Packing:
-    """Under mpiexec the packing is made by one single-rank process that rank 0 starts, and
-    every rank reads it from the cache: LAMMPS' growing-radius atom style fails across ranks
-    (a message-size mismatch in its border exchange, measured with the 2025.7.22 wheel)."""
-    import subprocess
-    import sys
-    import tempfile
-
-    # named for this MPI job (its ranks share the launcher's proxy as parent process)
-    failed = path.with_suffix(f".{os.getppid()}.failed")
-    if launch_rank() == 0:
-        fd, job = tempfile.mkstemp(prefix=f"{path.stem}.", suffix=".job.npz", dir=path.parent)
-        with open(fd, "wb") as f:
-            write_job(f, outline, diameters, material, dataclasses.replace(settings, cache=True))
-        env = {k: v for k, v in os.environ.items() if not k.startswith(("PMI", "OMPI", "PMIX", "HYDRA", "MPI"))}
-        done = subprocess.run([sys.executable, "-m", "lmpdem.specimen.pack_worker", job], env=env)
-        os.unlink(job)
-        if done.returncode != 0:
-            failed.write_text(f"exit status {done.returncode}")
-    while not path.is_file() and not failed.is_file():
-        time.sleep(0.2)
-    if failed.is_file():
-        raise LmpdemError(f"packing {path.name} failed in its single-rank process ({failed.read_text()})")
-    p = _read_cache(path, diameters, outline)
-    if p is None:
-        raise LmpdemError(f"packing {path} could not be read after it was made")
-    return Packing(p.positions, p.radii, p.unbalanced, p.steps, cached=False)
-
-
-def write_job(f, outline, diameters, material, settings) -> None:
-    """A packing job as data (NumPy's npz without pickles: nothing in it is executed)."""
-    spec = {name: dataclasses.asdict(obj) for name, obj in
-            (("outline", outline), ("material", material), ("settings", settings))}
-    np.savez(f, diameters=np.asarray(diameters, float), spec=np.array(json.dumps(spec)))
-
-
-def read_job(path) -> tuple:
-    """(outline, diameters, material, settings) of a job written by ``write_job``."""
-    with np.load(path, allow_pickle=False) as z:
-        spec = json.loads(str(z["spec"]))
-        diameters = np.array(z["diameters"])
-    return (Outline(**spec["outline"]), diameters, Material(**spec["material"]),
-            PackingSettings(**spec["settings"]))
 
 
 def _digest(positions, radii) -> str:
@@ -312,7 +261,7 @@ def _digest(positions, radii) -> str:
                           + np.ascontiguousarray(radii, "<f8").tobytes()).hexdigest()
 
 
-def _read_cache(path: Path, diameters: np.ndarray, outline: Outline) -> Packing | None:
+def read_cache(path: Path, diameters: np.ndarray, outline: Outline) -> Packing | None:
     """A cached packing, checked (the digest it was written with, n particles of the radii
     asked for, finite, inside the outline's box); None, with a warning naming the entry, if
     it is unreadable or wrong (it is then packed again and rewritten)."""

@@ -20,10 +20,10 @@ from ..errors import ParameterError
 INPUTS = Path(str(resources.files("lmpdem") / "inputs")).resolve()
 
 #: strain rate [1/s] of every point but the strain-rate study's own.  Against the converged
-#: references at the paper's counts (bench/report.md, 2026-12-25): tension at 0.03 /s gives E
-#: -0.0 %, the peak -1.4 %; compression at 0.3 /s E -0.0 % but the peak +9.2 %, beyond the
-#: benchmark's 2 % (the peak of one packing moves by several % from rate to rate without a trend
-#: between 0.02 and 0.3 /s: the strain-rate study), within the packing spread (11 %)
+#: references at the paper's counts (bench/report.md, speed against error): tension at 0.03 /s
+#: keeps E and the peak within the benchmark's 2 %; compression at 0.3 /s keeps E, its peak
+#: does not (the peak of one packing moves by several % from rate to rate without a trend: the
+#: strain-rate study) but stays within the spread over packings
 RATE = {"compression": 0.3, "tension": 0.03}
 #: the paper's grain counts (docs/specimens.md): sphere volume over a 3.2 mm layer, stresses
 #: over the same depth

@@ -4,18 +4,18 @@ import pytest
 
 from lmpdem import Model
 from lmpdem import Hold, Move, Simulation, Stage
-from lmpdem.engine.deck import Resume, Run, build
+from lmpdem.engine.deck import Resume, Steps, build
 from lmpdem.verify.two_spheres import pair_scene
 
 
 def test_api_journal_is_the_deck():
     scene = pair_scene()
     stages = [Stage(20, {"hold": Hold("a"), "pull": Move("b", (0.01, 0, 0))}), Stage(10, remove=("pull",))]
-    with Simulation(scene, Model(), stages) as sim:
+    with Simulation.of(scene, Model(), stages) as sim:
         sim.observe(lambda s: False, every=7)
         sim.run()
         journal = [c for c in sim.engine.journal if not c.startswith("run ")]
-        commands = [e for e in sim.deck.entries if not isinstance(e, Run)]
+        commands = [e for e in sim.deck.entries if not isinstance(e, Steps)]
         assert journal == commands
         assert sim.step == 30
 
@@ -27,7 +27,7 @@ def test_granular_types_one_per_radius_and_mass_from_density_column():
     assert types.count == 2 and np.allclose(types.radius, [1e-3, 2e-3])
     # the plugin contact law takes K_n from the actual radii: one type per phase
     assert build(scene, Model(), [Stage(1)]).meta.types.count == 1
-    with Simulation(scene, Model(), [Stage(0)]) as sim:
+    with Simulation.of(scene, Model(), [Stage(0)]) as sim:
         sim.run()
         m = sim.engine.atoms("rmass")
         assert np.allclose(m, scene.masses(), rtol=1e-14)
@@ -42,7 +42,7 @@ def test_newton_pair_off_only_where_no_force_goes_to_ghost_atoms():
     granular = build(scene, Model(bond_law="bpm-python", contact_law="granular"), [Stage(1)]).entries
     assert "newton off off" in plugin and "newton on off" not in plugin
     assert "newton on off" in granular
-    resumed = [e for e in build(scene, Model(), [Stage(1)], resume=Resume("state.restart", 0, 0)).entries
+    resumed = [e for e in build(scene, Model(), [Stage(1)]).resumed(Resume("state.restart", 0, 0)).entries
                if isinstance(e, str)]
     assert resumed.index("newton off off") < resumed.index("read_restart state.restart")
 
@@ -77,9 +77,9 @@ def test_contact_slots_follow_the_most_unbonded_neighbours():
     # the deck says it; 30 overlapping unbonded neighbours run (24 slots would stop the run)
     scene = _flower(30)
     assert f"pair_style lmpdem/contact slots {30 + SLOTS_SPARE}" in build(scene, Model(), [Stage(1)]).entries
-    with Simulation(scene, Model(), [Stage(2)]) as sim:
+    with Simulation.of(scene, Model(), [Stage(2)]) as sim:
         sim.run()
         assert sim.step == 2
     with pytest.raises(Exception, match="more than 24 contacts"):
-        with Simulation(scene, Model(contact_slots=24), [Stage(2)]) as sim:
+        with Simulation.of(scene, Model(contact_slots=24), [Stage(2)]) as sim:
             sim.run()

@@ -16,7 +16,7 @@ def two_apart():
 
 
 def run(scene, ops, steps=100):
-    with Simulation(scene, MODEL, [Stage(steps, ops)]) as sim:
+    with Simulation.of(scene, MODEL, [Stage(steps, ops)]) as sim:
         sim.run()
         return sim.engine.snapshot("x", "v", "radius")
 
@@ -47,7 +47,7 @@ def test_orbit_keeps_the_distance_to_the_centre():
 
 
 def test_grow_scales_diameters():
-    with Simulation(two_apart(), Model(damping=0.0, timestep=DT, dynamic_radius=True),
+    with Simulation.of(two_apart(), Model(damping=0.0, timestep=DT, dynamic_radius=True),
                     [Stage(100, {"grow": Grow("b", 1.2, 100)})]) as sim:
         sim.run()
         a = sim.engine.snapshot("radius")
@@ -77,7 +77,7 @@ def test_a_rigid_hold_does_not_compute_the_contacts_inside_its_role(rigid):
     still touches them."""
     sc = Scene([[0, 0, 0], [1.9e-3, 0, 0], [0, 1.99e-3, 0]], [1e-3, 1e-3, 1e-3], roles=("p", "s"),
                role=[0, 0, 1])
-    with Simulation(sc, MODEL, [Stage(10, {"hold": Hold("p", rigid=rigid), "fix": Hold("s")})]) as sim:
+    with Simulation.of(sc, MODEL, [Stage(10, {"hold": Hold("p", rigid=rigid), "fix": Hold("s")})]) as sim:
         sim.run()
         n_contacts = sim.engine.global_vector("lmpdem_contact_tally")[3]
         f = sim.engine.snapshot("f")["f"]

@@ -3,7 +3,7 @@ name the deck line."""
 import pytest
 
 from lmpdem import Hold, Model, Move, Periodic, Simulation, Stage
-from lmpdem.engine.instance import LammpsError
+from lmpdem.engine.lammps_engine import LammpsError
 from lmpdem.engine.triggers import Scheduled
 from lmpdem.verify.two_spheres import pair_scene
 
@@ -17,7 +17,7 @@ def program():
 
 def test_observers_are_called_on_their_schedule_across_stages():
     seen = {"every 7": [], "every 5": [], "stage": []}
-    with Simulation(pair_scene(), MODEL, program()) as sim:
+    with Simulation.of(pair_scene(), MODEL, program()) as sim:
         sim.observe(lambda s: seen["every 7"].append(s.step), every=7)
         sim.observe(lambda s: (seen["every 5"].append(s.step), seen["stage"].append(s.stage_index)) and None,
                     trigger=Periodic(5))
@@ -31,7 +31,7 @@ def test_observers_are_called_on_their_schedule_across_stages():
 
 
 def test_an_observer_returning_true_ends_the_stage_not_the_program():
-    with Simulation(pair_scene(), MODEL, program()) as sim:
+    with Simulation.of(pair_scene(), MODEL, program()) as sim:
         sim.observe(lambda s: s.stage_index == 0 and s.step >= 8, every=4)
         sim.run()
         # stage 0 stopped at step 8; stage 1 ran its 10 steps from there
@@ -52,7 +52,7 @@ def test_scheduled_trigger_adds_single_steps_to_a_period():
 
 
 def test_lammps_error_names_the_command_and_its_deck_line():
-    with Simulation(pair_scene(), MODEL, [Stage(5)], outputs=["fix bad all nosuchstyle"]) as sim:
+    with Simulation.of(pair_scene(), MODEL, [Stage(5)], commands=["fix bad all nosuchstyle"]) as sim:
         with pytest.raises(LammpsError) as err:
             sim.run()
     line = sim.deck.commands.index("fix bad all nosuchstyle") + 1

@@ -12,7 +12,7 @@ from helpers import ROOT, thermo
 from lmpdem import Simulation
 from lmpdem.engine import runtime
 
-from lmpdem.io import scenefile
+from lmpdem.io import compose, scenefile
 from lmpdem.io.export import export_deck
 from lmpdem.engine.laws import BREAK_LOG
 
@@ -27,8 +27,8 @@ def frames(path):
 
 def api_and_exports(tmp_path, scene_file, overrides):
     spec = scenefile.load(scene_file, overrides)
-    scene, model, stages, outputs = spec.program()
-    with Simulation(scene, model, stages, workdir=tmp_path / "api", outputs=outputs) as sim:
+    scene, model, stages, outputs = compose.program(spec)
+    with Simulation.of(scene, model, stages, workdir=tmp_path / "api", commands=outputs) as sim:
         sim.run()
         events = sim.break_events()
         deck = sim.deck
@@ -84,7 +84,7 @@ def test_a_uniaxial_deck_says_what_it_is_and_its_thermo_gives_the_apis_stress_an
     scene = ROOT / "lmpdem" / "presets" / "demo_compression_2d.toml"
     sets = ["output.progress=false", "loading.final_strain=0.0006", "loading.stop_fraction=0"]
     spec = scenefile.load(scene, sets)
-    test = spec.uniaxial_test()
+    test = compose.uniaxial_test(spec)
     test.run(tmp_path / "api.h5")
     series = __import__("lmpdem").read_results(tmp_path / "api.h5").series
     path, _ = export_deck(test.deck(), tmp_path / "lmp", [scene])

@@ -7,7 +7,7 @@ import time
 import pytest
 
 from helpers import ROOT
-from lmpdem.io import scenefile
+from lmpdem.io import compose, scenefile
 from lmpdem.io.plan import plan
 
 
@@ -27,7 +27,7 @@ def test_plan_matches_a_packed_specimen(tmp_path):
                      '[plates]\nthickness = 2e-3\n[grading]\nd_min = 1e-3\nd50 = 2e-3\nd_max = 4e-3\n')
     spec = scenefile.load(scene)
     p = plan(spec)
-    test = spec.uniaxial_test()
+    test = compose.uniaxial_test(spec)
     sp = test.specimen
     assert abs(p["expected_particles"] - sp.scene.n_particles) <= 2
     assert abs(p["expected_bonds"] - sp.scene.n_bonds) < 0.25 * sp.scene.n_bonds
@@ -41,7 +41,7 @@ def test_every_named_scene_file_is_valid(path):
     if spec.is_specimen:
         assert plan(spec)["expected_particles"] > 0
     else:
-        scene, model, stages, outputs = spec.program()
+        scene, model, stages, outputs = compose.program(spec)
         assert scene.n_particles > 0 and stages
 
 
@@ -88,7 +88,7 @@ def test_the_paper_s_own_2d_scenes_are_within_the_limits_and_its_3d_rate_is_not(
     paper's named 2D cases; their planned steps still earn the run's own warning."""
     from lmpdem.io import scenefile
     from lmpdem.io.plan import MAX_STEPS, limit_warnings, plan
-    from lmpdem.run.uniaxial import MANY_STEPS
+    from lmpdem.run.prechecks import MANY_STEPS
 
     assert MAX_STEPS > MANY_STEPS
     for name in ("compression_2d", "tension_2d", "compression_2d_three_phase", "cube_3d_30mm"):
@@ -120,11 +120,11 @@ def test_plan_counts_an_imported_packings_bonds_and_ends_at_the_stop_rule(tmp_pa
     from lmpdem.io.packing_files import write_text
 
     spec = scenefile.load(DEMO, ["output.progress=false"])
-    test = spec.uniaxial_test()
+    test = compose.uniaxial_test(spec)
     write_text(tmp_path / "p.txt", test.specimen.scene.positions, test.specimen.scene.radii)
     imported = scenefile.load(DEMO, [f"import.file={tmp_path / 'p.txt'}"])
     p = plan(imported)
-    assert p["expected_bonds"] == imported.uniaxial_test().scene.n_bonds and p["bonds_basis"].startswith("counted")
+    assert p["expected_bonds"] == compose.uniaxial_test(imported).scene.n_bonds and p["bonds_basis"].startswith("counted")
     summary = test.run(tmp_path / "demo.h5")
     assert summary["stop_reason"].startswith("stress below")
     d = plan(spec)

@@ -5,7 +5,7 @@ import pytest
 from helpers import ROOT
 
 from lmpdem import ParameterError
-from lmpdem.io import scenefile, schema
+from lmpdem.io import compose, scenefile, schema
 
 
 def test_unknown_key_wrong_type_out_of_range(tmp_path):
@@ -49,7 +49,7 @@ def test_a_scene_file_and_the_python_api_build_the_same_deck(tmp_path):
     p = tmp_path / "s.toml"
     p.write_text('[specimen]\nwidth = 0.03\nheight = 0.03\n[grading]\nd_max = 4e-3\n'
                  '[loading]\nstrain_rate = 1.0\nfinal_strain = 0.001\n[output]\nprogress = false\n')
-    from_file = scenefile.load(p).uniaxial_test()
+    from_file = compose.uniaxial_test(scenefile.load(p))
     spec = SpecimenSpec(outline=Outline(width=0.03, height=0.03), grading=GradingCurve(d_max=4e-3))
     api = UniaxialTest(build_specimen(spec), UniaxialLoading(strain_rate=1.0, final_strain=0.001),
                        Model(), RunOutput(progress=False))

@@ -11,8 +11,8 @@ def imbalance(damping, dt):
     scene = Scene([[0, 0, 0], [3e-3, 0, 0]], [1e-3, 2e-3], bonds=[[0, 1]],
                   velocities=[[-0.01, 0.002, 0], [0.01, -0.001, 0]])
     rows = []
-    with Simulation(scene, Model(damping=damping, timestep=dt), [Stage(int(round(4e-5 / dt)))],
-                    outputs=energy_commands(3, "cylinder")) as sim:
+    with Simulation.of(scene, Model(damping=damping, timestep=dt), [Stage(int(round(4e-5 / dt)))],
+                    commands=energy_commands(3, "cylinder")) as sim:
         meter = EnergyMeter(sim)
         sim.observe(lambda s: rows.append(meter.read()) and None, every=int(round(1e-6 / dt)))
         sim.run()

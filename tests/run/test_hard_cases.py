@@ -49,7 +49,7 @@ def test_a_heavily_overlapping_packing_stays_at_rest():
     overlap = sc.radii[b[:, 0]] + sc.radii[b[:, 1]] - np.linalg.norm(sc.positions[b[:, 0]] - sc.positions[b[:, 1]], axis=1)
     assert overlap.max() > 0.1 * sc.radii.min()            # the hard part: deep bonded overlaps
     stages = [Stage(3000, {"bottom": Hold("plate_bottom"), "top": Hold("plate_top")})]
-    with Simulation(sc, Model(damping=0.08), stages, outputs=["compute ke all ke"]) as sim:
+    with Simulation.of(sc, Model(damping=0.08), stages, commands=["compute ke all ke"]) as sim:
         sim.run()
         ke = sim.engine.global_scalar("ke")
         x = sim.engine.atoms("x")

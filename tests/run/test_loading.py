@@ -6,7 +6,7 @@ import pytest
 from helpers import ROOT, compression_sampling, small_spec
 from lmpdem import ParameterError
 from lmpdem.run import reader
-from lmpdem.io import scenefile
+from lmpdem.io import compose, scenefile
 from lmpdem import Model
 from lmpdem import Plates, UniaxialLoading
 from lmpdem import build_specimen
@@ -93,12 +93,12 @@ def test_walls_make_no_plate_grains_and_measure_over_the_height():
 
 def test_wall_plates_refuse_tension_before_packing(tmp_path):
     with pytest.raises(ParameterError, match="plates.model = 'wall'.*tension"):
-        Plates("wall").check_mode("tension")
+        Plates("wall").apparatus.check("tension")
     scene = tmp_path / "s.toml"
     scene.write_text('[specimen]\npreset = "tension"\ndimension = 2\n[plates]\nmodel = "wall"\n'
                      '[loading]\nmode = "tension"\n[packing]\nmax_relax_steps = 1\n')
     with pytest.raises(ParameterError, match="plates.model = 'wall'"):
-        scenefile.load(scene).uniaxial_test()
+        compose.uniaxial_test(scenefile.load(scene))
     with pytest.raises(ParameterError, match="plates.model"):
         Plates("glued")
 
@@ -109,7 +109,7 @@ def test_demo_softens_after_its_peak_like_the_paper(tmp_path):
     strain."""
     spec = scenefile.load(ROOT / "lmpdem" / "presets" / "demo_compression_2d.toml",
                           ["output.progress=false", "output.snapshots=[]"])
-    summary = spec.uniaxial_test().run(tmp_path / "demo.h5")
+    summary = compose.uniaxial_test(spec).run(tmp_path / "demo.h5")
     shape = summary["post_peak"]
     assert abs(summary["strain_at_peak"]) <= 3e-3
     assert shape["rehardening"] <= 1.15

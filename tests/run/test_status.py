@@ -48,7 +48,7 @@ def test_every_ending_is_recorded(tmp_path, sets, status, code, reason):
 
 def test_a_python_error_inside_the_run_is_recorded(tmp_path):
     from lmpdem import Reporter, Periodic
-    from lmpdem.io import scenefile
+    from lmpdem.io import compose, scenefile
 
     class Boom(Reporter):
         trigger = Periodic(5000)
@@ -57,7 +57,7 @@ def test_a_python_error_inside_the_run_is_recorded(tmp_path):
             if row["step"] > 0:
                 raise RuntimeError("boom")
 
-    test = scenefile.load(SCENE, ["output.progress=false"]).uniaxial_test()
+    test = compose.uniaxial_test(scenefile.load(SCENE, ["output.progress=false"]))
     test.add_reporter(Boom())
     with pytest.raises(RuntimeError, match="boom"):
         test.run(tmp_path / "p.h5")

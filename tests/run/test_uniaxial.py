@@ -216,3 +216,30 @@ def test_the_api_refuses_an_existing_results_file_as_the_cli_does(tmp_path):
         test.run(path)
     assert path.read_bytes() == b"a result of last week" and not path.with_suffix(".run").exists()
     assert test.run(path, overwrite=True)["complete"]
+
+
+def test_a_run_builds_its_deck_once_with_one_set_of_laws(tmp_path, monkeypatch):
+    """The deck whose hash the file records is the one the run executes, checkpoints and their
+    reloads included (a reload selects the resumed lines by tag), with the test's law objects."""
+    import hashlib
+
+    from lmpdem.engine import deck as deckmod
+    from lmpdem.engine import laws
+    from lmpdem.engine.simulation import Simulation
+    from lmpdem.run import uniaxial
+
+    sp = build_specimen(small_spec())   # a packing settles in a simulation of its own
+    builds, picks, reloads = [], [], []
+    reload = Simulation._do_reload
+    monkeypatch.setattr(Simulation, "_do_reload", lambda self: reloads.append(1) or reload(self))
+    build, pick = deckmod.build, laws.pick
+    monkeypatch.setattr(deckmod, "build", lambda *a, **k: builds.append(1) or build(*a, **k))
+    monkeypatch.setattr(deckmod, "pick", lambda *a: picks.append(1) or pick(*a))
+    monkeypatch.setattr(uniaxial, "pick", lambda *a: picks.append(1) or pick(*a))
+    test = UniaxialTest(sp, UniaxialLoading("compression", 1.0, 3e-4), Model(damping=0.08),
+                        RunOutput(progress=False, every=100, checkpoint_every=400))
+    test.run(tmp_path / "c.h5")
+    assert len(reloads) >= 2, "the run went on from its checkpoints"
+    assert len(builds) == 1 and len(picks) == 1
+    assert reader.read(tmp_path / "c.h5").attrs["deck_sha256"] == hashlib.sha256(test.deck().text().encode()).hexdigest()
+    assert len(builds) == 1

@@ -51,7 +51,8 @@ def test_the_mpi_packing_job_is_data_not_a_pickle(tmp_path):
     import pickle
 
     from lmpdem import Material, Outline
-    from lmpdem.specimen.packing import PackingSettings, read_job, write_job
+    from lmpdem.specimen.packing import PackingSettings
+    from lmpdem.specimen.packing_job import read_job, write_job
 
     job = (Outline("prism", 0.03, 0.03, 0.02, 2), np.array([1e-3, 2e-3, 3.3e-3]), Material(E_c=2e10),
            PackingSettings(seed=5, cache=True))

@@ -16,8 +16,8 @@ from ...errors import LmpdemError
 
 from .bonds import BondLaw, BpmPythonBond, NoBonds, PluginBond, checker_arrays
 from .contacts import AtomTypes, ContactLaw, GranularContact, PluginContact, contact_slots_for
-from .records import (BOND_TALLY, BREAK_LOG, CONTACT_TALLY, SLOTS_MIN, SLOTS_SPARE, BondState,
-                      BreakEvent, read_break_log)
+from ..ids import BOND_TALLY, CONTACT_TALLY
+from .records import BREAK_LOG, SLOTS_MIN, SLOTS_SPARE, BondState, BreakEvent, read_break_log
 
 __all__ = ["AtomTypes", "BOND_LAWS", "BOND_TALLY", "BREAK_LOG", "BondLaw", "BondState", "BreakEvent",
            "CONTACT_LAWS", "CONTACT_TALLY", "ContactLaw", "Laws", "SLOTS_MIN", "SLOTS_SPARE",

@@ -9,8 +9,11 @@ from pathlib import Path
 import numpy as np
 
 from ...errors import LmpdemError
-from .records import (BOND_TALLY, BREAK_LOG, BUILTIN_COEFFS_NAME, HUGE, SNAP_BONDS, BondState,
-                      BreakEvent, BreakLog, _g)
+from ..commands import Command, num
+from ..hooks import Hook
+from ..triggers import Periodic
+from ..ids import BOND_TALLY, BPM_BUILTIN, SNAP_BONDS
+from .records import BREAK_LOG, BUILTIN_COEFFS_NAME, HUGE, BondState, BreakEvent, BreakLog
 
 
 # -- bond laws -----------------------------------------------------------------------------------
@@ -44,15 +47,9 @@ class BondLaw:
         """Commands after the pair coefficients: switches and what the run loop reads."""
         return []
 
-    def start(self, sim) -> None:
-        """Called when the first stage starts (the deck's setup has been executed)."""
-
-    def next_check(self, step: int) -> int | None:
-        """Next step at which ``check`` must run (None: never)."""
+    def updater(self):
+        """The law's Python-side work during the run (``engine.hooks.Hook``), or None."""
         return None
-
-    def check(self, sim) -> None:
-        """Python-side work at a due step (before any observer)."""
 
     def state(self, sim) -> BondState:
         raise NotImplementedError
@@ -116,12 +113,14 @@ class PluginBond(BondLaw):
         coeffs = []
         for k, (a, b) in enumerate(keys):
             it = sc.interactions(int(a), int(b))
-            coeffs.append(f"{k + 1} {_g(it.E_c)} {_g(it.nu_c)} {_g(it.tan_mu)} "
-                          f"{_g(it.tensile)} {_g(it.cohesion)}")
+            coeffs.append(f"{k + 1} {num(it.E_c)} {num(it.nu_c)} {num(it.tan_mu)} "
+                          f"{num(it.tensile)} {num(it.cohesion)}")
         return inv.reshape(-1) + 1, coeffs, {}
 
     def style(self):
-        return f"bond_style lmpdem/cohfrict log {BREAK_LOG} tension {self.model.tension_break}"
+        line = "bond_style lmpdem/cohfrict log{} " + f"{BREAK_LOG} tension {self.model.tension_break}"
+        # a resumed run goes on appending to the break log
+        return Command(line.format(""), "styles", resumed=line.format("/append"))
 
     def after_coeffs(self):
         return [f"compute {BOND_TALLY} all lmpdem/bond"]
@@ -187,7 +186,7 @@ class BpmPythonBond(BondLaw):
             rmin2 = min(ra, rb) ** 2
             frc = max(it.tensile * rmin2, 1e-300) if builtin else HUGE  # 0 would divide inside BPM
             fsc = max(it.cohesion * rmin2, 1e-300) if builtin else HUGE
-            out.append(f"{b + 1} {_g(it.kn(ra, rb))} {_g(it.ks(ra, rb))} 0 0 {_g(frc)} {_g(fsc)} "
+            out.append(f"{b + 1} {num(it.kn(ra, rb))} {num(it.ks(ra, rb))} 0 0 {num(frc)} {num(fsc)} "
                        f"{HUGE:g} {HUGE:g} 0 0 0 0")
         return out
 
@@ -202,26 +201,11 @@ class BpmPythonBond(BondLaw):
         from ..bondcheck import bond_commands
 
         # the pure-lmp deck can switch to BPM's own (approximate) criterion: -var lmpdem_bpm_builtin 1
-        return ["variable lmpdem_bpm_builtin index 0",
-                f'if "${{lmpdem_bpm_builtin}} == 1" then "include {BUILTIN_COEFFS_NAME}"'] + bond_commands()
+        return [f"variable {BPM_BUILTIN} index 0",
+                f'if "${{{BPM_BUILTIN}}} == 1" then "include {BUILTIN_COEFFS_NAME}"'] + bond_commands()
 
-    def start(self, sim):
-        from ..bondcheck import BondChecker
-
-        if self.checker is None:
-            if sim.engine.nprocs > 1:
-                raise LmpdemError("bond_law='bpm-python' checks bonds from one Python process; "
-                                  "run it on 1 rank (MPI runs use bond_law='plugin')")
-            self.checker = BondChecker(sim.lmp, **checker_arrays(self.scene, self.model),
-                                       log_path=sim.workdir / BREAK_LOG)
-
-    def next_check(self, step):
-        k = self.model.check_every
-        return (step // k + 1) * k
-
-    def check(self, sim):
-        if sim.step % self.model.check_every == 0:
-            self.checker.check()
+    def updater(self):
+        return _ExactCriterion(self)
 
     def state(self, sim):
         c = self.checker
@@ -251,11 +235,33 @@ class BpmPythonBond(BondLaw):
         cfg = {"check_every": self.model.check_every, "arrays": checker_arrays(self.scene, self.model)}
         (directory / "bondcheck.json").write_text(json.dumps(cfg))
         return ("bpm-python: the exact criterion runs in Python: python run_exact.py; pure lmp "
-                "breaks no bond (-var lmpdem_bpm_builtin 1: BPM's own sum criterion)")
+                f"breaks no bond (-var {BPM_BUILTIN} 1: BPM's own sum criterion)")
 
     def close(self):
         if self.checker is not None:
             self.checker.close()
+
+
+class _ExactCriterion(Hook):
+    """bpm-python's criterion every ``model.check_every`` steps, before anything reads the step."""
+
+    updater = True
+
+    def __init__(self, law: BpmPythonBond):
+        self.law = law
+        self.trigger = Periodic(law.model.check_every)
+
+    def attach(self, sim):
+        from ..bondcheck import BondChecker
+
+        if sim.engine.nprocs > 1:
+            raise LmpdemError("bond_law='bpm-python' checks bonds from one Python process; "
+                              "run it on 1 rank (MPI runs use bond_law='plugin')")
+        self.law.checker = BondChecker(sim.lmp, **checker_arrays(self.law.scene, self.law.model),
+                                       log_path=sim.workdir / BREAK_LOG)
+
+    def act(self, sim):
+        self.law.checker.check()
 
 
 def checker_arrays(scene, model=None) -> dict:

@@ -9,8 +9,9 @@ import numpy as np
 
 from ... import portable
 from ...errors import ParameterError
-from .records import (CONTACT_TALLY, GRANULAR_PAIRS, GRANULAR_TYPES, MAX_ATOM_TYPES, SLOTS_GAP,
-                      SLOTS_MIN, SLOTS_SPARE, SNAP_CONTACTS, _g)
+from ..ids import CONTACT_TALLY, GRANULAR_PAIRS, GRANULAR_TYPES, SNAP_CONTACTS
+from ..commands import num
+from .records import MAX_ATOM_TYPES, SLOTS_GAP, SLOTS_MIN, SLOTS_SPARE
 
 
 # -- contact laws --------------------------------------------------------------------------------
@@ -90,7 +91,7 @@ class PluginContact(ContactLaw):
         for a in range(types.count):
             for b in range(a, types.count):
                 it = self.scene.interactions(int(types.phase[a]), int(types.phase[b]))
-                out.append(f"pair_coeff {a + 1} {b + 1} {_g(it.E_c)} {_g(it.nu_c)} {_g(it.tan_mu)}")
+                out.append(f"pair_coeff {a + 1} {b + 1} {num(it.E_c)} {num(it.nu_c)} {num(it.tan_mu)}")
         return out
 
     def after_coeffs(self):
@@ -150,8 +151,8 @@ class GranularContact(ContactLaw):
             for b in range(a, types.count):
                 it = self.scene.interactions(int(types.phase[a]), int(types.phase[b]))
                 kn = float(it.kn(types.radius[a], types.radius[b]))
-                out.append(f"pair_coeff {a + 1} {b + 1} hooke {_g(kn)} 0 tangential linear_history "
-                           f"{_g(it.nu_c * kn)} 0 {_g(it.tan_mu)} damping mass_velocity")
+                out.append(f"pair_coeff {a + 1} {b + 1} hooke {num(kn)} 0 tangential linear_history "
+                           f"{num(it.nu_c * kn)} 0 {num(it.tan_mu)} damping mass_velocity")
         return out
 
     def energy_commands(self):

@@ -1,28 +1,17 @@
-"""What the laws report, and the LAMMPS ids they define (shared by the law objects and the
-run layer).  SI units."""
+"""What the laws report (shared by the law objects and the run layer); their LAMMPS ids are
+``engine.ids``'.  SI units."""
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
 
 BREAK_LOG = "breaks.log"
-BOND_TALLY = "lmpdem_bond_tally"         # compute lmpdem/bond
-CONTACT_TALLY = "lmpdem_contact_tally"   # compute lmpdem/contact
-SNAP_BONDS = ("lmpdem_snap_bond", "lmpdem_snap_bprop")
-SNAP_CONTACTS = "lmpdem_snap_contact"
-GRANULAR_PAIRS = "lmpdem_gpairs"
-GRANULAR_TYPES = "lmpdem_gtypes"
 BUILTIN_COEFFS_NAME = "bond_coeffs_builtin.lmp"
 HUGE = 1e300          # disables a BPM breaking threshold
 MAX_ATOM_TYPES = 2000  # one type per (phase, radius) for the granular pair style
 SLOTS_MIN = 24     # history slots of lmpdem/contact per atom, at least
 SLOTS_GAP = 0.1    # unbonded pairs closer than this x R_min to touching count as contacts ...
 SLOTS_SPARE = 16   # ... plus this many for contacts made later
-
-
-def _g(x: float) -> str:
-    """A number as LAMMPS reads it back to the same double."""
-    return repr(float(x))
 
 
 @dataclass(frozen=True)

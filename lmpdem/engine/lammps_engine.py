@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import runtime
+from . import ids, runtime
 from ..errors import LmpdemError
 
 
@@ -98,8 +98,8 @@ class Engine:
     def barrier(self) -> None:
         """Wait until every rank gets here (a collective reduction: a group count)."""
         if self.nprocs > 1:
-            self.lmp.command("variable lmpdem_barrier equal count(all)")
-            self.lmp.extract_variable("lmpdem_barrier")
+            self.lmp.command(f"variable {ids.BARRIER} equal count(all)")
+            self.lmp.extract_variable(ids.BARRIER)
 
     def close(self) -> None:
         if self.lmp is not None:
@@ -164,7 +164,7 @@ class Engine:
 
     def _gathered_local(self, compute_id: str, ncols: int) -> np.ndarray:
         cols = " ".join(f"c_{compute_id}[{k}]" for k in range(1, ncols + 1)) if ncols else f"c_{compute_id}"
-        name = f"lmpdem_gather_{compute_id}.txt"
+        name = f"{ids.GATHER}{compute_id}.txt"
         self.command(f"write_dump all local {name} {cols} modify format float %.17g")
         if self.rank != 0:
             return np.zeros((0, max(ncols, 1)))
@@ -192,6 +192,14 @@ class Engine:
 
         return np.array([self.lmp.extract_fix(fix_id, LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR, i)
                          for i in range(n)], dtype=float)
+
+    def variable(self, name: str) -> float:
+        """The value of equal-style variable ``name`` now."""
+        return float(self.lmp.extract_variable(name))
+
+    @property
+    def lammps_version(self) -> int:
+        return int(self.lmp.version())
 
     def fix_scalar(self, fix_id: str) -> float:
         from lammps.constants import LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR
