@@ -13,7 +13,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 import compact_json  # noqa: E402
-from lmpdem.io import scenefile  # noqa: E402
+from lmpdem.io import compose, scenefile  # noqa: E402
 
 SAFETIES = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 0.98)
 SCENE = HERE.parent / "lmpdem" / "presets" / "demo_compression_2d.toml"
@@ -24,7 +24,7 @@ def main():
     with tempfile.TemporaryDirectory() as wd:
         for s in SAFETIES:
             spec = scenefile.load(SCENE, ["output.progress=false", f"model.timestep_safety={s}"])
-            d = spec.uniaxial_test().run(Path(wd) / f"t{s}.h5")
+            d = compose.uniaxial_test(spec).run(Path(wd) / f"t{s}.h5")
             rows.append({"timestep_safety": s, "balance_error": d["energy_balance_error"],
                          "peak_MPa": d["peak_stress"] / 1e6, "E_GPa": d["young_modulus"] / 1e9,
                          "steps": d["steps"], "wall_s": d["wall_time_s"]})

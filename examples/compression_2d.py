@@ -10,7 +10,7 @@ summary.  --quick: a 30 mm prism of grains 1-4 mm (about 200) at 1 /s, in second
 import argparse
 from pathlib import Path
 
-from lmpdem import GradingCurve, Model, Plates, Recipe, RunOutput, SpecimenSpec, UniaxialLoading, UniaxialTest
+from lmpdem import GradingCurve, Numerics, Plates, Recipe, RunOutput, SpecimenSpec, UniaxialLoading, UniaxialTest
 from lmpdem import build_specimen, named_outline
 from lmpdem.analysis.plots import plot_all
 from lmpdem.run.summary import format_summary
@@ -27,7 +27,7 @@ specimen = build_specimen(spec)
 print(specimen.stats)
 test = UniaxialTest(specimen, UniaxialLoading("compression", strain_rate=rate, final_strain=4e-3,
                                               stop_fraction=0.3),
-                    Model(damping=0.08), RunOutput(snapshots=(5e-4, 1.5e-3, 2.5e-3)))
+                    Numerics(damping=0.08), RunOutput(snapshots=(5e-4, 1.5e-3, 2.5e-3)))
 out = Path("out")
 summary = test.run(out / "compression_2d.h5", overwrite=True)
 figures = plot_all(out / "compression_2d.h5", out / "compression_2d")

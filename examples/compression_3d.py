@@ -8,7 +8,7 @@ cube with a few thousand; --quick a 15 mm cube (a few hundred) at 1 /s, in secon
 import argparse
 from pathlib import Path
 
-from lmpdem import GradingCurve, Model, Plates, RunOutput, SpecimenSpec, UniaxialLoading, UniaxialTest
+from lmpdem import GradingCurve, Numerics, Plates, RunOutput, SpecimenSpec, UniaxialLoading, UniaxialTest
 from lmpdem import build_specimen, named_outline
 from lmpdem.run.summary import format_summary
 
@@ -25,7 +25,7 @@ specimen = build_specimen(spec)
 final = 1.2e-2 if a.quick else 4e-3   # the small specimens soften later
 print(specimen.stats)
 test = UniaxialTest(specimen, UniaxialLoading("compression", strain_rate=rate, final_strain=final,
-                                              stop_fraction=0.3), Model(damping=0.08), RunOutput())
+                                              stop_fraction=0.3), Numerics(damping=0.08), RunOutput())
 summary = test.run(Path("out") / f"compression_3d_s{scale:g}.h5", overwrite=True)
 print(format_summary(summary))
 # what this example claims: a trustworthy 3D run past its peak

@@ -8,7 +8,7 @@ h = 75 / 300 / 600 mm; --quick a 45 mm dog-bone of grains 1-4 mm at 0.3 /s, in s
 import argparse
 from pathlib import Path
 
-from lmpdem import GradingCurve, Model, Plates, RunOutput, SpecimenSpec, UniaxialLoading, UniaxialTest
+from lmpdem import GradingCurve, Numerics, Plates, RunOutput, SpecimenSpec, UniaxialLoading, UniaxialTest
 from lmpdem import build_specimen, named_outline
 from lmpdem.analysis.plots import plot_all
 from lmpdem.run.summary import format_summary
@@ -24,7 +24,7 @@ spec = SpecimenSpec(outline=named_outline("tension", 2, scale),
 specimen = build_specimen(spec)
 test = UniaxialTest(specimen, UniaxialLoading("tension", strain_rate=rate, final_strain=6e-4,
                                               stop_fraction=0.2),
-                    Model(damping=0.1), RunOutput(snapshots=(5e-5, 1.5e-4, 5e-4)))
+                    Numerics(damping=0.1), RunOutput(snapshots=(5e-5, 1.5e-4, 5e-4)))
 name = f"tension_2d_h{round(150 * scale)}"
 summary = test.run(Path("out") / f"{name}.h5", overwrite=True)
 figures = plot_all(Path("out") / f"{name}.h5", Path("out") / name)

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lmpdem import GradingCurve, Model, PhaseModel, Plates, RunOutput, SpecimenSpec, UniaxialLoading, UniaxialTest
+from lmpdem import GradingCurve, Numerics, PhaseModel, Plates, RunOutput, SpecimenSpec, UniaxialLoading, UniaxialTest
 from lmpdem import build_specimen, named_outline
 from lmpdem.run.summary import format_summary
 
@@ -24,7 +24,7 @@ spec = SpecimenSpec(outline=named_outline("compression", 2, scale),
 specimen = build_specimen(spec)
 final = 1.2e-2 if a.quick else 4e-3   # the small specimens soften later
 test = UniaxialTest(specimen, UniaxialLoading("compression", strain_rate=rate, final_strain=final,
-                                              stop_fraction=0.3), Model(damping=0.08), RunOutput())
+                                              stop_fraction=0.3), Numerics(damping=0.08), RunOutput())
 summary = test.run(Path("out") / "three_phase_compression_2d.h5", overwrite=True)
 print(format_summary(summary))
 # what this example claims: grains of the three phases in the specimen, a trustworthy run past its peak

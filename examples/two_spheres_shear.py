@@ -10,7 +10,7 @@ RA, RB = 1e-3, 2e-3
 mat = lmpdem.CONCRETE
 scene = lmpdem.Scene(positions=[[0, 0, 0], [RA + RB, 0, 0]], radii=[RA, RB], phases=(mat,),
                      bonds=[[0, 1]], roles=("a", "b"), role=[0, 1])
-model = lmpdem.Model(bond_law="bpm-python", damping=0.0, timestep=3e-8)
+model = lmpdem.Numerics(bond_law="bpm-python", damping=0.0, timestep=3e-8)
 kn = normal_stiffness(mat.E_c, RA, RB)
 delta = 50.0 / kn
 stages = [

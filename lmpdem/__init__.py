@@ -1,6 +1,6 @@
 """lmpdem: bonded-particle DEM of concrete (Nitka & Tejchman) on LAMMPS, verified against closed forms.
 
-The flat API: ``from lmpdem import UniaxialTest, SpecimenSpec, GradingCurve, Model, ...``.
+The flat API: ``from lmpdem import UniaxialTest, SpecimenSpec, GradingCurve, Numerics, ...``.
 Importing lmpdem loads nothing heavy; LAMMPS is loaded (with the mpich wheel's libmpi preloaded)
 when the first simulation starts.  SI units everywhere.  The layers (docs/architecture.md):
 model -> engine -> specimen -> run -> io / analysis.
@@ -8,7 +8,7 @@ model -> engine -> specimen -> run -> io / analysis.
 from ._version import __version__
 from .engine.laws import BondState, BreakEvent
 from .engine.operations import Displace, Force, Hold, Move, Orbit, Stage
-from .engine.settings import Model
+from .engine.settings import Numerics
 from .engine.simulation import Simulation
 from .engine.triggers import Periodic, Trigger
 from .errors import LmpdemError, ParameterError, StabilityError
@@ -30,7 +30,7 @@ from .specimen.packing import PackingSettings
 from .specimen.plates import Plates
 
 __all__ = ["BondState", "BreakEvent", "CONCRETE", "Displace", "Force", "GradingCurve", "Hold",
-           "LmpdemError", "Material", "Model", "Move", "Observable", "Orbit", "Outline",
+           "LmpdemError", "Material", "Move", "Numerics", "Observable", "Orbit", "Outline",
            "PackingSettings", "PackingSource", "ParameterError", "Periodic", "PhaseModel", "Plates", "Recipe",
            "Reporter", "RunOutput", "Scene", "Simulation", "Specimen", "SpecimenSpec",
            "StabilityError", "Stage", "Trigger", "UniaxialLoading", "UniaxialTest", "__version__",

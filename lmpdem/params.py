@@ -1,6 +1,6 @@
 """Parameters declared once: a dataclass field with its default, unit, allowed range and doc line.
 
-Domain classes (``Material``, ``Model``, ``GradingCurve``, ...) declare their fields with
+Domain classes (``Material``, ``Numerics``, ``GradingCurve``, ...) declare their fields with
 ``param`` and call ``check(self, prefix)`` on creation; scene files (``io.scenefile``, read
 through ``io.overrides``) and their reference (docs/schema.md, ``io.schema``) are derived from
 the same declarations, so the Python API and a scene file cannot disagree.

@@ -1,12 +1,12 @@
 """The main objects describe themselves in one short line (a console) and a small table (a
 notebook), not as a dump of their fields."""
 from helpers import small_spec
-from lmpdem import Model, RunOutput, UniaxialLoading, UniaxialTest, build_specimen, read_results
+from lmpdem import Numerics, RunOutput, UniaxialLoading, UniaxialTest, build_specimen, read_results
 
 
 def test_specimen_test_and_results_have_short_descriptions(tmp_path):
     sp = build_specimen(small_spec())
-    test = UniaxialTest(sp, UniaxialLoading(strain_rate=1.0, final_strain=2e-4), Model(), RunOutput(progress=False))
+    test = UniaxialTest(sp, UniaxialLoading(strain_rate=1.0, final_strain=2e-4), Numerics(), RunOutput(progress=False))
     test.run(tmp_path / "r.h5")
     r = read_results(tmp_path / "r.h5")
     n = sp.scene.n_particles

@@ -62,11 +62,11 @@ def test_a_generated_packing_is_the_same_with_and_without_numpys_avx512_kernels(
 #: power, the paper's 4 894-grain dog-bone settled into another packing on an AVX-512 CPU
 #: (12 886 bonds against 12 887 without AVX-512; bench/results/cpu_dependence.json)
 SETTLING = ("import sys, numpy as np; from lmpdem.engine import ghosts; from lmpdem.engine.laws.contacts import "
-            "GranularContact; from lmpdem.engine.settings import Model; from lmpdem.model.scene import Scene; "
+            "GranularContact; from lmpdem.engine.settings import Numerics; from lmpdem.model.scene import Scene; "
             "from lmpdem.model.material import Material; "
             "r = np.random.default_rng(7).uniform(5e-4, 6e-3, 4096); x = np.zeros((4096, 3)); "
             "sc = Scene(x, r, (Material(15e9, 0.0, 0.0, 0.0, 0.0, 2500.0),), dimension=2); "
-            "t = GranularContact(sc, Model(contact_law='granular', contact_classes=24)).types(); "
+            "t = GranularContact(sc, Numerics(contact_law='granular', contact_classes=24)).types(); "
             "sys.stdout.write(np.asarray(t.radius).tobytes().hex() + ' ' + ghosts.collection_bounds(r).tobytes().hex())")
 
 

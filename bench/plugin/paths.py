@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lmpdem import Hold, Material, Model, Move, Scene, Simulation, Stage
+from lmpdem import Hold, Material, Numerics, Move, Scene, Simulation, Stage
 
 
 def lattice(n=16, spacing=2.0e-3, rmean=0.995e-3, ramp=0.004e-3, diagonals=False):
@@ -60,8 +60,8 @@ def lattice(n=16, spacing=2.0e-3, rmean=0.995e-3, ramp=0.004e-3, diagonals=False
 
 def model_of(path, check_every):
     if path.startswith("plugin"):
-        return Model(bond_law="plugin", damping=0.1, timestep=5e-8)
-    return Model(bond_law="bpm-python", damping=0.1, timestep=5e-8, check_every=check_every)
+        return Numerics(bond_law="plugin", damping=0.1, timestep=5e-8)
+    return Numerics(bond_law="bpm-python", damping=0.1, timestep=5e-8, check_every=check_every)
 
 
 def stages_of(steps):
@@ -88,7 +88,7 @@ class plugin_override:
 
 def run_path(scene, path, steps, check_every, so=None):
     """Wall time of the stage through Simulation (after its setup force call)."""
-    with plugin_override(so), Simulation(scene, model_of(path, check_every), stages_of(steps)) as sim:
+    with plugin_override(so), Simulation.of(scene, model_of(path, check_every), stages_of(steps)) as sim:
         eng = sim.engine
         t0 = []
         orig = eng.run

@@ -54,11 +54,11 @@ def bench_scene(shrink: bool):
 def run_lmpdem(tension_break: str, out: Path) -> None:
     import numpy as np
 
-    from lmpdem import Hold, Model, Move, Simulation, Stage
+    from lmpdem import Hold, Numerics, Move, Simulation, Stage
 
     P = json.loads((run_bench.OUT / "failure_params.json").read_text())
     scene = bench_scene(P.get("shrink", 1.0) != 1.0)[0]
-    model = Model(damping=P["damping"], timestep=P["timestep"], tension_break=tension_break)
+    model = Numerics(damping=P["damping"], timestep=P["timestep"], tension_break=tension_break)
     stages = [Stage(P["steps"], {"hold": Hold("plate_bottom"),
                                  "push": Move("plate_top", (0.0, 0.0, -P["velocity_top"]))})]
     top = scene.indices("plate_top")
@@ -70,7 +70,7 @@ def run_lmpdem(tension_break: str, out: Path) -> None:
         return False
 
     with tempfile.TemporaryDirectory(prefix="lmpdem-failure-") as wd:
-        sim = Simulation(scene, model, stages, workdir=wd)
+        sim = Simulation.of(scene, model, stages, workdir=wd)
         sim.observe(record, every=P["record_every"])
         t0 = time.perf_counter()
         sim.run()

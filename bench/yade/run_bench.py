@@ -112,19 +112,19 @@ def export(steps: int) -> dict:
 def run_lmpdem_case(case: str, out_path: Path) -> None:
     import numpy as np
 
-    from lmpdem import Hold, Model, Move, Simulation, Stage
+    from lmpdem import Hold, Numerics, Move, Simulation, Stage
 
     P = json.loads((OUT / "params.json").read_text())
     c = CASES[case]
     scene = specimen().scene
-    model = Model(bond_law=c["bond_law"], damping=P["damping"], timestep=P["timestep"],
+    model = Numerics(bond_law=c["bond_law"], damping=P["damping"], timestep=P["timestep"],
                   check_every=c["check_every"])
     # rigid plates: the contacts between grains of one plate act on nothing (YADE: groupMask)
     stages = [Stage(P["steps"], {"hold": Hold("plate_bottom", rigid=True),
                                  "push": Move("plate_top", (0.0, 0.0, -P["velocity_top"]), rigid=True)})]
     with tempfile.TemporaryDirectory(prefix="lmpdem-bench-") as wd:
         t_setup = time.perf_counter()
-        sim = Simulation(scene, model, stages, workdir=wd)
+        sim = Simulation.of(scene, model, stages, workdir=wd)
         t_setup = time.perf_counter() - t_setup
         so = Path(wd) / "lmpdemplugin.so"   # the copy this run loads
         plugin_sha = hashlib.sha256(so.read_bytes()).hexdigest() if so.exists() else None
@@ -139,7 +139,7 @@ def run_lmpdem_case(case: str, out_path: Path) -> None:
             "code": "lmpdem", "case": case, "bond_law": c["bond_law"], "plugin_sha256": plugin_sha,
             "contact_law": model.contact_law, "check_every": c["check_every"],
             "n_particles": int(scene.n_particles), "n_bonds": int(scene.n_bonds),
-            "steps": int(sim.step), "timestep": float(sim.timestep),
+            "steps": int(sim.step), "timestep": float(sim.dt),
             "wall_s": wall, "setup_s": t_setup,
             "particle_steps_per_s": scene.n_particles * P["steps"] / wall,
             "intact_bonds": tally.intact, "broken_bonds": len(events),

@@ -19,7 +19,7 @@ from .commands import Command, num, tagged
 from .laws import AtomTypes, Laws, pick
 from .operations import Operation, Stage
 from .runtime import PLUGIN_NAME
-from .settings import Model, Timestep, resolve_timestep
+from .settings import Numerics, Timestep, resolve_timestep
 
 PLUGIN_FILE = PLUGIN_NAME   # copied next to an exported deck
 #: the deck's plugin line: an exported deck loads the copy beside it, the API the installed one
@@ -55,7 +55,7 @@ class DeckMeta:
     built from and the one set of law objects the run uses."""
 
     scene: Scene
-    model: Model
+    model: Numerics
     stages: tuple
     timestep: Timestep
     types: AtomTypes
@@ -132,7 +132,7 @@ def _data_file(scene: Scene, types: AtomTypes, bond_types: np.ndarray, box_lo, b
     return "\n".join(lines) + "\n"
 
 
-def build(scene: Scene, model: Model, stages: list[Stage], commands: list[str] | None = None,
+def build(scene: Scene, model: Numerics, stages: list[Stage], commands: list[str] | None = None,
           box_margin: float | None = None, timestep: Timestep | None = None,
           laws: Laws | None = None) -> Deck:
     """Turn scene + model + stages into the Deck (see module docstring).

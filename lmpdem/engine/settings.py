@@ -1,4 +1,4 @@
-"""How the paper's law is put on LAMMPS, and the integration settings: ``Model``; and the one
+"""How the paper's law is put on LAMMPS, and the integration settings: ``Numerics``; and the one
 place a run's time step is chosen (``resolve_timestep``).  SI units."""
 from __future__ import annotations
 
@@ -36,8 +36,9 @@ def one_core_seconds(dimension: int, particles: float, steps: float) -> float:
 
 
 @dataclass(frozen=True)
-class Model:
-    """Numerical model of a run (the physics is in the scene's materials).
+class Numerics:
+    """The numerical settings of a run, a scene file's ``[model]`` section (the physics is in
+    the scene's materials, ``lmpdem.model``).
 
     bond_law "plugin": lmpdem's bond style lmpdem/cohfrict, the exact law checked every step
     inside LAMMPS; "bpm-python": bpm/rotational with its own criterion disabled, the exact
@@ -97,7 +98,7 @@ class Timestep:
     limit: StabilityLimit
 
 
-def resolve_timestep(scene, model: Model, ground=None) -> Timestep:
+def resolve_timestep(scene, model: Numerics, ground=None) -> Timestep:
     """``model.timestep`` checked against the stability limit of the scene's initial network
     (bonds, touching pairs, ``ground`` springs to walls), or safety x the limit if None."""
     limit = network_limit(scene, ground)

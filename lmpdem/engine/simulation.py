@@ -19,7 +19,7 @@ from .hooks import Callback, Hook
 from .lammps_engine import Engine
 from .laws import BondState, BreakEvent
 from .operations import Stage
-from .settings import Model, Timestep
+from .settings import Numerics, Timestep
 from .triggers import Trigger
 from ..model.scene import Scene
 
@@ -57,7 +57,7 @@ class Simulation:
         self._last_due = None
 
     @classmethod
-    def of(cls, scene: Scene, model: Model, stages: list[Stage], workdir=None,
+    def of(cls, scene: Scene, model: Numerics, stages: list[Stage], workdir=None,
            commands: list[str] | None = None, engine_args: list[str] | None = None, comm=None,
            timestep: Timestep | None = None) -> "Simulation":
         """The simulation of ``deck.build(scene, model, stages, commands, timestep=timestep)``."""

@@ -16,7 +16,7 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..engine.settings import Model
+from ..engine.settings import Numerics
 from ..errors import ParameterError
 from ..model.material import Material
 from ..model.phases import PhaseModel
@@ -58,7 +58,7 @@ SECTIONS = {
     "aggregate": ((Material,), (_PHASES.aggregate,)),
     "cement": ((Material,), (_PHASES.cement,)),
     "itz": ((Material,), (_PHASES.itz,)),
-    "model": ((Model,), (Model(),)),
+    "model": ((Numerics,), (Numerics(),)),
     "loading": ((UniaxialLoading,), (UniaxialLoading(),)),
     "output": ((RunOutput,), (RunOutput(),)),
     "pair": ((PairSpec,), (PairSpec(),)),
@@ -135,8 +135,8 @@ class SceneSpec:
                          packing=self._get("packing", PackingSettings),
                          plates=self._get("plates", Plates), source=self.packing_source())
 
-    def model(self) -> Model:
-        return self._get("model", Model)
+    def model(self) -> Numerics:
+        return self._get("model", Numerics)
 
     def loading(self) -> UniaxialLoading:
         return self._get("loading", UniaxialLoading)

@@ -26,7 +26,7 @@ from ..engine.commands import tagged
 from ..engine.deck import Deck, Resume
 from ..engine.laws import pick
 from ..engine.runtime import launch_rank
-from ..engine.settings import Model, one_core_seconds, resolve_timestep
+from ..engine.settings import Numerics, one_core_seconds, resolve_timestep
 from ..engine.simulation import Simulation
 from ..errors import Interrupted, ParameterError
 from ..facts import Facts
@@ -107,7 +107,7 @@ class UniaxialTest(Facts):
     ``run.protocol``), with what the run records (``output``).  apparatus: an
     ``lmpdem.apparatus.Apparatus`` (default the one ``specimen.spec.plates`` names)."""
 
-    def __init__(self, specimen: Specimen, loading: UniaxialLoading, model: Model = Model(),
+    def __init__(self, specimen: Specimen, loading: UniaxialLoading, model: Numerics = Numerics(),
                  output: RunOutput = RunOutput(), attrs: dict | None = None, apparatus=None):
         self.specimen = specimen
         self.loading = loading

@@ -29,7 +29,7 @@ import numpy as np
 
 from .. import portable, progress
 from ..engine import ids
-from ..engine.settings import Model, settling_timestep
+from ..engine.settings import Numerics, settling_timestep
 from ..engine.runtime import launch_size
 from ..errors import LmpdemWarning
 from ..params import check, param
@@ -235,7 +235,7 @@ def _settling_program(outline, pos, radii, s0, n_grow, material, settings):
     scene = Scene(pos, s0 * radii, (Material(material.E_c, 0.0, 0.0, 0.0, 0.0, material.density),),
                   dimension=dim, mass=masses)
     dt = settling_timestep(radii, material.E_c, dim, masses)
-    model = Model(bond_law="bpm-python", contact_law="granular", damping=settings.damping,
+    model = Numerics(bond_law="bpm-python", contact_law="granular", damping=settings.damping,
                   timestep=dt, contact_classes=24, dynamic_radius=True,
                   skin=0.4 * float(radii.max()) * (g - 1) + 0.2 * float(radii.min()))
     stages = [Stage(settings.steps_per_stage, {"grow": Grow("specimen", g, settings.steps_per_stage)},

@@ -12,7 +12,7 @@ import numpy as np
 from ..model.contact import Interaction, cohesion_limit, normal_stiffness, tensile_limit
 from ..engine.deck import build
 from ..engine.laws import BOND_LAWS
-from ..engine.settings import Model
+from ..engine.settings import Numerics
 from ..errors import StabilityError
 from ..engine.operations import Displace, Hold, Move, Orbit, Stage
 from ..model.material import CONCRETE, Material
@@ -87,7 +87,7 @@ def breaks(sim):
 
 
 def _model(bond_law, omega_dt, damping=0.0, ra=RA, rb=RB):
-    return Model(bond_law=bond_law, damping=damping,
+    return Numerics(bond_law=bond_law, damping=damping,
                  timestep=omega_dt / omega_normal(ra, rb), check_every=1)
 
 
@@ -103,7 +103,7 @@ def _run(scene, model, stages, stop_after_break=None):
     """Run with a per-step recorder; optionally stop a stage ``stop_after_break`` steps after the
     first break."""
     rec = Recorder()
-    with Simulation(scene, model, stages) as sim:
+    with Simulation.of(scene, model, stages) as sim:
         sim.observe(rec)
         if stop_after_break is not None:
             def stopper(s):
@@ -111,7 +111,7 @@ def _run(scene, model, stages, stop_after_break=None):
                 return bool(ev) and s.step >= ev[0].step + stop_after_break
             sim.observe(stopper)
         sim.run()
-        return rec, breaks(sim), sim.timestep
+        return rec, breaks(sim), sim.dt
 
 
 @case
@@ -257,7 +257,7 @@ def _free_oscillation(bond_law, omega_dt, periods, damping=0.0, every=1, stretch
     stages = [Stage(0, name="reference"),
               Stage(steps, {"stretch": Displace("b", (stretch, 0, 0))}, name="free")]
     rec = Recorder()
-    with Simulation(scene, model, stages) as sim:
+    with Simulation.of(scene, model, stages) as sim:
         sim.observe(rec, every=every)
         sim.run()
     sel = rec.col("step") > 0
@@ -333,13 +333,13 @@ def critical_timestep(bond_law):
     analytic = lim.dt_limit
     refused = False
     try:
-        build(scene, Model(bond_law=bond_law, damping=0.0, timestep=1.001 * analytic), [Stage(1)])
+        build(scene, Numerics(bond_law=bond_law, damping=0.0, timestep=1.001 * analytic), [Stage(1)])
     except StabilityError:
         refused = True
-    default_dt = build(scene, Model(bond_law=bond_law, damping=0.0), [Stage(1)]).meta.timestep.dt
-    model = Model(bond_law=bond_law, damping=0.0, timestep=0.5 * analytic)
+    default_dt = build(scene, Numerics(bond_law=bond_law, damping=0.0), [Stage(1)]).meta.timestep.dt
+    model = Numerics(bond_law=bond_law, damping=0.0, timestep=0.5 * analytic)
     stretch = 0.2e-6
-    with Simulation(scene, model, [Stage(0)]) as sim:
+    with Simulation.of(scene, model, [Stage(0)]) as sim:
         sim.run()
         eng = sim.engine
 

@@ -3,14 +3,14 @@ before, at and after the peak (about 0.043 %), window positions 500 steps after 
 import pytest
 
 from helpers import small_spec
-from lmpdem import Model, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
+from lmpdem import Numerics, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
 
 
 @pytest.fixture(scope="session")
 def tension_run(tmp_path_factory):
     test = UniaxialTest(build_specimen(small_spec("tension")),
                         UniaxialLoading("tension", strain_rate=1.0, final_strain=7e-4, stop_fraction=0),
-                        Model(damping=0.1),
+                        Numerics(damping=0.1),
                         RunOutput(progress=False, snapshots=(0.0, 3e-4, 4.5e-4, 6.5e-4),
                                   fluctuation_window=500, dump_every=2000))
     path = tmp_path_factory.mktemp("analysis") / "t.h5"

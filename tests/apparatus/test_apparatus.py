@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from helpers import small_spec
-from lmpdem import Model, ParameterError, Plates, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
+from lmpdem import Numerics, ParameterError, Plates, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
 from lmpdem.apparatus import APPARATUS, PLATE_ROLES, GrainPlates, Platens, RigidGrainPlates
 from lmpdem.engine.operations import PlateGrains
 from lmpdem.run import reader
@@ -49,7 +49,7 @@ class SymmetricPlates(GrainPlates):
 def test_a_new_apparatus_composes_into_a_uniaxial_test(tmp_path):
     sp = build_specimen(small_spec())
     loading = UniaxialLoading("compression", 1.0, 2e-4)
-    test = UniaxialTest(sp, loading, Model(damping=0.08), RunOutput(progress=False), apparatus=SymmetricPlates())
+    test = UniaxialTest(sp, loading, Numerics(damping=0.08), RunOutput(progress=False), apparatus=SymmetricPlates())
     test.run(tmp_path / "s.h5")
     r = reader.read(tmp_path / "s.h5")
     s = r.series

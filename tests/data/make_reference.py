@@ -23,7 +23,7 @@ sys.path.insert(0, str(HERE.parent))
 os.environ["LMPDEM_CACHE"] = tempfile.mkdtemp()
 
 from helpers import small_spec  # noqa: E402
-from lmpdem import Model, RunOutput, UniaxialLoading, UniaxialTest, build_specimen, read_results  # noqa: E402
+from lmpdem import Numerics, RunOutput, UniaxialLoading, UniaxialTest, build_specimen, read_results  # noqa: E402
 from lmpdem.io.packing_files import export_packing  # noqa: E402
 from lmpdem.specimen.imported import PackingSource  # noqa: E402
 
@@ -39,7 +39,7 @@ def run_case(name, workdir):
     dim, strain = CASES[name]
     sp = build_specimen(small_spec("compression", dimension=dim,
                                    source=PackingSource(file=str(packing_file(name)))))
-    test = UniaxialTest(sp, UniaxialLoading("compression", 1.0, strain, 0.5), Model(damping=0.08),
+    test = UniaxialTest(sp, UniaxialLoading("compression", 1.0, strain, 0.5), Numerics(damping=0.08),
                         RunOutput(progress=False, every=200))
     path = Path(workdir) / f"{name}.h5"
     test.run(path)

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from lmpdem import Model
+from lmpdem import Numerics
 from lmpdem import Hold, Move, Simulation, Stage
 from lmpdem.engine.deck import Resume, Steps, build
 from lmpdem.verify.two_spheres import pair_scene
@@ -11,7 +11,7 @@ from lmpdem.verify.two_spheres import pair_scene
 def test_api_journal_is_the_deck():
     scene = pair_scene()
     stages = [Stage(20, {"hold": Hold("a"), "pull": Move("b", (0.01, 0, 0))}), Stage(10, remove=("pull",))]
-    with Simulation.of(scene, Model(), stages) as sim:
+    with Simulation.of(scene, Numerics(), stages) as sim:
         sim.observe(lambda s: False, every=7)
         sim.run()
         journal = [c for c in sim.engine.journal if not c.startswith("run ")]
@@ -22,12 +22,12 @@ def test_api_journal_is_the_deck():
 
 def test_granular_types_one_per_radius_and_mass_from_density_column():
     scene = pair_scene()
-    d = build(scene, Model(bond_law="bpm-python", contact_law="granular"), [Stage(1)])
+    d = build(scene, Numerics(bond_law="bpm-python", contact_law="granular"), [Stage(1)])
     types = d.meta.types
     assert types.count == 2 and np.allclose(types.radius, [1e-3, 2e-3])
     # the plugin contact law takes K_n from the actual radii: one type per phase
-    assert build(scene, Model(), [Stage(1)]).meta.types.count == 1
-    with Simulation.of(scene, Model(), [Stage(0)]) as sim:
+    assert build(scene, Numerics(), [Stage(1)]).meta.types.count == 1
+    with Simulation.of(scene, Numerics(), [Stage(0)]) as sim:
         sim.run()
         m = sim.engine.atoms("rmass")
         assert np.allclose(m, scene.masses(), rtol=1e-14)
@@ -38,11 +38,11 @@ def test_newton_pair_off_only_where_no_force_goes_to_ghost_atoms():
     decks skip the reverse communication; pair_style granular (half list, newton) needs it.
     read_restart keeps the input's newton_pair, so a resumed deck says it before the restart."""
     scene = pair_scene()
-    plugin = build(scene, Model(), [Stage(1)]).entries
-    granular = build(scene, Model(bond_law="bpm-python", contact_law="granular"), [Stage(1)]).entries
+    plugin = build(scene, Numerics(), [Stage(1)]).entries
+    granular = build(scene, Numerics(bond_law="bpm-python", contact_law="granular"), [Stage(1)]).entries
     assert "newton off off" in plugin and "newton on off" not in plugin
     assert "newton on off" in granular
-    resumed = [e for e in build(scene, Model(), [Stage(1)]).resumed(Resume("state.restart", 0, 0)).entries
+    resumed = [e for e in build(scene, Numerics(), [Stage(1)]).resumed(Resume("state.restart", 0, 0)).entries
                if isinstance(e, str)]
     assert resumed.index("newton off off") < resumed.index("read_restart state.restart")
 
@@ -76,10 +76,10 @@ def test_contact_slots_follow_the_most_unbonded_neighbours():
     assert contact_slots_for(_flower(30, roles=plate), [Stage(1)]) == 30 + SLOTS_SPARE
     # the deck says it; 30 overlapping unbonded neighbours run (24 slots would stop the run)
     scene = _flower(30)
-    assert f"pair_style lmpdem/contact slots {30 + SLOTS_SPARE}" in build(scene, Model(), [Stage(1)]).entries
-    with Simulation.of(scene, Model(), [Stage(2)]) as sim:
+    assert f"pair_style lmpdem/contact slots {30 + SLOTS_SPARE}" in build(scene, Numerics(), [Stage(1)]).entries
+    with Simulation.of(scene, Numerics(), [Stage(2)]) as sim:
         sim.run()
         assert sim.step == 2
     with pytest.raises(Exception, match="more than 24 contacts"):
-        with Simulation.of(scene, Model(contact_slots=24), [Stage(2)]) as sim:
+        with Simulation.of(scene, Numerics(contact_slots=24), [Stage(2)]) as sim:
             sim.run()

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from helpers import small_spec
-from lmpdem import Material, Model, PhaseModel, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
+from lmpdem import Material, Numerics, PhaseModel, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
 from lmpdem.run import reader
 
 RATE = 0.2  # slow enough that the one-step break delay of the Python check moves the peak < 1 %
@@ -49,7 +49,7 @@ def runs(tmp_path_factory):
     for law in ("plugin", "bpm-python"):
         test = UniaxialTest(sp, UniaxialLoading("tension", strain_rate=RATE, final_strain=3e-3,
                                                 stop_fraction=0.2),
-                            Model(bond_law=law, damping=0.1, check_every=1),
+                            Numerics(bond_law=law, damping=0.1, check_every=1),
                             RunOutput(progress=False, every=5))
         s = test.run(tmp / f"{law}.h5")
         out[law] = (s, reader.read(s["file"]).series)

@@ -2,12 +2,12 @@
 import numpy as np
 import pytest
 
-from lmpdem import Displace, Force, Hold, Model, Move, Orbit, Scene, Simulation, Stage
+from lmpdem import Displace, Force, Hold, Numerics, Move, Orbit, Scene, Simulation, Stage
 from lmpdem.engine.operations import Grow, PlateGrains
 from lmpdem.errors import ParameterError
 
 DT = 1e-8
-MODEL = Model(damping=0.0, timestep=DT)
+MODEL = Numerics(damping=0.0, timestep=DT)
 
 
 def two_apart():
@@ -47,7 +47,7 @@ def test_orbit_keeps_the_distance_to_the_centre():
 
 
 def test_grow_scales_diameters():
-    with Simulation.of(two_apart(), Model(damping=0.0, timestep=DT, dynamic_radius=True),
+    with Simulation.of(two_apart(), Numerics(damping=0.0, timestep=DT, dynamic_radius=True),
                     [Stage(100, {"grow": Grow("b", 1.2, 100)})]) as sim:
         sim.run()
         a = sim.engine.snapshot("radius")

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from helpers import small_spec
-from lmpdem import Model, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
+from lmpdem import Numerics, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
 from lmpdem.run import reader
 
 STRAIN = 8e-4   # past the first breaks (the first at 4.3e-4), about 8 000 steps
@@ -32,7 +32,7 @@ def runs(tmp_path_factory):
             # granular contacts past the first breaks
             ("bpm-python/granular", "bpm-python", "granular", dict(strain_rate=1.0, final_strain=STRAIN))):
         test = UniaxialTest(sp, UniaxialLoading("compression", **loading),
-                            Model(bond_law=law, contact_law=contact, damping=0.08),
+                            Numerics(bond_law=law, contact_law=contact, damping=0.08),
                             RunOutput(progress=False, every=EVERY))
         s = test.run(tmp / f"{key.replace('/', '_')}.h5")
         out[key] = (s, reader.read(s["file"]).series)

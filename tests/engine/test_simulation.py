@@ -2,12 +2,12 @@
 name the deck line."""
 import pytest
 
-from lmpdem import Hold, Model, Move, Periodic, Simulation, Stage
+from lmpdem import Hold, Numerics, Move, Periodic, Simulation, Stage
 from lmpdem.engine.lammps_engine import LammpsError
 from lmpdem.engine.triggers import Scheduled
 from lmpdem.verify.two_spheres import pair_scene
 
-MODEL = Model(damping=0.0, timestep=1e-8)
+MODEL = Numerics(damping=0.0, timestep=1e-8)
 
 
 def program():

@@ -43,7 +43,7 @@ def test_docs_schema_is_current():
 def test_a_scene_file_and_the_python_api_build_the_same_deck(tmp_path):
     """One definition per parameter: the same case written both ways, defaults left out on
     both sides, gives the same deck and data file."""
-    from lmpdem import (GradingCurve, Model, Outline, Plates, RunOutput, SpecimenSpec, UniaxialLoading,
+    from lmpdem import (GradingCurve, Numerics, Outline, Plates, RunOutput, SpecimenSpec, UniaxialLoading,
                         UniaxialTest, build_specimen)
 
     p = tmp_path / "s.toml"
@@ -52,7 +52,7 @@ def test_a_scene_file_and_the_python_api_build_the_same_deck(tmp_path):
     from_file = compose.uniaxial_test(scenefile.load(p))
     spec = SpecimenSpec(outline=Outline(width=0.03, height=0.03), grading=GradingCurve(d_max=4e-3))
     api = UniaxialTest(build_specimen(spec), UniaxialLoading(strain_rate=1.0, final_strain=0.001),
-                       Model(), RunOutput(progress=False))
+                       Numerics(), RunOutput(progress=False))
     assert from_file.specimen.spec == spec and from_file.specimen.spec.plates == Plates()
     a, b = from_file.deck(), api.deck()
     assert a.commands == b.commands and a.data == b.data

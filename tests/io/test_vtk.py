@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from helpers import small_spec
-from lmpdem import Model, RunOutput, UniaxialLoading, UniaxialTest, build_specimen, read_results
+from lmpdem import Numerics, RunOutput, UniaxialLoading, UniaxialTest, build_specimen, read_results
 from lmpdem.io.vtk import KIND, export_vtk
 
 STRAINS = (0.0, 1e-3, 2.6e-3)
@@ -21,7 +21,7 @@ def run(tmp_path_factory):
     """A 2D compression run past its peak with snapshots before and after breaks."""
     d = tmp_path_factory.mktemp("vtk")
     test = UniaxialTest(build_specimen(small_spec()), UniaxialLoading("compression", 1.0, 2.7e-3),
-                        Model(), RunOutput(progress=False, snapshots=STRAINS))
+                        Numerics(), RunOutput(progress=False, snapshots=STRAINS))
     test.run(d / "run.h5")
     out = subprocess.run([sys.executable, "-m", "lmpdem.cli", "export-vtk", str(d / "run.h5"), "-o",
                           str(d / "vtk")], capture_output=True, text=True)

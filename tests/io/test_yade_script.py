@@ -10,13 +10,13 @@ import numpy as np
 import pytest
 
 from helpers import small_spec
-from lmpdem import Model, ParameterError, PhaseModel, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
+from lmpdem import Numerics, ParameterError, PhaseModel, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
 from lmpdem.io.yade_script import RESULT_COLUMNS, read_yade_results, write_yade
 from lmpdem.model.scene import inertia_factor
 from lmpdem.run.loading import plate_velocity
 
 
-def make_test(mode="compression", plate_model="grains", model=Model(), **kw):
+def make_test(mode="compression", plate_model="grains", model=Numerics(), **kw):
     sp = build_specimen(small_spec(mode, plate_model=plate_model, **kw))
     return UniaxialTest(sp, UniaxialLoading(mode, strain_rate=1.0, stop_fraction=0.5), model,
                         RunOutput(progress=False))
@@ -37,7 +37,7 @@ def table(path) -> np.ndarray:
 
 @pytest.fixture(scope="module")
 def written(tmp_path_factory):
-    test = make_test("tension", model=Model(damping=0.1, density_scaling=4.0))
+    test = make_test("tension", model=Numerics(damping=0.1, density_scaling=4.0))
     script, notes = write_yade(test, tmp_path_factory.mktemp("yade") / "case.py", "scene.toml")
     return test, script, notes
 
@@ -86,7 +86,7 @@ def test_spheres_and_bonds_files_are_the_scenes(written):
 
 
 def test_walls_three_phases_and_refused_rigid_plates(tmp_path):
-    test = make_test(plate_model="wall", phases="three", model=Model(tension_break="end", damping_angular=0.2))
+    test = make_test(plate_model="wall", phases="three", model=Numerics(tension_break="end", damping_angular=0.2))
     script, notes = write_yade(test, tmp_path / "w.py")
     P = params_of(script)
     o = test.specimen.spec.outline

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from helpers import small_spec
-from lmpdem import (Model, ParameterError, RunOutput, UniaxialLoading, UniaxialTest,
+from lmpdem import (Numerics, ParameterError, RunOutput, UniaxialLoading, UniaxialTest,
                     build_specimen, read_results)
 from lmpdem.engine import runtime
 from lmpdem.io.export import export_deck
@@ -20,7 +20,7 @@ FAST, SLOW = 10.0, 1.0
 def adaptive_test(**out):
     sp = build_specimen(small_spec())
     loading = UniaxialLoading("compression", SLOW, 0.012, 0.5, adaptive_rate=FAST)
-    return UniaxialTest(sp, loading, Model(damping=0.08), RunOutput(progress=False, **out))
+    return UniaxialTest(sp, loading, Numerics(damping=0.08), RunOutput(progress=False, **out))
 
 
 def test_the_plate_slows_at_the_breaks_speeds_up_between_and_the_balance_holds(tmp_path):
@@ -88,5 +88,5 @@ def test_adaptive_loading_refusals():
         UniaxialLoading("compression", 1.0, adaptive_rate=20.0)      # above its range
     sp = build_specimen(small_spec(plate_model="rigid"))
     with pytest.raises(ParameterError, match="plates.model"):
-        UniaxialTest(sp, UniaxialLoading("compression", 1.0, adaptive_rate=5.0), Model(),
+        UniaxialTest(sp, UniaxialLoading("compression", 1.0, adaptive_rate=5.0), Numerics(),
                      RunOutput(progress=False))

@@ -5,7 +5,7 @@ exact in floating point: the curves agree bit for bit (only the time differs).""
 import numpy as np
 
 from helpers import small_spec
-from lmpdem import Model, RunOutput, UniaxialLoading, UniaxialTest, build_specimen, read_results
+from lmpdem import Numerics, RunOutput, UniaxialLoading, UniaxialTest, build_specimen, read_results
 
 
 def test_density_scaling_by_four_is_halving_the_strain_rate_bit_for_bit(tmp_path):
@@ -14,7 +14,7 @@ def test_density_scaling_by_four_is_halving_the_strain_rate_bit_for_bit(tmp_path
     runs = {}
     for name, scaling, rate, step in (("plain", 1.0, 1.0, dt), ("scaled", 4.0, 0.5, 2 * dt)):
         test = UniaxialTest(sp, UniaxialLoading("compression", rate, 0.012, 0.5),
-                            Model(damping=0.08, density_scaling=scaling, timestep=step),
+                            Numerics(damping=0.08, density_scaling=scaling, timestep=step),
                             RunOutput(progress=False, every=250))
         test.run(tmp_path / f"{name}.h5")
         runs[name] = read_results(tmp_path / f"{name}.h5")

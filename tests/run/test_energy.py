@@ -1,7 +1,7 @@
 """The energy meter on a bonded pair flying apart (no plates, W = 0): the stored elastic energy
 and the change of kinetic energy cancel, and with Cundall damping the tally takes the rest."""
 
-from lmpdem import Model, Scene, Simulation, Stage
+from lmpdem import Numerics, Scene, Simulation, Stage
 from lmpdem.run.energy import EnergyMeter, energy_commands
 
 
@@ -11,7 +11,7 @@ def imbalance(damping, dt):
     scene = Scene([[0, 0, 0], [3e-3, 0, 0]], [1e-3, 2e-3], bonds=[[0, 1]],
                   velocities=[[-0.01, 0.002, 0], [0.01, -0.001, 0]])
     rows = []
-    with Simulation.of(scene, Model(damping=damping, timestep=dt), [Stage(int(round(4e-5 / dt)))],
+    with Simulation.of(scene, Numerics(damping=damping, timestep=dt), [Stage(int(round(4e-5 / dt)))],
                     commands=energy_commands(3, "cylinder")) as sim:
         meter = EnergyMeter(sim)
         sim.observe(lambda s: rows.append(meter.read()) and None, every=int(round(1e-6 / dt)))

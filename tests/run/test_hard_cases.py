@@ -4,19 +4,19 @@ import numpy as np
 import pytest
 
 from helpers import compression_sampling, small_spec
-from lmpdem import (Hold, Material, Model, PhaseModel, Recipe, RunOutput, Simulation, Stage,
+from lmpdem import (Hold, Material, Numerics, PhaseModel, Recipe, RunOutput, Simulation, Stage,
                     UniaxialLoading, UniaxialTest, build_specimen, read_results)
 
 BALANCE = 2e-3
 
 CASES = {
-    "alpha 0 in tension": ("tension", {}, UniaxialLoading("tension", 1.0, 3e-3, 0.2), Model(damping=0.0)),
-    "10 /s": ("compression", {}, UniaxialLoading("compression", 10.0, 0.012, 0.5), Model(damping=0.08)),
+    "alpha 0 in tension": ("tension", {}, UniaxialLoading("tension", 1.0, 3e-3, 0.2), Numerics(damping=0.0)),
+    "10 /s": ("compression", {}, UniaxialLoading("compression", 10.0, 0.012, 0.5), Numerics(damping=0.08)),
     "E_c 150 GPa": ("compression", {"phases": PhaseModel("one", concrete=Material(E_c=150e9))},
-                    UniaxialLoading("compression", 1.0, 0.012, 0.5), Model(damping=0.08)),
-    "fragments at 5 %": ("compression", {}, UniaxialLoading("compression", 4.0, 0.05), Model(damping=0.08)),
+                    UniaxialLoading("compression", 1.0, 0.012, 0.5), Numerics(damping=0.08)),
+    "fragments at 5 %": ("compression", {}, UniaxialLoading("compression", 4.0, 0.05), Numerics(damping=0.08)),
     "3D": ("compression", {"dimension": 3}, UniaxialLoading("compression", 1.0, 0.004, 0.5),
-           Model(damping=0.08)),
+           Numerics(damping=0.08)),
 }
 SLOW = {"fragments at 5 %", "3D"}
 
@@ -49,7 +49,7 @@ def test_a_heavily_overlapping_packing_stays_at_rest():
     overlap = sc.radii[b[:, 0]] + sc.radii[b[:, 1]] - np.linalg.norm(sc.positions[b[:, 0]] - sc.positions[b[:, 1]], axis=1)
     assert overlap.max() > 0.1 * sc.radii.min()            # the hard part: deep bonded overlaps
     stages = [Stage(3000, {"bottom": Hold("plate_bottom"), "top": Hold("plate_top")})]
-    with Simulation.of(sc, Model(damping=0.08), stages, commands=["compute ke all ke"]) as sim:
+    with Simulation.of(sc, Numerics(damping=0.08), stages, commands=["compute ke all ke"]) as sim:
         sim.run()
         ke = sim.engine.global_scalar("ke")
         x = sim.engine.atoms("x")

@@ -67,12 +67,12 @@ def test_a_tension_run_is_sampled_ten_times_finer_by_default():
     in 1 000 steps; at 400 outputs over the run 68 % fell into one interval and the run judged
     itself untrustworthy): tension's default interval is a tenth of compression's."""
     from helpers import small_spec
-    from lmpdem import Model, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
+    from lmpdem import Numerics, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
     from lmpdem.run.uniaxial import DEFAULT_ROWS
 
     assert DEFAULT_ROWS["tension"] == 10 * DEFAULT_ROWS["compression"]
     sp = build_specimen(small_spec("tension"))
     lo = UniaxialLoading("tension", strain_rate=0.1, final_strain=1e-3)
-    t = UniaxialTest(sp, lo, Model(), RunOutput(progress=False))
+    t = UniaxialTest(sp, lo, Numerics(), RunOutput(progress=False))
     assert t.every == min(t.total_steps // DEFAULT_ROWS["tension"], t._every_to_break(sp.spec.phases.materials[:-1]))
     assert t.every < t.total_steps // DEFAULT_ROWS["compression"]

@@ -7,7 +7,7 @@ from helpers import ROOT, compression_sampling, small_spec
 from lmpdem import ParameterError
 from lmpdem.run import reader
 from lmpdem.io import compose, scenefile
-from lmpdem import Model
+from lmpdem import Numerics
 from lmpdem import Plates, UniaxialLoading
 from lmpdem import build_specimen
 from lmpdem import RunOutput, UniaxialTest
@@ -16,7 +16,7 @@ from lmpdem import RunOutput, UniaxialTest
 def run(tmp_path, mode, plate_model, **out):
     sp = build_specimen(small_spec(mode, plate_model=plate_model))
     strain, stop, damping = (0.012, 0.5, 0.08) if mode == "compression" else (3e-3, 0.2, 0.1)
-    loading, model = UniaxialLoading(mode, 1.0, strain, stop), Model(damping=damping)
+    loading, model = UniaxialLoading(mode, 1.0, strain, stop), Numerics(damping=damping)
     test = UniaxialTest(sp, loading, model, compression_sampling(sp, loading, model, RunOutput(progress=False, **out)))
     path = tmp_path / f"{mode}_{plate_model}.h5"
     return test.run(path), reader.read(path)
@@ -84,7 +84,7 @@ def test_plate_grains_spread_with_the_specimen_rigid_plates_do_not(tmp_path):
 def test_walls_make_no_plate_grains_and_measure_over_the_height():
     sp = build_specimen(small_spec(plate_model="wall"))
     assert np.all(sp.scene.role == 0) and sp.spec.plate_t == 0.0
-    test = UniaxialTest(sp, UniaxialLoading("compression", 1.0, 1e-3), Model(damping=0.08),
+    test = UniaxialTest(sp, UniaxialLoading("compression", 1.0, 1e-3), Numerics(damping=0.08),
                         RunOutput(progress=False))
     assert test.gauge.length == sp.spec.outline.height
     cmds = test.commands()
@@ -125,7 +125,7 @@ def test_the_strain_over_the_whole_height_or_between_the_plates(tmp_path):
     H, t = sp.spec.outline.height, sp.spec.plate_t
     for choice, length in (("between_plates", H - 2 * t), ("height", H)):
         path = tmp_path / f"{choice}.h5"
-        UniaxialTest(sp, UniaxialLoading(strain_rate=1.0, final_strain=1e-4), Model(),
+        UniaxialTest(sp, UniaxialLoading(strain_rate=1.0, final_strain=1e-4), Numerics(),
                      RunOutput(progress=False, every=100, strain_length=choice)).run(path)
         r = read(path)
         assert r.attrs["gauge_length"] == length and r.attrs["strain_length"] == choice

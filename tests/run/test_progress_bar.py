@@ -5,7 +5,7 @@ import re
 from types import SimpleNamespace
 
 from helpers import small_spec
-from lmpdem import Model, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
+from lmpdem import Numerics, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
 from lmpdem.run.reporters import ProgressBar
 
 
@@ -53,7 +53,7 @@ def test_a_run_stopped_by_its_stop_rule_ends_with_that_line(tmp_path):
     term = Terminal()
     sp = build_specimen(small_spec("compression"))
     loading = UniaxialLoading("compression", strain_rate=1.0, final_strain=0.012, stop_fraction=0.5)
-    test = UniaxialTest(sp, loading, Model(damping=0.08), RunOutput(progress=False, every=200))
+    test = UniaxialTest(sp, loading, Numerics(damping=0.08), RunOutput(progress=False, every=200))
     test.add_reporter(ProgressBar(200, test.total_steps, stream=term))
     summary = test.run(tmp_path / "p.h5")
     last = lines(term.getvalue())[-1]

@@ -5,7 +5,7 @@ import subprocess
 import numpy as np
 
 from helpers import small_spec
-from lmpdem import (Model, Observable, Periodic, Reporter, RunOutput, UniaxialLoading, UniaxialTest,
+from lmpdem import (Numerics, Observable, Periodic, Reporter, RunOutput, UniaxialLoading, UniaxialTest,
                     build_specimen, read_results)
 from lmpdem.engine import runtime
 from lmpdem.io.export import export_deck
@@ -32,7 +32,7 @@ class Steps(Reporter):
 def small_test(**loading):
     sp = build_specimen(small_spec())
     kw = {"mode": "compression", "strain_rate": 1.0, "final_strain": 0.012, **loading}
-    return UniaxialTest(sp, UniaxialLoading(**kw), Model(damping=0.08), RunOutput(progress=False, every=100))
+    return UniaxialTest(sp, UniaxialLoading(**kw), Numerics(damping=0.08), RunOutput(progress=False, every=100))
 
 
 def test_a_users_observable_and_reporter_join_the_run(tmp_path):

@@ -3,13 +3,13 @@ the positions k steps after each snapshot, recorded without changing the run."""
 import numpy as np
 
 from helpers import small_spec
-from lmpdem import Model, RunOutput, UniaxialLoading, UniaxialTest, build_specimen, read_results
+from lmpdem import Numerics, RunOutput, UniaxialLoading, UniaxialTest, build_specimen, read_results
 
 
 def run(tmp_path, window):
     test = UniaxialTest(build_specimen(small_spec()),
                         UniaxialLoading("compression", strain_rate=1.0, final_strain=6e-4),
-                        Model(damping=0.08),
+                        Numerics(damping=0.08),
                         RunOutput(progress=False, snapshots=(0.0, 5e-4), fluctuation_window=window))
     test.run(tmp_path / f"w{window}.h5")
     return read_results(tmp_path / f"w{window}.h5")

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from helpers import small_spec
-from lmpdem import Model, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
+from lmpdem import Numerics, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
 from lmpdem.run.summary import first_peak
 from lmpdem.run.summary import post_peak_shape
 from lmpdem.run.summary import young_modulus
@@ -77,7 +77,7 @@ def test_first_peak_does_not_depend_on_the_output_interval(tmp_path):
     out = {}
     for every in (23, 400):
         path = tmp_path / f"r{every}.h5"
-        out[every] = UniaxialTest(sp, loading, Model(damping=0.08), RunOutput(every=every, progress=False)).run(path)
+        out[every] = UniaxialTest(sp, loading, Numerics(damping=0.08), RunOutput(every=every, progress=False)).run(path)
     a, b = out[23], out[400]
     assert a["first_peak_stress"] == b["first_peak_stress"] > 0
     assert a["peak_stress_every_step"] == b["peak_stress_every_step"] >= a["peak_stress"]
@@ -97,13 +97,13 @@ def test_a_dogbone_s_peak_over_the_neck_and_over_the_end_width(tmp_path):
     o = sp.spec.outline
     loading = UniaxialLoading("tension", strain_rate=1.0, final_strain=3e-4)
     out = dict(progress=False, every=100)
-    neck = UniaxialTest(sp, loading, Model(), RunOutput(**out)).run(tmp_path / "n.h5")
-    end = UniaxialTest(sp, loading, Model(), RunOutput(**out, stress_area="end")).run(tmp_path / "e.h5")
+    neck = UniaxialTest(sp, loading, Numerics(), RunOutput(**out)).run(tmp_path / "n.h5")
+    end = UniaxialTest(sp, loading, Numerics(), RunOutput(**out, stress_area="end")).run(tmp_path / "e.h5")
     assert o.width > o.min_width
     assert abs(neck["peak_stress_over_end"] / neck["peak_stress_over_neck"] - o.min_width / o.width) < 1e-12
     assert neck["peak_stress"] == neck["peak_stress_over_neck"]
     assert abs(end["peak_stress"] / neck["peak_stress_over_end"] - 1) < 1e-12   # the same trajectory
-    prism = UniaxialTest(build_specimen(small_spec()), UniaxialLoading(strain_rate=1.0, final_strain=2e-4), Model(),
+    prism = UniaxialTest(build_specimen(small_spec()), UniaxialLoading(strain_rate=1.0, final_strain=2e-4), Numerics(),
                          RunOutput(**out)).run(tmp_path / "p.h5")
     assert "peak_stress_over_end" not in prism
 
@@ -115,7 +115,7 @@ def test_energy_shares_as_yade_books_them(tmp_path):
     plates' work by at most what broken bonds released."""
     sp = build_specimen(small_spec())
     loading = UniaxialLoading(strain_rate=1.0, final_strain=0.012, stop_fraction=0.5)
-    d = UniaxialTest(sp, loading, Model(damping=0.08), RunOutput(every=50, progress=False)).run(tmp_path / "r.h5")
+    d = UniaxialTest(sp, loading, Numerics(damping=0.08), RunOutput(every=50, progress=False)).run(tmp_path / "r.h5")
     y, ours = d["energy_shares_yade_at_peak"], d["energy_shares_at_peak"]
     assert sum(y[k] for k in ("elastic", "kinetic", "plastic", "damping")) == pytest.approx(1.0, abs=1e-12)
     total = y["total_over_work"]

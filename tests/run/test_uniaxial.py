@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from helpers import compression_sampling, small_spec
-from lmpdem import Model, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
+from lmpdem import Numerics, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
 from lmpdem.errors import ParameterError
 from lmpdem.run import reader
 from lmpdem.run.summary import summary
@@ -25,9 +25,9 @@ def run_small(tmp_path, mode, **kw):
     strain, stop = (0.012, 0.5) if mode == "compression" else (3e-3, 0.2)
     damping = 0.08 if mode == "compression" else 0.1
     loading = UniaxialLoading(mode, strain_rate=1.0, final_strain=strain, stop_fraction=stop)
-    out = compression_sampling(sp, loading, Model(damping=damping),
+    out = compression_sampling(sp, loading, Numerics(damping=damping),
                                RunOutput(progress=False, snapshots=(2e-4, 2.3e-3), **kw))
-    test = UniaxialTest(sp, loading, Model(damping=damping), out)
+    test = UniaxialTest(sp, loading, Numerics(damping=damping), out)
     path = tmp_path / f"{mode}.h5"
     return test.run(path), reader.read(path)
 
@@ -209,7 +209,7 @@ def test_the_api_refuses_an_existing_results_file_as_the_cli_does(tmp_path):
     runs, and the file is untouched; overwrite=True replaces it."""
     sp = build_specimen(small_spec("compression"))
     loading = UniaxialLoading("compression", strain_rate=1.0, final_strain=2e-4)
-    test = UniaxialTest(sp, loading, Model(damping=0.08), RunOutput(progress=False, every=50))
+    test = UniaxialTest(sp, loading, Numerics(damping=0.08), RunOutput(progress=False, every=50))
     path = tmp_path / "kept.h5"
     path.write_bytes(b"a result of last week")
     with pytest.raises(ParameterError, match="overwrite=True"):
@@ -236,7 +236,7 @@ def test_a_run_builds_its_deck_once_with_one_set_of_laws(tmp_path, monkeypatch):
     monkeypatch.setattr(deckmod, "build", lambda *a, **k: builds.append(1) or build(*a, **k))
     monkeypatch.setattr(deckmod, "pick", lambda *a: picks.append(1) or pick(*a))
     monkeypatch.setattr(uniaxial, "pick", lambda *a: picks.append(1) or pick(*a))
-    test = UniaxialTest(sp, UniaxialLoading("compression", 1.0, 3e-4), Model(damping=0.08),
+    test = UniaxialTest(sp, UniaxialLoading("compression", 1.0, 3e-4), Numerics(damping=0.08),
                         RunOutput(progress=False, every=100, checkpoint_every=400))
     test.run(tmp_path / "c.h5")
     assert len(reloads) >= 2, "the run went on from its checkpoints"

@@ -8,7 +8,7 @@ import h5py
 import pytest
 
 from helpers import ROOT, small_spec
-from lmpdem import Model, RunOutput, UniaxialLoading, UniaxialTest, build_specimen, read_results
+from lmpdem import Numerics, RunOutput, UniaxialLoading, UniaxialTest, build_specimen, read_results
 from lmpdem.run import units
 from lmpdem.run.provenance import packing_sha256
 from lmpdem.run.reader import Snapshots
@@ -19,7 +19,7 @@ from lmpdem.run.summary import format_summary
 def run(tmp_path_factory):
     sp = build_specimen(small_spec("compression"))
     loading = UniaxialLoading("compression", strain_rate=1.0, final_strain=0.012, stop_fraction=0.5)
-    test = UniaxialTest(sp, loading, Model(damping=0.08), RunOutput(progress=False, every=200, snapshots=(0.0, 2e-3)))
+    test = UniaxialTest(sp, loading, Numerics(damping=0.08), RunOutput(progress=False, every=200, snapshots=(0.0, 2e-3)))
     path = tmp_path_factory.mktemp("units") / "r.h5"
     return test.run(path), path, sp
 

@@ -8,7 +8,7 @@ import sys
 import pytest
 
 from helpers import ROOT, small_spec
-from lmpdem import Model, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
+from lmpdem import Numerics, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
 
 SCENE = ROOT / "lmpdem" / "presets" / "demo_compression_2d.toml"
 
@@ -44,10 +44,10 @@ def test_too_few_bonds_to_carry_load_is_named():
     sp = build_specimen(small_spec())
     sparse = dataclasses.replace(sp.scene, bonds=sp.scene.bonds[::3], interactions=sp.scene.interactions)
     stats = {**sp.stats, "coordination_bonds_specimen": 4.0 / 3}
-    test = UniaxialTest(dataclasses.replace(sp, scene=sparse, stats=stats), UniaxialLoading(), Model(),
+    test = UniaxialTest(dataclasses.replace(sp, scene=sparse, stats=stats), UniaxialLoading(), Numerics(),
                         RunOutput(progress=False))
     assert any("bonds per grain" in w and "grading.volume_ratio" in w for w in test.warnings())
-    assert not UniaxialTest(sp, UniaxialLoading(), Model(), RunOutput(progress=False)).warnings()
+    assert not UniaxialTest(sp, UniaxialLoading(), Numerics(), RunOutput(progress=False)).warnings()
 
 
 def test_a_long_packing_says_how_it_is_going_through_the_lmpdem_logger(monkeypatch, caplog):

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from helpers import small_spec
-from lmpdem import GradingCurve, Model, Outline, PackingSettings, ParameterError, PhaseModel, Simulation, SpecimenSpec, Stage, build_specimen
+from lmpdem import GradingCurve, Numerics, Outline, PackingSettings, ParameterError, PhaseModel, Simulation, SpecimenSpec, Stage, build_specimen
 from lmpdem.engine.laws import BOND_TALLY
 
 
@@ -31,7 +31,7 @@ def test_volume_ratio_and_settling(specimen):
 
 def test_stress_free_after_bonding(specimen):
     sc = specimen.scene
-    with Simulation.of(sc, Model(), [Stage(0)], commands=["compute fb all bond/local b1 b2"]) as sim:
+    with Simulation.of(sc, Numerics(), [Stage(0)], commands=["compute fb all bond/local b1 b2"]) as sim:
         sim.run()
         f = sim.engine.local_array("fb")
         tally = sim.engine.global_vector(BOND_TALLY)
@@ -103,7 +103,7 @@ def test_bond_range_bonds_neighbours_across_gaps_stress_free():
     x, r, b = wide.scene.positions, wide.scene.radii, wide.scene.bonds
     gap = np.linalg.norm(x[b[:, 0]] - x[b[:, 1]], axis=1) / (r[b[:, 0]] + r[b[:, 1]])
     assert gap.max() <= 1.3 and gap.max() > 1.2
-    with Simulation.of(wide.scene, Model(), [Stage(0)], commands=["compute fb all bond/local b1 b2"]) as sim:
+    with Simulation.of(wide.scene, Numerics(), [Stage(0)], commands=["compute fb all bond/local b1 b2"]) as sim:
         sim.run()
         f = sim.engine.local_array("fb")
     assert len(f) == wide.scene.n_bonds and np.max(np.abs(f)) < 1e-6 * 25e6 * r.min() ** 2

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from helpers import small_spec
-from lmpdem import Model, ParameterError, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
+from lmpdem import Numerics, ParameterError, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
 from lmpdem.io.packing_files import write_lammps, write_text
 from lmpdem.specimen.imported import PackingSource
 
@@ -41,7 +41,7 @@ def test_yade_text_file_with_comments_blank_lines_and_header_imports_and_runs(ge
     assert abs(sp.scene.n_bonds - sc.n_bonds) <= 2 and np.array_equal(sp.scene.role, sc.role)
     assert sp.stats["packing_file"] == str(path) and len(sp.stats["packing_file_sha256"]) == 64
     test = UniaxialTest(sp, UniaxialLoading("compression", strain_rate=1.0, final_strain=3e-5),
-                        Model(), RunOutput(progress=False))
+                        Numerics(), RunOutput(progress=False))
     assert 200 <= test.total_steps <= 1000
     s = test.run(tmp_path / "run.h5")
     assert s["steps"] == test.total_steps and s["peak_stress"] > 0
@@ -218,8 +218,8 @@ def test_specimens_without_bonds_need_model_timestep_and_then_run_checks(generat
     assert sp.scene.n_bonds == 0
     loading = UniaxialLoading("compression", strain_rate=1.0, final_strain=1e-4)
     with pytest.raises(StabilityError, match="set model.timestep"):
-        UniaxialTest(sp, loading, Model(), RunOutput(progress=False))
-    test = UniaxialTest(sp, loading, Model(timestep=1e-7), RunOutput(progress=False))
+        UniaxialTest(sp, loading, Numerics(), RunOutput(progress=False))
+    test = UniaxialTest(sp, loading, Numerics(timestep=1e-7), RunOutput(progress=False))
     assert test.timestep.dt == 1e-7 and test.timestep.limit.dt_limit == float("inf")
     assert any("bonds per grain" in w for w in test.warnings())
 

@@ -5,7 +5,7 @@ A bond law (``plugin``: lmpdem's bond style lmpdem/cohfrict, the exact law insid
 (``plugin``: pair style lmpdem/contact; ``granular``: pair_style granular, hooke +
 linear_history) each supply their deck commands, their tallies, their break events, their
 snapshot arrays and what an export must copy.  ``pick(model)`` is the one place that turns the
-names of ``Model.bond_law`` / ``Model.contact_law`` into objects; nothing else branches on them.
+names of ``Numerics.bond_law`` / ``Numerics.contact_law`` into objects; nothing else branches on them.
 One instance per simulation (the Python-side criterion keeps state).  SI units.
 """
 from __future__ import annotations

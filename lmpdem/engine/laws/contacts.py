@@ -117,7 +117,7 @@ class PluginContact(ContactLaw):
 
 class GranularContact(ContactLaw):
     """pair_style granular hooke + linear_history: K_n constant per type pair, so every distinct
-    (phase, radius) gets its own type (exact), or radii are binned (``Model.contact_classes``,
+    (phase, radius) gets its own type (exact), or radii are binned (``Numerics.contact_classes``,
     settling only).  Tallies no slip work."""
 
     name = "granular"
