@@ -1,1 +1,1 @@
-"""A uniaxial test composed of parts: plate loading, observables, reporters, the results file and its summary."""
+"""A test = specimen + apparatus + protocol, with observables, reporters, the results file and its summary."""

@@ -1,6 +1,6 @@
 """Concrete specimens: grading -> packing -> phases -> plates -> bonds -> Scene.
 
-The packing is generated (``packing.pack``) or read from a file (``SpecimenSpec.source``,
+The packing is generated (``packing_job.pack_for_run``: ``packing.pack`` here or beside an MPI run) or read from a file (``SpecimenSpec.source``,
 ``imported``: then used as the settled positions, bonded by the same rule or by the file's bonds).
 
 After settling every touching (or overlapping) pair gets a bond whose rest length is its current
@@ -23,7 +23,8 @@ from ..params import check, param
 from .geometry import Outline
 from .grading import GradingCurve, Recipe, measure_coeff, snap_to_classes
 from .imported import ImportedPacking, PackingSource, check_overlaps, read_packing
-from .packing import Packing, PackingSettings, pack
+from .packing import Packing, PackingSettings
+from .packing_job import pack_for_run
 from ..model.phases import PhaseModel
 from .plates import ROLES, Plates
 from ..model.scene import Scene, pairs_in_range, touching_pairs
@@ -130,8 +131,8 @@ def build_specimen(spec: SpecimenSpec) -> Specimen:
         d = 2 * pk.radii
     else:
         d = spec.diameters()
-        pk = pack(o, d, spec.phases.concrete if spec.phases.kind == "one" else spec.phases.aggregate,
-                  spec.packing)
+        pk = pack_for_run(o, d, spec.phases.concrete if spec.phases.kind == "one" else spec.phases.aggregate,
+                          spec.packing)
     radii = 0.5 * d
     x = pk.positions
     role, bonds = roles_and_bonds(spec, pk, radii)

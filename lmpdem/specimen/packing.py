@@ -30,7 +30,6 @@ import numpy as np
 from .. import portable, progress
 from ..engine import ids
 from ..engine.settings import Numerics, settling_timestep
-from ..engine.runtime import launch_size
 from ..errors import LmpdemWarning
 from ..params import check, param
 from .geometry import Outline
@@ -144,23 +143,28 @@ def _overlaps(cand, r, pos, radii, done, recent, tree, rmax) -> np.ndarray:
 def pack(outline: Outline, diameters: np.ndarray, material: Material,
          settings: PackingSettings = PackingSettings(),
          workdir=None) -> Packing:
-    """Pack ``diameters`` [m] into ``outline`` (see module docstring).  While a packing is made
-    (not when it comes from the cache) logger "lmpdem.specimen.packing" says how it goes (INFO)."""
+    """Pack ``diameters`` [m] into ``outline`` in this process (see module docstring; under
+    mpiexec ``packing_job.pack_for_run``).  While a packing is made (not when it comes from the
+    cache) logger "lmpdem.specimen.packing" says how it goes (INFO)."""
     diameters = np.asarray(diameters, dtype=float)
-    key = _key(outline, diameters, material, settings)
-    path = cache_dir() / f"{key}.npz"
-    if settings.cache and path.is_file():
-        cached = read_cache(path, diameters, outline)
-        if cached is not None:
-            return cached
-    if launch_size() > 1:
-        from .packing_job import pack_beside_mpi
-
-        return pack_beside_mpi(outline, diameters, material, settings, path)
+    hit = cached(outline, diameters, material, settings)
+    if hit is not None:
+        return hit
     result = _settle(outline, diameters, material, settings, workdir)
     if settings.cache:
-        _write_cache(path, result)
+        _write_cache(cache_path(outline, diameters, material, settings), result)
     return result
+
+
+def cache_path(outline: Outline, diameters: np.ndarray, material: Material, settings: PackingSettings) -> Path:
+    """The cache entry of a packing: named by a hash of every input."""
+    return cache_dir() / f"{_key(outline, diameters, material, settings)}.npz"
+
+
+def cached(outline: Outline, diameters: np.ndarray, material: Material, settings: PackingSettings) -> Packing | None:
+    """The packing from the cache (None: not there, caching off, or the entry is corrupt)."""
+    path = cache_path(outline, diameters, material, settings)
+    return read_cache(path, diameters, outline) if settings.cache and path.is_file() else None
 
 
 class _Monitor:

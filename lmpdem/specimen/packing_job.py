@@ -13,11 +13,23 @@ from pathlib import Path
 
 import numpy as np
 
-from ..engine.runtime import launch_rank
+from ..engine.runtime import launch_rank, launch_size
 from ..errors import LmpdemError
 from ..model.material import Material
 from .geometry import Outline
-from .packing import Packing, PackingSettings, pack, read_cache
+from .packing import Packing, PackingSettings, cache_path, cached, pack, read_cache
+
+
+def pack_for_run(outline: Outline, diameters, material: Material,
+                 settings: PackingSettings = PackingSettings()) -> Packing:
+    """``packing.pack`` in this process, or under mpiexec beside it (``pack_beside_mpi``)."""
+    diameters = np.asarray(diameters, dtype=float)
+    if launch_size() <= 1:
+        return pack(outline, diameters, material, settings)
+    hit = cached(outline, diameters, material, settings)
+    if hit is not None:
+        return hit
+    return pack_beside_mpi(outline, diameters, material, settings, cache_path(outline, diameters, material, settings))
 
 
 def pack_beside_mpi(outline, diameters, material, settings, path: Path) -> Packing:
