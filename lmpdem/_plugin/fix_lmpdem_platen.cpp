@@ -1,5 +1,6 @@
 #include "fix_lmpdem_platen.h"
 
+#include "cohfrict_law.h"
 #include "lmpdem_util.h"
 
 #include "atom.h"
@@ -14,15 +15,18 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixLmpdemPlaten::FixLmpdemPlaten(LAMMPS *_lmp, int narg, char **arg) :
-    Fix(_lmp, narg, arg), idx_ref(-1), refset(false), work(0.0), disp(0.0), fprev(0.0), fnow(0.0),
-    energy_local(0.0), touching_local(0.0)
+    Fix(_lmp, narg, arg), mu(0.0), idx_ref(-1), idx_shear(-1), refset(false), work(0.0), disp(0.0),
+    fprev(0.0), fnow(0.0), slip(0.0), lateral{0.0, 0.0, 0.0}, energy_local(0.0),
+    shear_energy_local(0.0), touching_local(0.0)
 {
   const int ntypes = atom->ntypes;
-  if (narg != 7 + ntypes)
+  const bool friction = narg == 9 + 2 * ntypes && strcmp(arg[7 + ntypes], "friction") == 0;
+  if (narg != 7 + ntypes && !friction)
     error->all(FLERR,
                "Illegal fix lmpdem/platen command: fix ID group lmpdem/platen x|y|z lower|upper "
-               "position velocity Ec_1 ... Ec_{} (one modulus per atom type)",
-               ntypes);
+               "position velocity Ec_1 ... Ec_{} [friction mu nu_1 ... nu_{}] (one modulus and "
+               "one K_s/K_n per atom type)",
+               ntypes, ntypes);
   if (strcmp(arg[3], "x") == 0)
     dim = 0;
   else if (strcmp(arg[3], "y") == 0)
@@ -45,17 +49,29 @@ FixLmpdemPlaten::FixLmpdemPlaten(LAMMPS *_lmp, int narg, char **arg) :
     ec[t] = utils::numeric(FLERR, arg[6 + t], false, lmp);
     if (ec[t] < 0.0) error->all(FLERR, "fix lmpdem/platen: E_c of type {} must be >= 0", t);
   }
+  if (friction) {
+    mu = utils::numeric(FLERR, arg[8 + ntypes], false, lmp);
+    if (!(mu >= 0.0)) error->all(FLERR, "fix lmpdem/platen: friction mu must be >= 0");
+    nu.assign(ntypes + 1, 0.0);
+    for (int t = 1; t <= ntypes; t++) {
+      nu[t] = utils::numeric(FLERR, arg[8 + ntypes + t], false, lmp);
+      if (nu[t] < 0.0) error->all(FLERR, "fix lmpdem/platen: nu of type {} must be >= 0", t);
+    }
+  }
   if (!atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR, "fix lmpdem/platen requires finite-size particles (sphere, bpm/sphere)");
+  if (mu > 0.0 && (!atom->omega_flag || !atom->torque_flag))
+    error->all(FLERR, "fix lmpdem/platen friction requires spins and torques (sphere, bpm/sphere)");
   scalar_flag = 1;
   vector_flag = 1;
-  size_vector = 6;
+  size_vector = 11;
   extscalar = 1;
   extvector = -1;
-  extlist = new int[6]{1, 1, 0, 0, 1, 1};
+  extlist = new int[11]{1, 1, 0, 0, 1, 1, 1, 1, 1, 1, 1};
   global_freq = 1;
   restart_global = 1;
   ref_name = std::string("lmpdem_platen_") + id;
+  shear_name = ref_name + "_shear";
 }
 
 FixLmpdemPlaten::~FixLmpdemPlaten()
@@ -67,9 +83,14 @@ void FixLmpdemPlaten::post_constructor()
 {
   // not in the constructor: Modify is still adding this fix there
   // the reference overlaps migrate with the atoms and go into restart files
-  const int ncol = 1;
+  // with friction, the tangential forces too (mu = 0 keeps the frictionless fix's one array)
+  const std::string names[2] = {ref_name, shear_name};
+  const int ncols[2] = {1, 3};
+  int indices[2];
   bool fresh;
-  LMPDEM::ensure_property_fix(lmp, ref_name + "_fix", &ref_name, &ncol, 1, &idx_ref, fresh);
+  LMPDEM::ensure_property_fix(lmp, ref_name + "_fix", names, ncols, mu > 0.0 ? 2 : 1, indices,
+                              fresh);
+  idx_ref = indices[0];
   if (!fresh) refset = true;
 }
 
@@ -83,9 +104,13 @@ void FixLmpdemPlaten::init()
   int flag, cols;
   idx_ref = atom->find_custom(ref_name.c_str(), flag, cols);
   if (idx_ref < 0) error->all(FLERR, "fix lmpdem/platen {}: reference overlaps are missing", id);
+  if (mu > 0.0) {
+    idx_shear = atom->find_custom(shear_name.c_str(), flag, cols);
+    if (idx_shear < 0) error->all(FLERR, "fix lmpdem/platen {}: tangential forces are missing", id);
+  }
 }
 
-void FixLmpdemPlaten::apply()
+void FixLmpdemPlaten::apply(bool advance)
 {
   double **x = atom->x, **f = atom->f;
   double *radius = atom->radius;
@@ -93,24 +118,81 @@ void FixLmpdemPlaten::apply()
   int *mask = atom->mask, *type = atom->type;
   const int nlocal = atom->nlocal;
   const double plane = pos0 + disp;
-  double fsum = 0.0, e = 0.0, n = 0.0;
+  // summed over ranks: axial force, then with friction dissipation and lateral force
+  double sums[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
+  double e = 0.0, n = 0.0;
+  shear_energy_local = 0.0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     // overlap of the grain with the half-space behind the plane
-    const double delta = radius[i] - side * (x[i][dim] - plane) - ref[i][0];
-    if (delta <= 0.0) continue;
+    const double geometric = radius[i] - side * (x[i][dim] - plane);
+    const double delta = geometric - ref[i][0];
+    if (delta <= 0.0) {
+      if (mu > 0.0) sums[1] += shear(i, 2.0 * ec[type[i]] * radius[i], 0.0, 0.0, false, nullptr);
+      continue;
+    }
     const double k = 2.0 * ec[type[i]] * radius[i];
     const double fn = k * delta;
     f[i][dim] += side * fn;
-    fsum += side * fn;
+    sums[0] += side * fn;
     e += 0.5 * fn * delta;
     n += 1.0;
+    if (mu > 0.0) sums[1] += shear(i, k, fn, geometric, advance, sums + 2);
   }
-  double all;
-  MPI_Allreduce(&fsum, &all, 1, MPI_DOUBLE, MPI_SUM, world);
-  fnow = -all;    // force of the grains on the platen
+  double all[5];
+  MPI_Allreduce(sums, all, mu > 0.0 ? 5 : 1, MPI_DOUBLE, MPI_SUM, world);
+  fnow = -all[0];    // force of the grains on the platen
+  if (mu > 0.0) {
+    slip += all[1];
+    for (int c = 0; c < 3; c++) lateral[c] = all[2 + c];
+  }
   energy_local = e;
   touching_local = n;
+}
+
+// The tangential spring of grain i (normal stiffness kn, normal force fn, geometric overlap
+// delta) against the platen, body A of the contact law: at rest across the axis (its axial
+// motion is projected out of the increment) and without spin.  In regular steps the stored
+// force is advanced and capped at mu fn; it is applied with its torque at the contact point
+// (lever arm R - delta/2), its reaction added to lat.  A grain off the platen (lat null) loses
+// its force.  Returns the energy dissipated this step (a lost force: its stored energy).
+double FixLmpdemPlaten::shear(int i, double kn, double fn, double delta, bool advance, double *lat)
+{
+  using namespace LMPDEM;
+  double *h = atom->darray[idx_shear][i];
+  V3 fs = load3(h);
+  const double ks = nu[atom->type[i]] * kn;
+  if (!lat) {
+    const double f2 = dot(fs, fs);
+    if (f2 == 0.0) return 0.0;
+    store3(h, {0.0, 0.0, 0.0});
+    return spring_energy(f2, ks);
+  }
+  double axis[3] = {0.0, 0.0, 0.0};
+  axis[dim] = side;
+  Geometry g;    // what the shear kernel reads: the normal and the lever arms
+  g.n = load3(axis);    // from the platen to the grain
+  g.aA = 0.0;
+  g.aB = atom->radius[i] - 0.5 * delta;
+  double dissipated = 0.0;
+  if (advance) {
+    const V3 still = {0.0, 0.0, 0.0};
+    V3 nprev = g.n, fprev;
+    advance_shear<double>(g, still, load3(atom->v[i]), still, load3(atom->omega[i]), ks,
+                          update->dt, fs, nprev, &fprev);
+    dissipated = cap_shear(fs, mu * fn, ks, fprev);
+  }
+  store3(h, fs);
+  V3 fB, tA, tB;
+  contact_forces(g, 0.0, fs, fB, tA, tB);
+  const double force[3] = {fB.x, fB.y, fB.z}, torque[3] = {tB.x, tB.y, tB.z};
+  for (int c = 0; c < 3; c++) {
+    atom->f[i][c] += force[c];
+    atom->torque[i][c] += torque[c];
+    lat[c] -= force[c];
+  }
+  shear_energy_local += spring_energy(dot(fs, fs), ks);
+  return dissipated;
 }
 
 void FixLmpdemPlaten::setup(int)
@@ -127,7 +209,7 @@ void FixLmpdemPlaten::setup(int)
     }
     refset = true;
   }
-  apply();
+  apply(false);    // the setup call reproduces the last step's forces: no shear increment
   fprev = fnow;
 }
 
@@ -136,7 +218,7 @@ void FixLmpdemPlaten::post_force(int)
   // the plane moves first: the positions of this step are those after the drift
   const double du = vel * update->dt;
   disp += du;
-  apply();
+  apply(true);
   work -= du * 0.5 * (fprev + fnow);
   fprev = fnow;
 }
@@ -148,8 +230,8 @@ double FixLmpdemPlaten::compute_scalar()
 
 double FixLmpdemPlaten::compute_vector(int n)
 {
-  if (n == 4 || n == 5) {
-    double local = (n == 4) ? energy_local : touching_local, all;
+  if (n == 4 || n == 5 || n == 6) {
+    double local = (n == 4) ? energy_local : (n == 5) ? touching_local : shear_energy_local, all;
     MPI_Allreduce(&local, &all, 1, MPI_DOUBLE, MPI_SUM, world);
     return all;
   }
@@ -160,15 +242,20 @@ double FixLmpdemPlaten::compute_vector(int n)
       return fnow;
     case 2:
       return vel;
-    default:
+    case 3:
       return disp;
+    case 7:
+      return slip;
+    default:
+      return lateral[n - 8];
   }
 }
 
 void FixLmpdemPlaten::write_restart(FILE *fp)
 {
-  const double list[3] = {work, disp, fprev};
-  LMPDEM::write_restart_values(lmp, fp, list, 3);
+  // the frictional dissipation only with friction: a frictionless restart file is unchanged
+  const double list[4] = {work, disp, fprev, slip};
+  LMPDEM::write_restart_values(lmp, fp, list, mu > 0.0 ? 4 : 3);
 }
 
 void FixLmpdemPlaten::restart(char *buf)
@@ -177,5 +264,6 @@ void FixLmpdemPlaten::restart(char *buf)
   work = list[0];
   disp = list[1];
   fprev = list[2];
+  if (mu > 0.0) slip = list[3];
   refset = true;
 }

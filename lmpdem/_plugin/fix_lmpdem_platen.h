@@ -1,11 +1,16 @@
-// A flat, frictionless, moving platen (the smooth steel plate of a lab test):
+// A flat, moving platen (the steel plate of a lab test), frictionless or with Coulomb friction:
 //   fix ID group lmpdem/platen x|y|z lower|upper POSITION VELOCITY Ec_1 ... Ec_ntypes
+//       [friction MU nu_1 ... nu_ntypes]
 // Each grain of the group whose surface crosses the plane is pushed back with the contact law's
 // normal stiffness against a flat (R_B -> infinity): K_n = 2 E_c(type) R.  Overlaps are measured
 // from the grain's overlap when the fix first sets up (a ground face: the specimen starts
-// stress-free); no glue, no shear.  Global vector: work done on the grains (J), force on the
-// platen along the axis (N), velocity (m/s), displacement (m), stored elastic energy (J),
-// touching grains.  The scalar is the work.
+// stress-free); no glue.  With `friction`, a tangential spring K_s = nu(type) K_n per touching
+// grain (the contact law's, cohfrict_law.h: the platen is body A, at rest across the axis and
+// without spin), capped at MU F_n; its force is per-atom history (migrates, goes into restart
+// files) and vanishes when the grain leaves the platen.  Global vector: work done on the grains
+// (J), force on the platen along the axis (N), velocity (m/s), displacement (m), normal elastic
+// energy (J), touching grains, tangential elastic energy (J), frictional dissipation (J),
+// force of the grains on the platen along x, y, z (N; 0 along the axis).  The scalar is the work.
 #ifndef LMPDEM_FIX_PLATEN_H
 #define LMPDEM_FIX_PLATEN_H
 
@@ -35,14 +40,21 @@ class FixLmpdemPlaten : public Fix {
   double side;                 // +1: lower platen (pushes towards +axis), -1: upper
   double pos0, vel;            // plane position at definition (m), velocity (m/s)
   std::vector<double> ec;      // E_c per atom type (index 1..ntypes)
+  double mu;                   // friction coefficient (0: frictionless, no shear history)
+  std::vector<double> nu;      // K_s / K_n per atom type (with friction)
   std::string ref_name;        // per-atom overlap at the first setup
-  int idx_ref;
+  std::string shear_name;      // per-atom tangential force (with friction)
+  int idx_ref, idx_shear;
   bool refset;
   double work, disp;           // cumulative work (J) and displacement (m); same on all ranks
   double fprev, fnow;          // force on the platen at the previous and this step (N)
-  double energy_local;         // this rank's stored elastic energy (J)
+  double slip;                 // cumulative frictional dissipation (J); same on all ranks
+  double lateral[3];           // tangential force of the grains on the platen (N)
+  double energy_local;         // this rank's stored normal elastic energy (J)
+  double shear_energy_local;   // this rank's stored tangential elastic energy (J)
   double touching_local;
-  void apply();
+  void apply(bool advance);
+  double shear(int i, double kn, double fn, double delta, bool advance, double *lat);
 };
 
 }    // namespace LAMMPS_NS

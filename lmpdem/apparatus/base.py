@@ -25,7 +25,9 @@ class Apparatus:
     """Base: an apparatus of two plates at the bottom and top faces of the specimen.
 
     thickness: the grains whose centres lie within this distance [m] of a face form that
-    face's plate (None: d_max / 2); apparatus without grain layers ignore it."""
+    face's plate (None: d_max / 2); apparatus without grain layers ignore it.
+    friction: the coefficient of friction between the plates and the specimen, refused (above 0)
+    by an apparatus whose plates have none (``frictional``)."""
 
     name: ClassVar[str] = ""
     #: one line: what the boundary is physically (the scene file's plates.model doc)
@@ -36,9 +38,16 @@ class Apparatus:
     modes: ClassVar[tuple[str, ...]] = MODES
     #: the top plate's speed can follow fix lmpdem/adaptive (loading.adaptive_rate)
     adaptive: ClassVar[bool] = False
+    #: the plates can have friction with the specimen (plates.friction)
+    frictional: ClassVar[bool] = False
 
-    def __init__(self, thickness: float | None = None):
+    def __init__(self, thickness: float | None = None, friction: float = 0.0):
+        if friction and not self.frictional:
+            raise ParameterError(f"plates.friction = {friction:g} needs plates.model = "
+                                 f"{' or '.join(repr(n) for n, c in _registry().items() if c.frictional)}: "
+                                 f"{self.name!r} has no friction with the specimen")
         self.thickness = thickness
+        self.friction = friction
 
     def layer(self, d_max: float) -> float:
         """Thickness [m] of each plate's grain layer (0: none)."""
@@ -76,7 +85,7 @@ class Apparatus:
 
     def fixes(self, axis: int, height: float, velocity: float, wall_moduli) -> list[str]:
         """The fixes ``ids.PLATE_FIXES``: here lmpdem/work on each grain layer (its work and
-        reaction).  ``wall_moduli``: E_c of each atom type against a platen."""
+        reaction).  ``wall_moduli``: (E_c, nu_c) of each atom type against a platen."""
         dim = "xyz"[axis]
         return [f"fix {fid} {PLATE_ROLES[end]} lmpdem/work {dim}" for end, fid in ids.PLATE_FIXES.items()]
 

@@ -97,3 +97,9 @@ PEAKS_VECTOR = Vector(("peak", "peak_step", "first_peak", "first_peak_step"))
 def tally(fix_id: str) -> str:
     """The damping fix of a driven role's operation ``fix_id`` (its dissipation)."""
     return f"{fix_id}_damp"
+
+#: fix lmpdem/platen's whole vector: PLATE_VECTOR, the touching grains, the tangential elastic
+#: energy and frictional dissipation (J) of plates.friction, the grains' force on the platen
+#: along x, y, z (N; 0 along its axis)
+PLATEN_VECTOR = Vector(PLATE_VECTOR.names + ("touching", "shear_energy", "friction", "lateral_x",
+                                             "lateral_y", "lateral_z"))

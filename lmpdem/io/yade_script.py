@@ -16,8 +16,10 @@ their coefficients from one CohFrictMat per phase (young E_c, poisson nu_c, fric
 Masses and rotational inertias are lmpdem's (2D cylinders, density scaling).  NewtonIntegrator
 damping = Cundall alpha, no gravity.  Plates "grains": the plate grains with blockedDOFs along
 the axis (and their rotations) and a prescribed velocity, free across it; grains of one plate do
-not interact (groupMask + avoidSelfInteractionMask).  Plates "wall": two frictionless boxes, the
-top one moving; a grain crossing a platen at the start gets unp = its overlap (lmpdem's delta_0;
+not interact (groupMask + avoidSelfInteractionMask).  Plates "wall": two boxes, the top one
+moving, of friction angle atan(plates.friction) (frictionless at 0; YADE takes the smaller angle
+of two materials, so a platen rougher than the grains is refused) and poisson 1 (ks = nu_c kn
+with friction); a grain crossing a platen at the start gets unp = its overlap (lmpdem's delta_0;
 made cohesive without strength and not fragile, so that YADE keeps it: unp follows a grain that
 leaves the platen, lmpdem's delta_0 does not).  Plates "rigid" has no counterpart here and is refused.  2D: every body keeps
 z = 0 and turns about z only.  SI units.
@@ -32,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from .._version import __version__
+from ..errors import ParameterError
 from ..engine.commands import num
 from ..model.scene import inertia_factor
 
@@ -86,7 +89,7 @@ for x, y, z, r, role, mat, mass, inertia in rows(P["spheres"]):
         b.state.blockedDOFs = P["free_dofs"]
 if P["platens"]:
     platen = O.materials.append(CohFrictMat(
-        young=P["platen_young"], poisson=0.0, frictionAngle=0.0, density=7850.0,
+        young=P["platen_young"], poisson=P["platen_poisson"], frictionAngle=P["platen_friction"], density=7850.0,
         isCohesive=False, momentRotationLaw=False, label="platen"))
     for role, centre in ((1, P["platen_bottom"]), (2, P["platen_top"])):
         k = O.bodies.append(utils.box(centre, P["platen_extents"], fixed=True, material=platen))
@@ -194,10 +197,16 @@ def _params(test, stem: str) -> dict:
     bottom[axis], top[axis] = -0.5 * thick, o.height + 0.5 * thick
     extents = [width, width, width]
     extents[axis] = 0.5 * thick
+    platen = test.apparatus.yade()
+    rough = min(math.atan(mat.tan_mu) for mat in sc.phases[:-1])
+    if platen.get("platen_friction", 0.0) > rough:
+        raise ParameterError(f"plates.friction = {test.apparatus.friction:g} is above the grains' "
+                             f"tan(mu) = {math.tan(rough):g}: YADE's platen contact takes the smaller "
+                             "friction angle of the two materials; export-yade cannot express it")
     return {
         "spheres": f"{stem}_spheres.txt", "bonds": f"{stem}_bonds.txt", "results": f"{stem}.csv",
         "columns": list(RESULT_COLUMNS), "dimension": o.dimension, "axis": axis,
-        "plates": spec.plates.model, **test.apparatus.yade(), "plate_dofs": dofs, "free_dofs": "zXY" if o.dimension == 2 else "",
+        "plates": spec.plates.model, **platen, "plate_dofs": dofs, "free_dofs": "zXY" if o.dimension == 2 else "",
         "velocity": float(test.protocol.velocity), "timestep": float(test.timestep.dt),
         "steps": int(test.total_steps), "every": int(test.every), "damping": float(test.model.damping),
         "gauge_length": float(test.gauge.length), "area": float(test.gauge.area),

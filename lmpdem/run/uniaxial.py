@@ -135,7 +135,7 @@ class UniaxialTest(Facts):
         self.model = dataclasses.replace(model, timestep=self.timestep.dt, orientation=model.orientation
                                          or bool(output.snapshots) or bool(output.dump_every))
         self.laws = pick(scene, self.model)   # the run's one set of law objects
-        self.wall_moduli = wall_e[self.laws.contact.types().phase].tolist()
+        self.wall_moduli = [(float(wall_e[p]), scene.phases[p].nu_c) for p in self.laws.contact.types().phase]
         self.stages = self.protocol.stages(self.apparatus, o.dimension, self.timestep.dt, self.model.damping)
         self.total_steps = sum(s.steps for s in self.stages)
         # adaptive loading: DEFAULT_ROWS outputs at the fast rate, more where it slows down

@@ -18,20 +18,25 @@ class Plates:
 
     model: the name of an apparatus (``lmpdem.apparatus.APPARATUS``), default "grains".
     thickness: apparatus with grain layers: the grains whose centres lie within this distance
-      [m] of the bottom / top face form the plates; default d_max / 2."""
+      [m] of the bottom / top face form the plates; default d_max / 2.
+    friction: mu_p between the plates and the specimen (0: smooth), for the apparatus that
+      have it (``Apparatus.frictional``); the others refuse it."""
 
     model: str = param("grains", "; ".join(f"{n}: {c.description}" for n, c in APPARATUS.items()),
                        choices=PLATE_MODELS)
     thickness: float | None = param(None, "grains/rigid: grains with centres this close to the "
                                     "bottom/top face form the plates; default d_max/2", "m", lo=0,
                                     lo_open=True)
+    friction: float = param(0.0, "wall: Coulomb friction coefficient mu_p of the platens with the "
+                            "grains (tangential stiffness nu_c K_n); 0: smooth", lo=0)
 
     def __post_init__(self):
         check(self, "plates")
+        self.apparatus   # an apparatus without friction refuses plates.friction > 0
 
     @property
     def apparatus(self) -> Apparatus:
-        return APPARATUS[self.model](self.thickness)
+        return APPARATUS[self.model](self.thickness, self.friction)
 
     @property
     def has_grains(self) -> bool:
