@@ -1,9 +1,9 @@
 """The accuracy of the micro-level analyses (docs/analysis.md), measured: the void ratio of
 regular lattices and of two touching discs against geometry, its resolution on the paper-count
 specimens of bench/micro.py, and the localization fit on synthetic erf profiles (the profiles
-of tests/analysis: the test and this script read the same cases).  Writes
+of tests/analysis, imported from the root: the test and this script read the same cases).  Writes
 bench/results/analysis_accuracy.json.  Run (after bench/micro.py):
-    .venv/bin/python bench/analysis_accuracy.py      # about a minute
+    .venv/bin/python -m bench.analysis_accuracy      # about a minute
 """
 from __future__ import annotations
 
@@ -15,17 +15,15 @@ import numpy as np
 from scipy.optimize import least_squares
 from scipy.special import erf
 
+from lmpdem.analysis import localization_width, readers
+from lmpdem.analysis.voids import void_ratio
+from tests.analysis.test_localization import _coarse_profiles
+from tests.analysis.test_voids import D, lattice, touching_pair
+
+from .provenance import write_result
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-sys.path[:0] = [str(HERE), str(ROOT / "tests" / "analysis")]
-
-from provenance import write_result  # noqa: E402
-from test_localization import _coarse_profiles  # noqa: E402
-from test_voids import D, lattice, touching_pair  # noqa: E402
-
-from lmpdem.analysis import localization_width  # noqa: E402
-from lmpdem.analysis import readers  # noqa: E402
-from lmpdem.analysis.voids import void_ratio  # noqa: E402
 
 EXACT = {"square": 4 / math.pi - 1, "hexagonal": 2 * math.sqrt(3) / math.pi - 1}
 

@@ -5,4 +5,5 @@ import os
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-ENV = dict(os.environ, LMPDEM_CACHE=str(ROOT / "out" / "cache"), OMP_NUM_THREADS="1")
+SETTINGS = {"LMPDEM_CACHE": str(ROOT / "out" / "cache"), "OMP_NUM_THREADS": "1"}
+ENV = dict(os.environ, **SETTINGS)

@@ -7,7 +7,7 @@ classes and neighbour collections went through lmpdem.portable) and with this ch
 each with NumPy's native kernels and with its optional CPU features switched off
 (NPY_DISABLE_CPU_FEATURES, as on a CPU without AVX-512), and records the bond count and a
 SHA-256 of positions and radii of each.  Writes bench/results/cpu_dependence.json.  Run:
-    .venv/bin/python bench/cpu_dependence.py [--commits 7fef264 de2ae33]   # 6 packings of 1 min
+    .venv/bin/python -m bench.cpu_dependence [--commits 7fef264 de2ae33]   # 6 packings of 1 min
 """
 from __future__ import annotations
 
@@ -20,12 +20,12 @@ import sys
 import tempfile
 from pathlib import Path
 
+from lmpdem.studies.definitions import LAYER
+
+from .provenance import write_result
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-sys.path.insert(0, str(HERE))
-
-from provenance import write_result  # noqa: E402
-from validation import LAYER  # noqa: E402
 
 SCENE = ("inputs/tension_2d.toml", ["loading.strain_rate=0.01", *LAYER, "plates.model=grains"])
 NO_FEATURES = "X86_V3 X86_V4 AVX512_ICL"

@@ -16,27 +16,23 @@ the prism stands out as one strip of many breaks), beside the index of as many b
 random over the same box (mean and sd of 20 draws), with the crack maps in
 docs/figures/cracks_hypotheses.png.  Writes
 bench/results/cracks.json.  Run:
-    .venv/bin/python bench/cracks.py --run     # runs its own cases (out/cracks), then collects
+    .venv/bin/python -m bench.cracks --run     # runs its own cases (out/cracks), then collects
 """
 from __future__ import annotations
 
 import argparse
 import json
-import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 
+from . import compact_json, tasks
+from .provenance import recorded_beside
+from .validation import draw_breaks
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-sys.path.insert(0, str(HERE))
-
-import compact_json  # noqa: E402
-from bench_env import ENV  # noqa: E402
-from provenance import provenance  # noqa: E402
-from validation import draw_breaks  # noqa: E402
-
 OUT = ROOT / "out" / "cracks"
 VALIDATION = ROOT / "out" / "validation"
 CELL_D50 = 5
@@ -46,7 +42,7 @@ CASES = {
     "paper_counts": ("layer convention, grain plates, 0.1 /s (the reference)",
                      VALIDATION / "compression_2dL_grains_r1e-1.h5", None, None),
     "area_dmin1": ("area convention, d_min 1 mm", VALIDATION / "compression_2d_grains_r1e-1.h5", None, None),
-    "area_dmin05": ("area convention, d_min 0.5 mm", OUT / "area_dmin05.h5", "inputs/compression_2d.toml",
+    "area_dmin05": ("area convention, d_min 0.5 mm", OUT / "area_dmin05.h5", "compression_2d.toml",
                     ["loading.strain_rate=0.1", "grading.d_min=0.0005"]),
     "rigid_plates": ("rigid plates", VALIDATION / "compression_2dL_rigid_r1e-1.h5", None, None),
     "wall_plates": ("frictionless walls", VALIDATION / "compression_2dL_wall_r1e-1.h5", None, None),
@@ -68,22 +64,10 @@ def _study_point(rate: float) -> Path | None:
     return None
 
 
-def command(name: str) -> list:
+def task(name: str):
+    """The study task of a case with a run of its own."""
     _, path, scene, sets = CASES[name]
-    cmd = ["lmpdem", "run", scene, "-o", str(path.relative_to(ROOT)), "--json", "--set", "output.progress=false"]
-    for s in sets:
-        cmd += ["--set", s]
-    return cmd
-
-
-def run(name: str) -> None:
-    OUT.mkdir(parents=True, exist_ok=True)
-    (OUT / f"{name}.provenance.json").write_text(compact_json.dumps(provenance()))
-    cmd = command(name)
-    print("running", " ".join(cmd), flush=True)
-    with open(OUT / f"{name}.log", "w") as fo:
-        subprocess.run([str(ROOT / ".venv" / "bin" / "lmpdem")] + cmd[1:], cwd=ROOT, env=ENV, stdout=fo,
-                       stderr=subprocess.STDOUT, check=True)
+    return tasks.task(path, scene, sets, "compression")
 
 
 def _at_half_peak(strain, stress) -> int:
@@ -170,12 +154,10 @@ def figure(rows: dict, paths: dict) -> None:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--run", action="store_true", help="run this script's own cases that are missing")
+    ap.add_argument("--run", action="store_true", help="run this script's own cases that are not complete")
     a = ap.parse_args()
     if a.run:
-        for name, (_, path, scene, _) in CASES.items():
-            if scene and not path.exists():
-                run(name)
+        tasks.run([task(name) for name, case in CASES.items() if case[2]], record=True)
     rows, paths = {}, {name: case[1] or _study_point(0.02) for name, case in CASES.items()}
     for name, (label, _, scene, _) in CASES.items():
         path = paths[name]
@@ -183,9 +165,8 @@ def main() -> int:
             continue
         rows[name] = {"label": label, "file": str(path.relative_to(ROOT)), **measure(path)}
         if scene:
-            rows[name]["command"] = "LMPDEM_CACHE=out/cache " + " ".join(command(name))
-            prov = OUT / f"{name}.provenance.json"
-            rows[name]["provenance"] = json.loads(prov.read_text()) if prov.exists() else None
+            rows[name]["command"] = "LMPDEM_CACHE=out/cache " + tasks.command(task(name))
+            rows[name]["provenance"] = recorded_beside(path)
     figure(rows, paths)
     (HERE / "results" / "cracks.json").write_text(compact_json.dumps(
         {"cell_d50": CELL_D50, "top_cells": TOP_CELLS, "runs": rows}))

@@ -8,7 +8,7 @@ and inline), HTML comments, link targets, a method's own definitions (its parame
 <!-- method --> and <!-- /method -->: they define what is measured, they are no result), and
 the references of FREE (figure, equation,
 section, issue and item numbers, 2D/3D, list numbering, dates).  Run:
-    .venv/bin/python bench/doc_numbers.py docs/validation.md    # lists the numbers not found
+    .venv/bin/python -m bench.doc_numbers docs/validation.md    # lists the numbers not found
 """
 from __future__ import annotations
 

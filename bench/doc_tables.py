@@ -35,20 +35,20 @@ def validation_provenance() -> str:
 
 
 def validation_runs() -> str:
-    import validation
+    from . import validation
 
     rows = {k: v for k, v in _nan(_validation()["runs"]).items() if v.get("complete")}
     return validation.markdown(rows, [n for n in validation.RUNS if "_seed" not in n])
 
 
 def validation_ratios() -> str:
-    import validation
+    from . import validation
 
     return validation.ratio_table(_nan(_validation()["runs"]))
 
 
 def validation_lambda() -> str:
-    import validation
+    from . import validation
 
     return validation.lambda_table(_nan(_validation()["runs"]))
 

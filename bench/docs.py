@@ -5,8 +5,8 @@ A document marks each generated table with a pair of comments,
     ...
     <!-- /table -->
 and NAME is one of TABLES below (a function of the results files).  Run:
-    .venv/bin/python bench/docs.py            # rewrites the tables of every document in place
-    .venv/bin/python bench/docs.py --check    # exits 1 naming the tables that are not current
+    .venv/bin/python -m bench.docs            # rewrites the tables of every document in place
+    .venv/bin/python -m bench.docs --check    # exits 1 naming the tables that are not current
 tests/test_docs.py runs the check and also that every number of a document's prose is in the
 results files its header names (<!-- numbers from: FILE ... -->).
 """
@@ -19,14 +19,13 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-sys.path.insert(0, str(HERE))
 
 DOCS = ("docs/validation.md", "docs/analysis.md", "docs/paper_reproduction.md", "bench/report.md")
 BLOCK = re.compile(r"(<!-- table: ([\w.-]+) -->\n)(.*?)(<!-- /table -->)", re.S)
 
 
 def _tables() -> dict:
-    import doc_tables
+    from . import doc_tables
 
     return doc_tables.TABLES
 
@@ -57,7 +56,7 @@ def main() -> int:
             if not a.check:
                 path.write_text(new)
     if a.check and stale:
-        print("tables not current in: " + ", ".join(stale) + " (run .venv/bin/python bench/docs.py)")
+        print("tables not current in: " + ", ".join(stale) + " (run .venv/bin/python -m bench.docs)")
         return 1
     print(("rewrote: " + ", ".join(stale)) if stale else "all tables current")
     return 0

@@ -9,8 +9,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import compact_json
-from provenance import provenance
+from . import compact_json
+from .provenance import provenance
 
 HERE = Path(__file__).resolve().parent
 GOALS = HERE / "results" / "goals.json"

@@ -4,9 +4,10 @@ with its boundaries (plates.model "grains") and the default law.
 
 Each case is one `lmpdem run` with snapshots and a fluctuation window of 1000 steps (the
 paper's), then `lmpdem analyze`; the numbers go to bench/results/micro.json (with each run's
-summary, commands and provenance), the figures to docs/figures/micro_<mode>_*.png.  Run:
-    .venv/bin/python bench/micro.py --run      # runs what is missing (out/micro), then collects
-    .venv/bin/python bench/micro.py            # collects existing results only
+summary, commands and provenance), the figures to docs/figures/micro_<mode>_*.png.  The runs
+go through the package's study sweep (bench/tasks.py).  Run:
+    .venv/bin/python -m bench.micro --run      # runs what is missing (out/micro), then collects
+    .venv/bin/python -m bench.micro            # collects existing results only
 """
 from __future__ import annotations
 
@@ -18,15 +19,14 @@ import subprocess
 import sys
 from pathlib import Path
 
+from lmpdem.studies.definitions import LAYER
+
+from . import compact_json, tasks
+from .bench_env import ENV
+from .provenance import recorded_beside
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-sys.path.insert(0, str(HERE))
-
-import compact_json  # noqa: E402
-from bench_env import ENV  # noqa: E402
-from provenance import provenance  # noqa: E402
-from validation import LAYER  # noqa: E402
-
 OUT = ROOT / "out" / "micro"
 FIGS = ROOT / "docs" / "figures"
 RESULTS = HERE / "results" / "micro.json"
@@ -39,38 +39,36 @@ def _snapshots(step: float, count: int) -> str:
 
 CASES = {
     # compression at 0.1 /s to the stop rule, snapshots every 0.02 % strain
-    "compression": ("inputs/compression_2d.toml",
+    "compression": ("compression_2d.toml",
                     ["loading.strain_rate=0.1", *LAYER, _snapshots(2e-4, 20), WINDOW]),
     # tension at 0.01 /s to 0.06 % without the stop rule, snapshots every 0.002 %; outputs every
     # 500 steps (the default interval put half the breaks of the brittle failure in one: the
     # run's judge called it untrustworthy)
-    "tension": ("inputs/tension_2d.toml",
+    "tension": ("tension_2d.toml",
                 ["loading.strain_rate=0.01", *LAYER, "loading.stop_fraction=0", "loading.final_strain=0.0006",
                  _snapshots(2e-5, 30), WINDOW, "output.every=500"]),
 }
 
 
-def commands(name: str) -> tuple[list, list]:
+def task(name: str):
     scene, sets = CASES[name]
-    run = ["lmpdem", "run", scene, "-o", f"out/micro/{name}.h5", "--json", "--set", "output.progress=false"]
-    for s in sets:
-        run += ["--set", s]
-    return run, ["lmpdem", "analyze", f"out/micro/{name}.h5", "-o", f"out/micro/{name}_an"]
+    return tasks.task(OUT / f"{name}.h5", scene, sets, name)
+
+
+def analyze_command(name: str) -> list:
+    return ["lmpdem", "analyze", f"out/micro/{name}.h5", "-o", f"out/micro/{name}_an"]
 
 
 def _shell(cmd: list) -> str:
     return " ".join(f"'{c}'" if " " in c else c for c in cmd)
 
 
-def run(name: str) -> None:
-    OUT.mkdir(parents=True, exist_ok=True)
-    (OUT / f"{name}.provenance.json").write_text(compact_json.dumps(provenance()))
-    bin_dir = ROOT / ".venv" / "bin"
-    for cmd, log in zip(commands(name), ("run", "analyze")):
-        print("running", _shell(cmd), flush=True)
-        with open(OUT / f"{name}.{log}.log", "w") as fo:
-            subprocess.run([str(bin_dir / cmd[0])] + cmd[1:], cwd=ROOT, env=ENV, stdout=fo,
-                           stderr=subprocess.STDOUT, check=True)
+def analyze(name: str) -> None:
+    cmd = analyze_command(name)
+    print("running", _shell(cmd), flush=True)
+    with open(OUT / f"{name}.analyze.log", "w") as fo:
+        subprocess.run([str(ROOT / ".venv" / "bin" / cmd[0])] + cmd[1:], cwd=ROOT, env=ENV, stdout=fo,
+                       stderr=subprocess.STDOUT, check=True)
 
 
 def collect() -> dict:
@@ -81,11 +79,9 @@ def collect() -> dict:
         an = OUT / f"{name}_an" / "analysis.json"
         if not an.exists():
             continue
-        run_cmd, an_cmd = commands(name)
-        prov = OUT / f"{name}.provenance.json"
         analysis = json.loads(an.read_text())
-        rows[name] = {"command": "LMPDEM_CACHE=out/cache " + _shell(run_cmd), "analyze": _shell(an_cmd),
-                      "provenance": json.loads(prov.read_text()) if prov.exists() else None,
+        rows[name] = {"command": "LMPDEM_CACHE=out/cache " + tasks.command(task(name)),
+                      "analyze": _shell(analyze_command(name)), "provenance": recorded_beside(OUT / f"{name}.h5"),
                       "summary": summary(OUT / f"{name}.h5"), "analysis": analysis,
                       "derived": derived(analysis)}
         FIGS.mkdir(parents=True, exist_ok=True)
@@ -123,9 +119,11 @@ def main() -> int:
     ap.add_argument("--run", action="store_true", help="run the cases whose analysis is missing")
     a = ap.parse_args()
     if a.run:
-        for name in CASES:
-            if not (OUT / f"{name}_an" / "analysis.json").exists():
-                run(name)
+        todo = [n for n in CASES if not (OUT / f"{n}_an" / "analysis.json").exists()]
+        states = tasks.run([task(n) for n in todo], record=True)
+        for name in todo:
+            if states[task(name)] == "complete":
+                analyze(name)
     rows = collect()
     RESULTS.write_text(compact_json.dumps(rows))
     print(f"wrote {RESULTS.relative_to(ROOT)}: {', '.join(rows) or 'nothing yet'}")

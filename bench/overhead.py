@@ -8,7 +8,7 @@ runs alternate, variants interleave, and everything repeats (a noisy machine shi
 Timed: the whole process (what a user waits for) and the run alone (the sum of LAMMPS's loop
 times for lmp, the results file's wall_time_s for lmpdem).
 
-    .venv/bin/python bench/overhead.py [--repeats 3] [--quick]     # writes bench/results/overhead.json
+    .venv/bin/python -m bench.overhead [--repeats 3] [--quick]     # writes bench/results/overhead.json
 """
 from __future__ import annotations
 
@@ -17,21 +17,20 @@ import os
 import re
 import shutil
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
+from lmpdem.engine import runtime
+from lmpdem.run.summary import summary
+
+from . import goals
+from .bench_env import ENV
+from .provenance import write_result
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-sys.path.insert(0, str(ROOT))
-
-from provenance import write_result  # noqa: E402
-from bench_env import ENV  # noqa: E402
-import goals  # noqa: E402
-from lmpdem.engine import runtime  # noqa: E402
-from lmpdem.run.summary import summary  # noqa: E402
 
 OUT = ROOT / "out" / "overhead"
 SCENE = "inputs/compression_2d.toml"
@@ -129,7 +128,7 @@ def main():
     results.mkdir(parents=True, exist_ok=True)
     write_result("overhead", data, results)
     d = rows["default"]
-    cmd = "python bench/overhead.py" + (" --quick" if a.quick else f" --repeats {a.repeats}")
+    cmd = "python -m bench.overhead" + (" --quick" if a.quick else f" --repeats {a.repeats}")
     if results.resolve() == (HERE / "results").resolve() and not a.quick:
         goals.record("overhead_over_lmp", d["overhead_process_s"] * 100, "%", "< 10", d["overhead_process_s"] < 0.10,
                      cmd, f"whole process, default outputs; the run alone: {d['overhead_run_s'] * 100:+.1f} %")

@@ -1,7 +1,7 @@
 """Pack, bond and cache one specimen of a scene file, timed (issue 12: packing at scale, e.g.
 the paper's 10 cm cube), in its own process so that its peak memory is its own.
 
-    .venv/bin/python bench/pack_one.py SCENE [--set KEY=VALUE ...] --out RESULT.json
+    .venv/bin/python -m bench.pack_one SCENE [--set KEY=VALUE ...] --out RESULT.json
 
 Writes {n_particles, n_bonds, coordination, wall_s, cpu_s, placement_s, settle_steps, peak_rss_MB,
 cached, messages: [[t_s, text], ...]} to RESULT.json; the packing lands in the cache
@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import resource
 import sys
 import time
@@ -43,12 +44,16 @@ def main(argv=None) -> int:
     t0, c0 = time.perf_counter(), time.process_time()
     messages: list = []
 
-    def progress(text: str) -> None:
-        messages.append([round(time.perf_counter() - t0, 2), text])
-        print(f"[{messages[-1][0]:9.1f} s] {text}", file=sys.stderr, flush=True)
+    class Progress(logging.Handler):    # how the build goes: logger "lmpdem", INFO
+        def emit(self, record):
+            messages.append([round(time.perf_counter() - t0, 2), record.getMessage()])
+            print(f"[{messages[-1][0]:9.1f} s] {messages[-1][1]}", file=sys.stderr, flush=True)
 
+    logger = logging.getLogger("lmpdem")
+    logger.addHandler(Progress())
+    logger.setLevel(logging.INFO)
     spec = scenefile.load(a.scene, a.set).specimen_spec()
-    sp = build_specimen(spec, progress=progress)
+    sp = build_specimen(spec)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     children = resource.getrusage(resource.RUSAGE_CHILDREN)
     out = {"scene": a.scene, "set": a.set, "n_particles": sp.stats["n_particles"],

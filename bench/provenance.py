@@ -5,8 +5,11 @@ numbers, so a reader can tell which machine and which code made them."""
 from __future__ import annotations
 
 import datetime
+import json
 import subprocess
 from pathlib import Path
+
+from . import compact_json
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -35,10 +38,24 @@ def provenance() -> dict:
 def write_result(name: str, doc: dict, folder=None) -> Path:
     """``folder``/NAME.json (default bench/results): ``doc`` with the provenance of this process
     beside it."""
-    import compact_json
-
     path = Path(folder or ROOT / "bench" / "results") / f"{name}.json"
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(compact_json.dumps({**doc, "provenance": provenance()}))
     print(f"wrote {path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}")
     return path
+
+
+def record_beside(path: Path) -> None:
+    """PATH.provenance.json: the provenance of this process, beside the results file ``path``
+    that a run it starts is to write."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    _beside(path).write_text(compact_json.dumps(provenance()))
+
+
+def recorded_beside(path: Path) -> dict | None:
+    """What ``record_beside`` wrote for ``path`` (None: nothing)."""
+    return json.loads(_beside(path).read_text()) if _beside(path).exists() else None
+
+
+def _beside(path: Path) -> Path:
+    return Path(path).with_suffix(".provenance.json")

@@ -16,7 +16,7 @@ Writes bench/results/ranks.json and the goal two_ranks_efficiency (the plain 2-r
 `mpiexec -n 2 lmpdem run` runs); ``--probes``: variants that did not pay, for the record, into
 bench/results/ranks_probes.json.
 
-    .venv/bin/python bench/ranks.py [--steps 2000] [--repeats 4] [--probes]
+    .venv/bin/python -m bench.ranks [--steps 2000] [--repeats 4] [--probes]
 """
 from __future__ import annotations
 
@@ -26,20 +26,18 @@ import os
 import re
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 
+from lmpdem.engine import runtime
+
+from . import goals
+from .bench_env import ENV
+from .provenance import write_result
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(HERE))
-
-from provenance import write_result  # noqa: E402
-from bench_env import ENV  # noqa: E402
-import goals  # noqa: E402
-from lmpdem.engine import runtime  # noqa: E402
 
 OUT = ROOT / "out" / "ranks"
 SCENE = "inputs/compression_3d.toml"
@@ -200,7 +198,7 @@ def main() -> None:
         return
     plain = rows["2 ranks"]
     goals.record("two_ranks_efficiency", plain["efficiency"] * 100, "%", ">= 85", plain["efficiency"] >= 0.85,
-                 f"python bench/ranks.py --steps {a.steps} --repeats {a.repeats}",
+                 f"python -m bench.ranks --steps {a.steps} --repeats {a.repeats}",
                  f"{first['atoms']} spheres, the exported deck as `mpiexec -n 2 lmpdem run` runs it; loop time "
                  f"against the 1-rank runs just before and after, median of {a.repeats} (rounds "
                  f"{min(plain['efficiency_paired']) * 100:.0f}-{max(plain['efficiency_paired']) * 100:.0f} %); this "

@@ -1,19 +1,18 @@
 """Where the time step starts to cost accuracy, and what the hard cases do (docs/reliability.md).
 
-    .venv/bin/python bench/reliability.py          # the time-step sweep on the demo specimen
+    .venv/bin/python -m bench.reliability          # the time-step sweep on the demo specimen
 
 Runs the demo scene (lmpdem/presets/demo_compression_2d.toml) at each timestep_safety (the time
 step as a fraction of the stability limit 2/omega_max) to half its peak and prints the largest
 energy balance error, the peak and E; writes bench/reliability.json."""
-import sys
 import tempfile
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent))
+from lmpdem.io import compose, scenefile
 
-import compact_json  # noqa: E402
-from lmpdem.io import compose, scenefile  # noqa: E402
+from . import compact_json
+
+HERE = Path(__file__).resolve().parent
 
 SAFETIES = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 0.98)
 SCENE = HERE.parent / "lmpdem" / "presets" / "demo_compression_2d.toml"

@@ -7,7 +7,7 @@ committed one (every number the command prints), bit for bit; only the timings (
 throughput) may differ.  Records the
 check and its provenance under this machine's CPU in bench/results/reproduce.json, beside the
 checks made on other CPUs, with the CPU the committed run was made on.  Run:
-    .venv/bin/python bench/reproduce.py [--runs tension_2dL_grains_r1e-2 compression_2dL_grains_r1e-1]
+    .venv/bin/python -m bench.reproduce [--runs tension_2dL_grains_r1e-2 compression_2dL_grains_r1e-1]
 """
 from __future__ import annotations
 
@@ -21,14 +21,13 @@ import sys
 import tempfile
 from pathlib import Path
 
+from lmpdem.run.provenance import cpu_model
+
+from . import compact_json
+from .provenance import provenance
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-sys.path.insert(0, str(HERE))
-
-import compact_json  # noqa: E402
-from provenance import provenance  # noqa: E402
-
-from lmpdem.run.provenance import cpu_model  # noqa: E402
 
 RESULTS = HERE / "results" / "reproduce.json"
 DEFAULT_RUNS = ("tension_2dL_grains_r1e-2", "compression_2dL_grains_r1e-1")
@@ -39,6 +38,8 @@ def rerun(command: str, folder: Path) -> dict:
     """The summary (--json) of ``command`` with its results file moved into ``folder``."""
     argv = shlex.split(command)
     argv[argv.index("-o") + 1] = str(folder / "run.h5")
+    if "--json" not in argv:     # a study task's command (bench/tasks.py) prints no summary
+        argv.append("--json")
     env = dict(os.environ, LMPDEM_CACHE=str(folder / "cache"), OMP_NUM_THREADS="1")
     out = subprocess.run([str(ROOT / ".venv" / "bin" / argv[0]), *argv[1:]], cwd=ROOT, env=env,
                          capture_output=True, text=True, check=True)

@@ -2,8 +2,8 @@
 by side, 1 against 2 MPI ranks, the 3D scaling series, the paper's 3D case, the goals (issues 11, 12); writes bench/results/*.json and
 bench/report.md with its figures.
 
-    .venv/bin/python bench/run.py [--quick] [--parts speed_error,overhead,yade,ranks,scaling,paper_3d,goals] [--jobs 2]
-    .venv/bin/python bench/run.py --report-only        # bench/report.md from bench/results/
+    .venv/bin/python -m bench.run [--quick] [--parts speed_error,overhead,yade,ranks,scaling,paper_3d,goals] [--jobs 2]
+    .venv/bin/python -m bench.run --report-only        # bench/report.md from bench/results/
 
 --quick: a few minutes (four speed-against-error runs, two overhead variants once, a short YADE
 run; no ranks, scaling, 3D case or goals), into bench/results/quick/ (report: bench/results/quick/report.md).  Parts run one after the other; the timed comparisons inside each part are
@@ -12,6 +12,7 @@ interleaved with repeats (overhead, YADE); the goals rerun their command alone, 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import statistics
 import subprocess
@@ -19,16 +20,14 @@ import sys
 import time
 from pathlib import Path
 
+from . import goals, speed_error
+from .bench_env import ENV
+from .provenance import write_result
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 PY = str(ROOT / ".venv" / "bin" / "python")
 RESULTS = HERE / "results"
-sys.path.insert(0, str(HERE))
-
-from provenance import write_result  # noqa: E402
-from bench_env import ENV  # noqa: E402
-import goals  # noqa: E402
-import speed_error  # noqa: E402
 
 PARTS = ("speed_error", "overhead", "yade", "ranks", "scaling", "paper_3d", "goals")
 # not in --quick: 3D packings of 34 000-125 000 spheres, the paper's 3D case, timings of the full runs
@@ -40,7 +39,9 @@ ACCURACY = 0.02     # E and peak within 2 % of the reference, or within the scat
 BALANCE = 1e-3      # and an energy balance that closes to this fraction of the work (a trustworthy run)
 
 
-def sh(cmd: list[str]) -> None:
+def sh(module: str, *args: str) -> None:
+    """Run the part ``module`` of the suite (bench.MODULE) with ``args``, from the root."""
+    cmd = [PY, "-m", f"bench.{module}", *args]
     print("$", " ".join(cmd), flush=True)
     subprocess.run(cmd, cwd=ROOT, check=True)
 
@@ -50,18 +51,17 @@ def results_dir(quick: bool) -> Path:
 
 
 def part_speed_error(quick: bool, jobs: int) -> None:
-    sh([PY, "bench/speed_error.py", "--run", "--jobs", str(jobs), "--results", str(results_dir(quick))]
-       + (["--quick"] if quick else []))
+    sh("speed_error", "--run", "--jobs", str(jobs), "--results", str(results_dir(quick)), *(["--quick"] if quick else []))
 
 
 def part_overhead(quick: bool, jobs: int) -> None:
-    sh([PY, "bench/overhead.py", "--results", str(results_dir(quick))] + (["--quick"] if quick else ["--repeats", "3"]))
+    sh("overhead", "--results", str(results_dir(quick)), *(["--quick"] if quick else ["--repeats", "3"]))
 
 
 def part_yade(quick: bool, jobs: int) -> None:
     full = results_dir(quick) / "yade_full.json"
-    sh([PY, "bench/yade/run_bench.py", "--no-md", "--cases", "yade,plugin", "--results", str(full.relative_to(ROOT)),
-        "--repeats", "1" if quick else "3", "--steps", "1000" if quick else "3000"])
+    sh("yade.run_bench", "--no-md", "--cases", "yade,plugin", "--results", str(full.relative_to(ROOT)),
+       "--repeats", "1" if quick else "3", "--steps", "1000" if quick else "3000")
     d = json.loads(full.read_text())
     full.unlink()
     keep = {k: d[k] for k in ("started", "command", "machine", "git", "yade", "params", "summary", "ratios")}
@@ -81,15 +81,15 @@ def yade_goal(d: dict) -> None:
 
 
 def part_ranks(quick: bool, jobs: int) -> None:
-    sh([PY, "bench/ranks.py", "--steps", "2000", "--repeats", "4"])
+    sh("ranks", "--steps", "2000", "--repeats", "4")
 
 
 def part_scaling(quick: bool, jobs: int) -> None:
-    sh([PY, "bench/scaling.py"])
+    sh("scaling")
 
 
 def part_paper_3d(quick: bool, jobs: int) -> None:
-    sh([PY, "bench/paper_3d.py"])
+    sh("paper_3d")
 
 
 def tolerance(scatter: dict, q: str) -> float:
@@ -119,9 +119,8 @@ def part_goals(quick: bool, jobs: int, repeats: int = 3) -> None:
                          f"{what}: no run within {ACCURACY:.0%} (or the scatter) of the reference")
             continue
         run_name, row = found
-        out = str(speed_error.OUT / f"{run_name}.h5")
-        cmd = [str(ROOT / "out" / "goals" / f"{run_name}.h5") if c == out else c
-               for c in speed_error.command(run_name, speed_error._runs(False)[run_name])]
+        task = speed_error.task(run_name, speed_error._runs(False)[run_name])
+        cmd = dataclasses.replace(task, path=ROOT / "out" / "goals" / f"{run_name}.h5").argv()
         walls = []
         for _ in range(repeats):
             t0 = time.perf_counter()
@@ -153,7 +152,7 @@ def main(argv=None) -> int:
             if part in FULL_ONLY and a.quick:
                 continue
             globals()[f"part_{part}"](a.quick, a.jobs)
-    sh([PY, "bench/report.py", "--results", str(results_dir(a.quick))])
+    sh("report", "--results", str(results_dir(a.quick)))
     return 0
 
 

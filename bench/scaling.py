@@ -10,7 +10,7 @@ build; a size whose packing was timed before keeps that record) and its exported
 (timed: LAMMPS' loop time;
 memory: the process's peak resident size).  Writes bench/results/scaling.json.
 
-    LMPDEM_CACHE=out/cache .venv/bin/python bench/scaling.py [--sizes 6000,16000,64000,124837] [--steps 1000]
+    LMPDEM_CACHE=out/cache .venv/bin/python -m bench.scaling [--sizes 6000,16000,64000,124837] [--steps 1000]
 """
 from __future__ import annotations
 
@@ -23,13 +23,12 @@ from pathlib import Path
 
 import numpy as np
 
+from . import ranks
+from .bench_env import ENV
+from .provenance import write_result
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-sys.path.insert(0, str(HERE))
-
-from provenance import write_result  # noqa: E402
-import ranks  # noqa: E402
-from bench_env import ENV  # noqa: E402
 
 OUT = ROOT / "out" / "scaling"
 FULL = 124837          # `lmpdem plan inputs/compression_3d.toml`: spheres of the full-size cube
@@ -48,7 +47,7 @@ def pack(scale: float) -> dict:
     once."""
     rec = OUT / f"pack_s{scale:g}.json"
     if not rec.exists():
-        subprocess.run([sys.executable, str(HERE / "pack_one.py"), ranks.SCENE, "--set", f"specimen.scale={scale:g}",
+        subprocess.run([sys.executable, "-m", "bench.pack_one", ranks.SCENE, "--set", f"specimen.scale={scale:g}",
                         "--out", str(rec)], cwd=ROOT, env=ENV, check=True)
     out = json.loads(rec.read_text())
     if out["cached"]:

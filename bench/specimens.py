@@ -2,7 +2,7 @@
 
 For each case: expected and packed sphere counts, coordination number, V_I, settling steps and
 wall time of the packing (no cache).  Writes bench/specimens.json.  Run:
-    .venv/bin/python bench/specimens.py [--3d]
+    .venv/bin/python -m bench.specimens [--3d]
 """
 import json
 import os
@@ -11,12 +11,11 @@ import tempfile
 import time
 from pathlib import Path
 
+from lmpdem import GradingCurve, PackingSettings, Plates, Recipe, SpecimenSpec, build_specimen, named_outline
+
+from . import compact_json
+
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent))
-
-import compact_json  # noqa: E402
-
-from lmpdem import GradingCurve, PackingSettings, Plates, Recipe, SpecimenSpec, build_specimen, named_outline  # noqa: E402
 
 PAPER = {  # section 3 of the paper: sphere count and coordination number
     ("compression", 2, 1e-3): (3992, 5.1), ("compression", 2, 0.5e-3): (8791, 5.3),

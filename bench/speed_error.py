@@ -9,34 +9,32 @@ stress, strain at peak, the energy dissipated up to the first output after the p
 stress is below half the peak, and the wall time; errors relative to the case's reference (the
 mean of the slowest rate at the default time step and at -1 %); the scatter is the spread of
 runs whose time step differs by 1 %, at the reference and at the base setting (the base-rate
-run with its runs at 0.99 and 1.01 x its time step).
+run with its runs at 0.99 and 1.01 x its time step).  The runs go through the package's study
+sweep (bench/tasks.py); the 2-rank ones after the others, each alone on two cores.
 
-    .venv/bin/python bench/speed_error.py --run [--jobs 2] [--quick]
-    .venv/bin/python bench/speed_error.py            # collect, write bench/results/speed_error.json
+    .venv/bin/python -m bench.speed_error --run [--jobs 2] [--quick]
+    .venv/bin/python -m bench.speed_error            # collect, write bench/results/speed_error.json
 """
 import argparse
 import json
-import subprocess
-import sys
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
+from lmpdem import read_results
+from lmpdem.model.timestep import DEFAULT_SAFETY
+from lmpdem.run.summary import summary
+from lmpdem.studies.definitions import LAYER
+
+from . import tasks
+from .provenance import write_result
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-sys.path.insert(0, str(ROOT))
-
-from provenance import write_result  # noqa: E402
-from bench_env import ENV  # noqa: E402
-from lmpdem import read_results  # noqa: E402
-from lmpdem.model.timestep import DEFAULT_SAFETY  # noqa: E402
-from lmpdem.run.summary import summary  # noqa: E402
-
 OUT = ROOT / "out" / "speed_error"
 RESULTS = HERE / "results"
-LAYER = ["specimen.measure_2d=layer", "specimen.layer_depth=0.0032", "output.depth_2d=0.0032"]
-SCENES = {"c": "inputs/compression_2d.toml", "t": "inputs/tension_2d.toml"}
+SCENES = {"c": "compression_2d.toml", "t": "tension_2d.toml"}
+MODES = {"c": "compression", "t": "tension"}
 # per case: the reference rate (the slowest; converged where the next faster rate agrees with
 # it within the scatter) and the rates of the rate knob [1/s]
 # (tension: 1e-2 and the paper's 1e-3 /s agree within 1 %, bench/validation.json)
@@ -91,7 +89,7 @@ def _runs(quick: bool) -> dict:
         for plates in ("rigid",) + (("wall",) if c == "c" else ()):
             add(f"{c}_plates_{plates}", c, base + [f"plates.model={plates}"], kind="plates", value=plates)
         add(f"{c}_dmin0.5", c, base + ["grading.d_min=0.0005"], kind="d_min", value=0.5e-3)
-        add(f"{c}_ranks2", c, base + ["__ranks=2"], kind="ranks", value=2)
+        add(f"{c}_ranks2", c, base, kind="ranks", value=2)
         # the paper's counts (layer convention): reference and fast settings for the goals
         cl = c + "L"
         add(f"{cl}_ref", cl, [f"loading.strain_rate={REF_RATE_PAPER[c]}", *LAYER], kind="reference")
@@ -100,7 +98,7 @@ def _runs(quick: bool) -> dict:
         for f in (0.99,):             # the scatter where the goals are met (with the base-rate run)
             add(f"{cl}_base_dt{f}", cl, [f"loading.strain_rate={RATES[c][2]}", *LAYER,
                 f"model.timestep_safety={DEFAULT_SAFETY * f!r}"], kind="scatter", dt_factor=f)
-        add(f"{cl}_ranks2", cl, [f"loading.strain_rate={RATES[c][2]}", *LAYER, "__ranks=2"], kind="ranks", value=2)
+        add(f"{cl}_ranks2", cl, [f"loading.strain_rate={RATES[c][2]}", *LAYER], kind="ranks", value=2)
         for slow in slows[:2]:
             add(f"{cl}_adaptive{fast}-{slow}", cl, [f"loading.strain_rate={slow}",
                 f"loading.adaptive_rate={fast}", *LAYER], kind="adaptive", value=slow, fast=fast)
@@ -113,25 +111,11 @@ def _runs(quick: bool) -> dict:
     return runs
 
 
-def command(name, spec):
+def task(name, spec):
+    """The run ``name`` (``_runs``) as a study task; a ranks knob runs on that many MPI ranks."""
     case, scene, sets, knob = spec
-    ranks = next((int(s.split("=")[1]) for s in sets if s.startswith("__ranks=")), 1)
-    cmd = [str(ROOT / ".venv" / "bin" / "lmpdem"), "run", scene, "-o", str(OUT / f"{name}.h5"),
-           "--overwrite", "--json", "--set", "output.progress=false"]
-    for s in sets:
-        if not s.startswith("__"):
-            cmd += ["--set", s]
-    if ranks > 1:
-        cmd = [str(ROOT / ".venv" / "bin" / "mpiexec"), "-n", str(ranks)] + cmd
-    return cmd
-
-
-def run(item):
-    name, spec = item
-    OUT.mkdir(parents=True, exist_ok=True)
-    print("running", name, flush=True)
-    with open(OUT / f"{name}.json", "w") as fo, open(OUT / f"{name}.log", "w") as fe:
-        subprocess.run(command(name, spec), cwd=ROOT, env=ENV, stdout=fo, stderr=fe)
+    ranks = knob["value"] if knob["kind"] == "ranks" else 1
+    return tasks.task(OUT / f"{name}.h5", scene, sets, MODES[case[0]], ranks)
 
 
 def dissipated_to_half_peak(series) -> float:
@@ -163,8 +147,8 @@ QUANTITIES = ("E", "peak", "strain_at_peak", "dissipated")
 
 
 def collect(runs) -> dict:
-    rows = {n: {"case": s[0], **s[3], "command": " ".join(["lmpdem"] + command(n, s)[1:]).replace(str(ROOT) + "/", ""),
-                **(measure(n) or {})} for n, s in runs.items()}
+    rows = {n: {"case": s[0], **s[3], "command": tasks.command(task(n, s)), **(measure(n) or {})}
+            for n, s in runs.items()}
     out = {"runs": rows, "references": {}, "scatter": {}}
     for case in ("c", "t", "cL", "tL"):
         refs = [r for r in rows.values() if r["case"] == case and r.get("kind") == "reference" and "E" in r]
@@ -210,14 +194,9 @@ def main():
     a = ap.parse_args()
     runs = _runs(a.quick)
     if a.run:
-        todo = [(n, s) for n, s in runs.items() if (not a.only or any(n == p or (p.endswith("*") and n.startswith(p[:-1])) for p in a.only))
-                and measure(n) is None]
-        # MPI runs alone, the rest a job per core
-        solo = [t for t in todo if "__ranks=2" in t[1][2]]
-        with ThreadPoolExecutor(max_workers=a.jobs) as pool:
-            list(pool.map(run, [t for t in todo if t not in solo]))
-        for t in solo:
-            run(t)
+        todo = [task(n, s) for n, s in runs.items()
+                if not a.only or any(n == p or (p.endswith("*") and n.startswith(p[:-1])) for p in a.only)]
+        tasks.run(sorted(todo, key=lambda t: t.ranks), a.jobs)   # the MPI runs last
     results = Path(a.results)
     results.mkdir(parents=True, exist_ok=True)
     data = collect(runs)

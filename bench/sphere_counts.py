@@ -1,7 +1,7 @@
 """How many spheres the paper's 10 cm 3D specimens hold under each reading of its grading
 (`lmpdem plan ... --json`: expected_particles, no packing made), against the paper's counts.
 Writes bench/results/sphere_counts.json.  Run:
-    .venv/bin/python bench/sphere_counts.py      # seconds
+    .venv/bin/python -m bench.sphere_counts      # seconds
 """
 from __future__ import annotations
 
@@ -10,11 +10,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+from .provenance import write_result
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-sys.path.insert(0, str(HERE))
-
-from provenance import write_result  # noqa: E402
 
 CHANGES = {"none": [], "grading by number": ["grading.basis=number"], "linear in log d": ["grading.axis=log"],
            "aggregate fraction 0.675": ["grading.aggregate_fraction=0.675"],

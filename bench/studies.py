@@ -2,8 +2,8 @@
 out/studies; --quick, out/studies_quick), then copies each study's JSON to
 bench/results/studies[_quick]/ with the provenance of its run (commit, date, CPU) and its figure
 to docs/figures/study_NAME[_quick].png.  Run:
-    .venv/bin/python bench/studies.py --run [--quick] [--only NAME ...] [--values V,...]   # runs what is missing
-    .venv/bin/python bench/studies.py [--quick]                            # copies what exists
+    .venv/bin/python -m bench.studies --run [--quick] [--only NAME ...] [--values V,...]   # runs what is missing
+    .venv/bin/python -m bench.studies [--quick]                            # copies what exists
 """
 from __future__ import annotations
 
@@ -15,18 +15,13 @@ import subprocess
 import sys
 from pathlib import Path
 
+from . import compact_json
+from .bench_env import ENV
+from .doc_tables import STUDIES
+from .provenance import record_beside, recorded_beside
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-sys.path.insert(0, str(HERE))
-
-import compact_json  # noqa: E402
-from bench_env import ENV  # noqa: E402
-from doc_tables import STUDIES  # noqa: E402
-from provenance import provenance  # noqa: E402
-
-
-def _provenance_file(src: Path) -> Path:
-    return src.with_suffix(".provenance.json")
 
 
 def _paths(name: str, quick: bool) -> tuple[Path, Path, Path]:
@@ -46,16 +41,14 @@ def main() -> int:
     for name in a.only:
         src, dest, png = _paths(name, a.quick)
         if a.run and not src.exists():
-            _provenance_file(src).parent.mkdir(parents=True, exist_ok=True)
-            _provenance_file(src).write_text(compact_json.dumps(provenance()))
+            record_beside(src)
             cmd = [str(ROOT / ".venv" / "bin" / "lmpdem"), "study", name, "-o", str(src.parent), "--jobs", "1"]
             cmd += (["--quick"] if a.quick else []) + (["--values", a.values] if a.values else [])
             subprocess.run(cmd, cwd=ROOT, env=ENV, check=True)
         if not src.exists():
             continue
         doc = json.loads(src.read_text())
-        prov = _provenance_file(src)
-        doc["provenance"] = json.loads(prov.read_text()) if prov.exists() else None
+        doc["provenance"] = recorded_beside(src)
         dest.parent.mkdir(parents=True, exist_ok=True)
         # the runs' files relative to the checkout they ran in (no machine's folders)
         dest.write_text(re.sub(r'"/[^"]*?/(out/studies[^"]*)"', r'"\1"', compact_json.dumps(doc)))

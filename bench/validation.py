@@ -2,39 +2,31 @@
 tension at both packing conventions and the 30 mm 3D cube, for every plate model, and the
 bond-range (lambda) study.
 
-Each run is a named scene file plus `--set` overrides, run by the `lmpdem` CLI into
-out/validation/NAME.h5 (packings cached in out/cache).  Collects the summaries into
-bench/validation.json and draws docs/figures/validation_*.png.  Run:
-    .venv/bin/python bench/validation.py --run [--jobs 2]   # runs what is missing, then collects
-    .venv/bin/python bench/validation.py                    # collects existing results only
-    .venv/bin/python bench/validation.py --run --only tension_2d_grains_r1e-2
-    .venv/bin/python bench/validation.py --markdown         # the tables of docs/validation.md
+Each run is a named scene file plus `--set` overrides, run by the package's study sweep
+(bench/tasks.py: one `lmpdem run` each) into out/validation/NAME.h5 (packings cached in
+out/cache), with its provenance beside it.  Collects the summaries into bench/validation.json
+and draws docs/figures/validation_*.png.  Run:
+    .venv/bin/python -m bench.validation --run [--jobs 2]   # runs what is missing, then collects
+    .venv/bin/python -m bench.validation                    # collects existing results only
+    .venv/bin/python -m bench.validation --run --only tension_2d_grains_r1e-2
+    .venv/bin/python -m bench.validation --markdown         # the tables of docs/validation.md
 """
 import argparse
-import json
-import subprocess
-import sys
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
+from lmpdem.run.reader import read
+from lmpdem.run.summary import first_peak, summary
+from lmpdem.studies.definitions import LAYER   # the paper's counts: docs/specimens.md
+
+from . import compact_json, tasks
+from .provenance import recorded_beside
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-sys.path.insert(0, str(ROOT))
-
-import compact_json  # noqa: E402
-from bench_env import ENV  # noqa: E402
-from provenance import provenance  # noqa: E402
-from lmpdem.run.summary import first_peak  # noqa: E402
-from lmpdem.run.summary import summary  # noqa: E402
-from lmpdem.run.reader import read  # noqa: E402
-
 OUT = ROOT / "out" / "validation"
 FIGS = ROOT / "docs" / "figures"
-# the paper's one-layer convention reproduced by counts (docs/specimens.md): sphere volume over
-# a 3.2 mm layer, stress over the same depth
-LAYER = ["specimen.measure_2d=layer", "specimen.layer_depth=0.0032", "output.depth_2d=0.0032"]
 TENSION_3D = ["loading.mode=tension", "loading.final_strain=0.002", "model.damping=0.1"]
 PLATES = ("grains", "rigid", "wall")
 SEEDS = (2, 3)
@@ -46,25 +38,25 @@ def _runs() -> dict:
     runs = {}
     for plates in PLATES:
         p = [f"plates.model={plates}"]
-        runs[f"compression_2d_{plates}_r1e-1"] = ("inputs/compression_2d.toml", ["loading.strain_rate=0.1"] + p)
-        runs[f"compression_2dL_{plates}_r1e-1"] = ("inputs/compression_2d.toml",
-                                                   ["loading.strain_rate=0.1"] + LAYER + p)
-        runs[f"compression_3d_{plates}_r1e-1"] = ("inputs/cube_3d_30mm.toml", p)
+        runs[f"compression_2d_{plates}_r1e-1"] = ("compression_2d.toml", ["loading.strain_rate=0.1"] + p)
+        runs[f"compression_2dL_{plates}_r1e-1"] = ("compression_2d.toml",
+                                                   ["loading.strain_rate=0.1", *LAYER, *p])
+        runs[f"compression_3d_{plates}_r1e-1"] = ("cube_3d_30mm.toml", p)
         if plates != "wall":   # platens do not pull
-            runs[f"tension_2d_{plates}_r1e-2"] = ("inputs/tension_2d.toml", ["loading.strain_rate=0.01"] + p)
-            runs[f"tension_2dL_{plates}_r1e-2"] = ("inputs/tension_2d.toml",
-                                                   ["loading.strain_rate=0.01"] + LAYER + p)
-            runs[f"tension_3d_{plates}_r1e-1"] = ("inputs/cube_3d_30mm.toml", TENSION_3D + p)
+            runs[f"tension_2d_{plates}_r1e-2"] = ("tension_2d.toml", ["loading.strain_rate=0.01"] + p)
+            runs[f"tension_2dL_{plates}_r1e-2"] = ("tension_2d.toml",
+                                                   ["loading.strain_rate=0.01", *LAYER, *p])
+            runs[f"tension_3d_{plates}_r1e-1"] = ("cube_3d_30mm.toml", TENSION_3D + p)
     # the packing spread of the 2D headline runs: the same scene with packing seeds 2 and 3
     for base in ("compression_2d_grains_r1e-1", "compression_2dL_grains_r1e-1",
                  "tension_2d_grains_r1e-2", "tension_2dL_grains_r1e-2"):
         for seed in SEEDS:
             runs[f"{base}_seed{seed}"] = (runs[base][0], runs[base][1] + [f"packing.seed={seed}"])
     # rate checks of the default: compression at 1e-2 /s, tension at the paper's 1e-3 /s
-    runs["compression_2d_grains_r1e-2"] = ("inputs/compression_2d.toml", ["loading.strain_rate=0.01"])
-    runs["tension_2d_grains_r1e-3"] = ("inputs/tension_2d.toml", [])
+    runs["compression_2d_grains_r1e-2"] = ("compression_2d.toml", ["loading.strain_rate=0.01"])
+    runs["tension_2d_grains_r1e-3"] = ("tension_2d.toml", [])
     # YADE's literal tension rule: an overlapping pair is handed to the contact law at once
-    runs["compression_2d_grains_end_r1e-1"] = ("inputs/compression_2d.toml",
+    runs["compression_2d_grains_end_r1e-1"] = ("compression_2d.toml",
                                                ["loading.strain_rate=0.1", "model.tension_break=end",
                                                 "loading.final_strain=0.001"])
     return runs
@@ -75,14 +67,14 @@ def _lambda_runs() -> dict:
     runs = {}
     for lam in LAMBDAS["2dL"]:
         b = [f"specimen.bond_range={lam}"]
-        runs[f"lambda{lam:.1f}_compression_2dL"] = ("inputs/compression_2d.toml",
-                                                    ["loading.strain_rate=0.1"] + LAYER + b)
-        runs[f"lambda{lam:.1f}_tension_2dL"] = ("inputs/tension_2d.toml",
-                                                ["loading.strain_rate=0.01"] + LAYER + b)
+        runs[f"lambda{lam:.1f}_compression_2dL"] = ("compression_2d.toml",
+                                                    ["loading.strain_rate=0.1", *LAYER, *b])
+        runs[f"lambda{lam:.1f}_tension_2dL"] = ("tension_2d.toml",
+                                                ["loading.strain_rate=0.01", *LAYER, *b])
     for lam in LAMBDAS["3d"]:
         b = [f"specimen.bond_range={lam}"]
-        runs[f"lambda{lam:.1f}_compression_3d"] = ("inputs/cube_3d_30mm.toml", b)
-        runs[f"lambda{lam:.1f}_tension_3d"] = ("inputs/cube_3d_30mm.toml", TENSION_3D + b)
+        runs[f"lambda{lam:.1f}_compression_3d"] = ("cube_3d_30mm.toml", b)
+        runs[f"lambda{lam:.1f}_tension_3d"] = ("cube_3d_30mm.toml", TENSION_3D + b)
     return runs
 
 
@@ -94,21 +86,13 @@ PAPER = {"E": 30e9, "f_c": 43e6, "f_t": 4.5e6, "strain_peak_c": 1.5e-3, "strain_
          "coordination": {"2": "5-6", "3": 11}}
 
 
-def command(name):
+def _mode(name: str) -> str:
+    return "compression" if name.startswith("compression") or "_compression" in name else "tension"
+
+
+def task(name):
     scene, sets = ALL[name]
-    cmd = [str(ROOT / ".venv" / "bin" / "lmpdem"), "run", scene, "-o", str(OUT / f"{name}.h5"),
-           "--json", "--set", "output.progress=false"]
-    for s in sets:
-        cmd += ["--set", s]
-    return cmd
-
-
-def run(name):
-    OUT.mkdir(parents=True, exist_ok=True)
-    print("running", " ".join(command(name)), flush=True)
-    (OUT / f"{name}.provenance.json").write_text(compact_json.dumps(provenance()))
-    with open(OUT / f"{name}.json", "w") as fo, open(OUT / f"{name}.log", "w") as fe:
-        subprocess.run(command(name), cwd=ROOT, env=ENV, stdout=fo, stderr=fe, check=True)
+    return tasks.task(OUT / f"{name}.h5", scene, sets, _mode(name))
 
 
 def shares(series, i):
@@ -129,7 +113,7 @@ def collect(names):
         d["energy_shares_at_first_peak"] = shares(r.series, first_peak(r.series["stress"]))
         ip = int(np.argmax(np.abs(r.series["stress"])))
         d["work_at_peak"] = float(r.series["W"][ip])
-        d["command"] = " ".join(["lmpdem"] + [c for c in command(name)[1:]]).replace(str(ROOT) + "/", "")
+        d["command"] = tasks.command(task(name))
         d["coordination_initial"] = float(r.series["coordination"][0])
         d["bond_coordination_specimen"] = float(r.attrs["specimen_stats"]["coordination_bonds_specimen"])
         d["depth_2d"] = float(r.attrs["depth_2d"])
@@ -137,8 +121,7 @@ def collect(names):
         d["plate_thickness"] = float(r.attrs["plate_thickness"])
         d["plates"] = r.attrs.get("plates", "")
         d["file"] = str(path.relative_to(ROOT))
-        prov = OUT / f"{name}.provenance.json"
-        d["provenance"] = json.loads(prov.read_text()) if prov.exists() else None
+        d["provenance"] = recorded_beside(path)
         rows[name] = d
     return rows
 
@@ -197,7 +180,7 @@ def seeded(conv: dict, sp: dict) -> None:
 
 def _curve(name):
     s = read(OUT / f"{name}.h5").series
-    sign = -1.0 if name.startswith("compression") or "_compression" in name else 1.0
+    sign = -1.0 if _mode(name) == "compression" else 1.0
     return sign * s["strain"] * 100, sign * s["stress"] / 1e6
 
 
@@ -365,10 +348,7 @@ def main():
     a = ap.parse_args()
     names = [n for n in ALL if not a.only or any(n.startswith(p) for p in a.only)]
     if a.run:
-        todo = [n for n in names if not (OUT / f"{n}.h5").exists()
-                or not summary(OUT / f"{n}.h5").get("complete")]
-        with ThreadPoolExecutor(max_workers=a.jobs) as pool:
-            list(pool.map(run, todo))
+        tasks.run([task(n) for n in names], a.jobs, record=True)
     rows = collect(list(ALL))
     sp, conv = spreads(rows), conventions(rows)
     seeded(conv, sp)

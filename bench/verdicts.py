@@ -10,7 +10,7 @@
 Each comparison records ours, the paper's, the relative difference, the spread it is judged
 against and the verdict.  Writes bench/results/verdicts.json.  Run (after bench/validation.py
 and bench/studies.py):
-    .venv/bin/python bench/verdicts.py
+    .venv/bin/python -m bench.verdicts
 """
 from __future__ import annotations
 
@@ -18,11 +18,10 @@ import json
 import sys
 from pathlib import Path
 
+from .provenance import write_result
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-sys.path.insert(0, str(HERE))
-
-from provenance import write_result  # noqa: E402
 
 TOLERANCE = 0.15      # the larger of this and the packing spread: a magnitude reproduced
 SPREADS = 3           # a difference below this many spreads needs three seeds

@@ -8,13 +8,13 @@ import pytest
 
 from helpers import ROOT
 
-sys.path.insert(0, str(ROOT / "bench"))
-import doc_numbers  # noqa: E402
-from docs import DOCS  # noqa: E402
+sys.path.insert(0, str(ROOT))   # the benchmark suite: a package of the checkout (python -m bench.docs)
+from bench import doc_numbers  # noqa: E402
+from bench.docs import DOCS  # noqa: E402
 
 
 def test_generated_tables_are_current():
-    out = subprocess.run([sys.executable, str(ROOT / "bench" / "docs.py"), "--check"], capture_output=True, text=True)
+    out = subprocess.run([sys.executable, "-m", "bench.docs", "--check"], cwd=ROOT, capture_output=True, text=True)
     assert out.returncode == 0, out.stdout + out.stderr
 
 

@@ -1,6 +1,6 @@
 """Throughput of bond_style lmpdem/cohfrict vs bpm/rotational on a bonded lattice cluster.
 
-Not a test (pytest collects test_*.py only).  Run:  .venv/bin/python tests/plugin/bench_bond_style.py [--diagonals] [--repeat N] [--plugin SO]
+Not a test (pytest collects test_*.py only).  Run:  .venv/bin/python -m bench.plugin.bond_style [--diagonals] [--repeat N] [--plugin SO]
 Each case: 16^3 = 4096 spheres (radius 0.991-0.999 mm on a 2 mm lattice), bonds to the 3 axial
 neighbours (+ 6 face diagonals with --diagonals), bottom layer fixed, top layer pressed slowly
 (no breaks), inner particles nve/bpm/sphere + damping/cundall, 1 MPI rank.  Reported: atom-steps
@@ -10,10 +10,10 @@ import sys
 import tempfile
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tests" / "plugin"))
-from plugin_helpers import EC, KN, KS, NUC, TANMU, cluster_data, lattice_press, lattice_setup, run_lmp  # noqa: E402
-
-from lmpdem.engine import runtime  # noqa: E402
+from lmpdem.engine import runtime
+from lmpdem.verify.pair import FC, FT, KN, KS, MAT
+# the plugin tests' lattice clusters as decks
+from tests.plugin.plugin_helpers import cluster_data, lattice_press, lattice_setup, run_lmp
 
 NSTEPS = 2000
 
@@ -28,28 +28,28 @@ run {NSTEPS}
 STYLES = {
     "lmpdem/cohfrict + lmpdem/contact": f"""
 bond_style lmpdem/cohfrict
-bond_coeff 1 {EC} {NUC} {TANMU} 25e6 140e6
+bond_coeff 1 {MAT.E_c} {MAT.nu_c} {MAT.tan_mu} {MAT.tensile} {MAT.cohesion}
 pair_style lmpdem/contact
-pair_coeff * * {EC} {NUC} {TANMU}
+pair_coeff * * {MAT.E_c} {MAT.nu_c} {MAT.tan_mu}
 compute cb all lmpdem/bond
 """,
     "bpm/rotational + lmpdem/contact": f"""
 bond_style bpm/rotational smooth no
-bond_coeff 1 {KN} {KS} 1e-3 1e-3 25 140 1e3 1e3 0 0 0 0
+bond_coeff 1 {KN} {KS} 1e-3 1e-3 {FT} {FC} 1e3 1e3 0 0 0 0
 pair_style lmpdem/contact
-pair_coeff * * {EC} {NUC} {TANMU}
+pair_coeff * * {MAT.E_c} {MAT.nu_c} {MAT.tan_mu}
 """,
     "bpm/rotational + granular": f"""
 bond_style bpm/rotational smooth no
-bond_coeff 1 {KN} {KS} 1e-3 1e-3 25 140 1e3 1e3 0 0 0 0
+bond_coeff 1 {KN} {KS} 1e-3 1e-3 {FT} {FC} 1e3 1e3 0 0 0 0
 pair_style granular
-pair_coeff * * hooke {KN} 0.0 tangential linear_history {KS} 0.0 {TANMU} damping mass_velocity
+pair_coeff * * hooke {KN} 0.0 tangential linear_history {KS} 0.0 {MAT.tan_mu} damping mass_velocity
 """,
     "lmpdem/cohfrict + granular": f"""
 bond_style lmpdem/cohfrict
-bond_coeff 1 {EC} {NUC} {TANMU} 25e6 140e6
+bond_coeff 1 {MAT.E_c} {MAT.nu_c} {MAT.tan_mu} {MAT.tensile} {MAT.cohesion}
 pair_style granular
-pair_coeff * * hooke {KN} 0.0 tangential linear_history {KS} 0.0 {TANMU} damping mass_velocity
+pair_coeff * * hooke {KN} 0.0 tangential linear_history {KS} 0.0 {MAT.tan_mu} damping mass_velocity
 """,
 }
 

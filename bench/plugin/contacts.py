@@ -1,7 +1,7 @@
 """The contact pair style in a contact-rich state: lmpdem/contact of this build against another
 build (--baseline SO) and against pair_style granular (hooke + linear_history, half list).
 
-Not a test.  Run:  .venv/bin/python bench/plugin/contacts.py [--repeat N] [--baseline SO]
+Not a test.  Run:  .venv/bin/python -m bench.plugin.contacts [--repeat N] [--baseline SO]
 Deck: 16^3 = 4096 unbonded spheres, radii 1.001-1.005 mm on a 2 mm lattice, so that every axial
 pair starts in contact (11 520 contacts; the cluster then spreads and they open), bottom layer held,
 top layer pressed at 0.01 m/s, nve/bpm/sphere + damping/cundall, 1 MPI rank, 400 steps.  The variants run interleaved (the
@@ -10,27 +10,26 @@ whole loop, median and best of the repeats, and the contact counts at the start 
 import argparse
 import re
 import statistics
-import sys
 import tempfile
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tests" / "plugin"))
-from plugin_helpers import EC, KN, KS, NUC, TANMU, cluster_data, lattice_press, lattice_setup, run_lmp  # noqa: E402
-
-from lmpdem.engine import runtime  # noqa: E402
+from lmpdem.engine import runtime
+from lmpdem.verify.pair import KN, KS, MAT
+# the plugin tests' lattice clusters as decks
+from tests.plugin.plugin_helpers import cluster_data, lattice_press, lattice_setup, run_lmp
 
 NSTEPS = 400
 
 LMPDEM = f"""
 pair_style lmpdem/contact
-pair_coeff * * {EC} {NUC} {TANMU}
+pair_coeff * * {MAT.E_c} {MAT.nu_c} {MAT.tan_mu}
 compute cc all lmpdem/contact
 thermo_style custom step c_cc[4]
 """
 
 GRANULAR = f"""
 pair_style granular
-pair_coeff * * hooke {KN} 0.0 tangential linear_history {KS} 0.0 {TANMU} damping mass_velocity
+pair_coeff * * hooke {KN} 0.0 tangential linear_history {KS} 0.0 {MAT.tan_mu} damping mass_velocity
 thermo_style custom step
 """
 

@@ -3,7 +3,7 @@ production API (lmpdem.simulation.Simulation, i.e. the decks lmpdem really runs)
 
 Not a test (pytest collects test_*.py only).  Run:
 
-    .venv/bin/python tests/plugin/bench_paths.py [--steps 2000] [--repeat 3] [--diagonals]
+    .venv/bin/python -m bench.plugin.paths [--steps 2000] [--repeat 3] [--diagonals]
         [--check-every 20] [--paths plugin,bpm] [--baseline OLD.so] [--breakdown]
 
 Specimen: a 16^3 = 4096-sphere lattice (2 mm spacing, radii 0.991-0.999 mm in 9 classes, so
@@ -32,7 +32,10 @@ from pathlib import Path
 
 import numpy as np
 
-from lmpdem import Hold, Material, Numerics, Move, Scene, Simulation, Stage
+from lmpdem import Hold, Move, Numerics, Scene, Simulation, Stage
+from lmpdem.verify.pair import MAT
+
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def lattice(n=16, spacing=2.0e-3, rmean=0.995e-3, ramp=0.004e-3, diagonals=False):
@@ -53,9 +56,7 @@ def lattice(n=16, spacing=2.0e-3, rmean=0.995e-3, ramp=0.004e-3, diagonals=False
         bonds.append(np.stack([idx[ok], partner[ok]], axis=1))
     bonds = np.concatenate(bonds)
     role = np.where(k == 0, 1, np.where(k == n - 1, 2, 0))
-    mat = Material(E_c=15e9, nu_c=0.2, friction_deg=30.0, cohesion=140e6, tensile=25e6,
-                   density=2500.0)
-    return Scene(pos, radii, (mat,), bonds=bonds, roles=("specimen", "bottom", "top"), role=role)
+    return Scene(pos, radii, (MAT,), bonds=bonds, roles=("specimen", "bottom", "top"), role=role)
 
 
 def model_of(path, check_every):
@@ -93,8 +94,8 @@ def run_path(scene, path, steps, check_every, so=None):
         t0 = []
         orig = eng.run
 
-        def timed_run(n):
-            orig(n)
+        def timed_run(n, **kw):
+            orig(n, **kw)
             if n == 0 and not t0:
                 t0.append(time.perf_counter())    # after the setup force call
 
@@ -111,13 +112,13 @@ SECTIONS = ("Pair", "Bond", "Neigh", "Comm", "Modify", "Other")
 def breakdown(scene, path, steps, check_every, so, workdir):
     """LAMMPS' timer breakdown of the same deck run by `lmp` (the bpm deck then runs without
     the Python-side criterion).  Returns {section: seconds, 'Loop': seconds}."""
-    from lmpdem import deck as deckmod
-    from lmpdem.io.export import export_deck
+    from lmpdem.engine.deck import build
     from lmpdem.engine.runtime import lmp_executable
+    from lmpdem.io.export import export_deck
 
     d = workdir / path
     with plugin_override(so):
-        export_deck(deckmod.build(scene, model_of(path, check_every), stages_of(steps), None), d)
+        export_deck(build(scene, model_of(path, check_every), stages_of(steps), None), d)
     subprocess.run([str(lmp_executable()), "-in", "in.lmpdem", "-log", "log.lammps", "-screen",
                     "none"], cwd=d, check=True, capture_output=True)
     log = (d / "log.lammps").read_text()
@@ -158,11 +159,11 @@ def main():
     for _ in range(a.repeat):
         for p in paths:
             # one process per run: two builds of the plugin must not meet in one process
-            cmd = [sys.executable, __file__, "--one", p, "--steps", str(a.steps),
+            cmd = [sys.executable, "-m", "bench.plugin.paths", "--one", p, "--steps", str(a.steps),
                    "--check-every", str(a.check_every)] + (["--diagonals"] if a.diagonals else [])
             if sos[p]:
                 cmd += ["--so", str(sos[p])]
-            res = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+            res = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=True).stdout
             wall, nb = res.split("RESULT ")[-1].split()
             wall, nb = float(wall), int(nb)
             times[p].append(wall)

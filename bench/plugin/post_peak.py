@@ -3,7 +3,7 @@ spheres) compressed at 1 /s to 0.4 % strain, its exported deck run by `lmp` with
 the plugin and, interleaved, with another (--baseline SO).  After the peak a third of the bonds
 are broken in shear or tension and go on as sliding contacts.
 
-Not a test.  Run:  .venv/bin/python bench/plugin/post_peak.py [--repeat N] [--baseline SO]
+Not a test.  Run:  .venv/bin/python -m bench.plugin.post_peak [--repeat N] [--baseline SO]
 Reported per run: the CPU time of steps 0-10 000 (before cracking) and 40 000-50 000 (after the
 peak), the sliding bonds at 50 000 steps, the whole loop; the runs' thermo rows must agree
 (the kernels are bit-identical)."""
@@ -11,14 +11,11 @@ import argparse
 import re
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "bench"))
-from bench_env import ENV  # noqa: E402
+from lmpdem.engine import runtime
 
-from lmpdem.engine import runtime  # noqa: E402
+from ..bench_env import ENV, ROOT
 
 OUT = ROOT / "out" / "post_peak"
 SETS = ["loading.strain_rate=1", "loading.stop_fraction=0", "output.progress=false"]

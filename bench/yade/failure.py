@@ -11,8 +11,8 @@ With --shrink every radius is scaled by 0.999 x the smallest r0 / (R_A + R_B) of
 that no bonded pair overlaps (bonds keep their r0 across a gap): then the two tension rules are
 the same law, and YADE and lmpdem should agree through failure.
 Writes bench/yade/failure[_shrunk].json and docs/figures/yade_failure[_shrunk].png.  Run:
-    .venv/bin/python bench/yade/failure.py [--steps 110000] [--velocity 0.02] [--cases yade,end,contact]
-    .venv/bin/python bench/yade/failure.py --shrink --cases yade,contact
+    .venv/bin/python -m bench.yade.failure [--steps 110000] [--velocity 0.02] [--cases yade,end,contact]
+    .venv/bin/python -m bench.yade.failure --shrink --cases yade,contact
 """
 from __future__ import annotations
 
@@ -23,15 +23,11 @@ import tempfile
 import time
 from pathlib import Path
 
+from .. import compact_json
+from . import run_bench   # specimen, export, one-core environment
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(HERE.parent))
-
-import compact_json  # noqa: E402
-
-import run_bench  # noqa: E402  (specimen, export, one-core environment)
 
 RECORD = 500
 
@@ -88,7 +84,7 @@ def run_case(case: str, reuse: bool = False) -> dict:
     out = run_bench.OUT / f"failure_{case}.json"
     if reuse and out.exists():
         return json.loads(out.read_text())
-    return run_bench.run_process(case, out, run_bench.OUT / "failure_params.json", Path(__file__).resolve())
+    return run_bench.run_process(case, out, run_bench.OUT / "failure_params.json", __spec__.name)
 
 
 def curve(res: dict, P: dict) -> dict:
@@ -141,7 +137,7 @@ def main(argv=None):
         res[c] = run_case(c, a.reuse)
         print(f"  {c}: {res[c]['wall_s']:.0f} s", flush=True)
     curves = {c: curve(r, P) for c, r in res.items()}
-    out = {"command": ".venv/bin/python bench/yade/failure.py " + " ".join(argv or sys.argv[1:]),
+    out = {"command": ".venv/bin/python -m bench.yade.failure " + " ".join(argv or sys.argv[1:]),
            "params": {k: P[k] for k in ("steps", "timestep", "damping", "velocity_top", "record_every",
                                         "shrink")},
            "specimen": P["specimen"], "yade": run_bench.yade_version(), "cases": {}}

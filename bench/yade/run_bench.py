@@ -1,7 +1,7 @@
 """Speed benchmark of lmpdem against YADE 2023.02a on one core: same specimen, same loading.
 
-    .venv/bin/python bench/yade/run_bench.py [--rebuild] [--repeats 3] [--steps 3000]
-                                            [--cases yade,plugin,bpm20,bpm1] [--no-md]
+    .venv/bin/python -m bench.yade.run_bench [--rebuild] [--repeats 3] [--steps 3000]
+                                             [--cases yade,plugin,bpm20,bpm1] [--no-md]
 
 1. builds (or takes from the cache bench/yade/cache, $LMPDEM_CACHE) one 3D bonded specimen with
    lmpdem's API: 30 mm compression prism, grading d 1/2/8 mm, V_I 0.9, plates 3 mm thick;
@@ -36,10 +36,10 @@ import tempfile
 import time
 from pathlib import Path
 
+from .. import compact_json
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
-sys.path.insert(0, str(HERE.parent))
-import compact_json  # noqa: E402
 
 OUT = HERE / "out"
 RESULTS = HERE / "results.json"
@@ -201,16 +201,16 @@ def yade_version() -> str:
         return "not installed"
 
 
-def run_process(case: str, out: Path, params: Path, driver: Path) -> dict:
+def run_process(case: str, out: Path, params: Path, driver: str) -> dict:
     """One case in a fresh process on one core: YADE (yade_case.py on the exported specimen with
-    ``params``) or an lmpdem case (``driver --one CASE --out OUT``); its JSON result."""
+    ``params``) or an lmpdem case (``-m driver --one CASE --out OUT``); its JSON result."""
     out.unlink(missing_ok=True)
     env = {**os.environ, **ONE_CORE_ENV, "LMPDEM_CACHE": os.environ.get("LMPDEM_CACHE", str(HERE / "cache"))}
     if case == "yade":
         cmd = ["yade", "-n", "-x", "-j1", str(HERE / "yade_case.py"), str(OUT / "specimen.npz"),
                str(params), str(out)]
     else:
-        cmd = [sys.executable, str(driver), "--one", case, "--out", str(out)]
+        cmd = [sys.executable, "-m", driver, "--one", case, "--out", str(out)]
     p = subprocess.run(cmd, env=env, capture_output=True, text=True, cwd=ROOT)
     if p.returncode != 0 or not out.exists():
         sys.stderr.write(p.stdout[-3000:] + p.stderr[-3000:])
@@ -220,7 +220,7 @@ def run_process(case: str, out: Path, params: Path, driver: Path) -> dict:
 
 def run_one(case: str, k: int) -> dict:
     load = os.getloadavg()[0]
-    res = run_process(case, OUT / f"run_{case}_{k}.json", OUT / "params.json", Path(__file__).resolve())
+    res = run_process(case, OUT / f"run_{case}_{k}.json", OUT / "params.json", __spec__.name)
     res["loadavg_1min_before"] = load
     return res
 
@@ -292,7 +292,7 @@ def main(argv=None):
     results = {
         "started": started,
         "finished": _dt.datetime.now().astimezone().isoformat(timespec="seconds"),
-        "command": ".venv/bin/python bench/yade/run_bench.py " + shlex.join(
+        "command": ".venv/bin/python -m bench.yade.run_bench " + shlex.join(
             x for x in (argv if argv is not None else sys.argv[1:]) if x != "--no-md"),
         "note": a.note, "rebuild": rebuild, "machine": machine(), "git": git_state(), "plugin": plugin_before,
         "plugin_after": plugin_state(),

@@ -2,8 +2,8 @@
 small exported packing, to just past the peak: E, peak stress and broken bonds at the peak, with
 lmpdem's run-to-run scatter from three runs whose time steps differ by 1 %.
 
-    .venv/bin/python bench/yade/writer_check.py            # about 2 minutes on one core
-    .venv/bin/python bench/yade/writer_check.py --overlap  # the packing as generated (see below)
+    .venv/bin/python -m bench.yade.writer_check            # about 2 minutes on one core
+    .venv/bin/python -m bench.yade.writer_check --overlap  # the packing as generated (see below)
 
 The user's path, by the CLI: ``lmpdem export-packing`` writes the generated 2D packing (50 mm
 prism, d 1-4 mm, V_I 0.9) with its bonds as a LAMMPS data file; every radius is scaled by 0.999 x
@@ -131,7 +131,7 @@ def main(argv=None):
     spread = {k: [min(r[k] for r in runs.values()), max(r[k] for r in runs.values())] for k in keys}
     ref = runs["1.0"]
     tag = ("_overlap" if a.overlap else "") + (f"_rate{a.strain_rate:g}" if a.strain_rate != 1.0 else "")
-    out = {"command": "bench/yade/writer_check.py " + " ".join(argv if argv is not None else sys.argv[1:]),
+    out = {"command": ".venv/bin/python -m bench.yade.writer_check " + " ".join(argv if argv is not None else sys.argv[1:]),
            "strain_rate": a.strain_rate,
            "radius_scale": scale, "yade": y, "lmpdem": runs, "lmpdem_range": spread,
            "yade_over_lmpdem": {k: y[k] / ref[k] if ref[k] else None for k in keys},

@@ -40,6 +40,7 @@ class Task:
     seed: int
     path: Path
     sets: tuple[str, ...]    # every override of the run, seed included
+    ranks: int = 1           # MPI ranks (under mpiexec from 2 on), a core each
 
     def args(self) -> list[str]:
         """``lmpdem run`` arguments of a fresh run."""
@@ -48,10 +49,22 @@ class Task:
             out += ["--set", s]
         return out
 
+    def argv(self, resume: bool = False) -> list[str]:
+        """The process of this run: afresh (replacing its results file) or resumed from its
+        checkpoint; from 2 ranks on under the venv's mpiexec."""
+        from ..engine.runtime import mpiexec_executable
+
+        args = ["run", str(self.path), "--resume"] if resume else self.args() + ["--overwrite"]
+        mpi = self._mpi(str(mpiexec_executable())) if self.ranks > 1 else []
+        return [*mpi, sys.executable, "-m", "lmpdem.cli", *args]
+
     def command(self, root: Path | None = None) -> str:
         """The shell command that reproduces this run (paths relative to ``root``)."""
-        text = " ".join(["lmpdem", *(f"'{a}'" if " " in a else a for a in self.args())])
+        text = " ".join([*self._mpi("mpiexec"), "lmpdem", *(f"'{a}'" if " " in a else a for a in self.args())])
         return text.replace(f"{root}/", "") if root else text
+
+    def _mpi(self, mpiexec: str) -> list[str]:
+        return [mpiexec, "-n", str(self.ranks)] if self.ranks > 1 else []
 
     def error(self) -> str:
         """The last error line of this run's log ('' if none)."""
@@ -107,9 +120,10 @@ def done_seeds(task: Task) -> list[Task]:
 
 
 def run(todo: list[Task], jobs: int | None = None) -> dict[Task, str]:
-    """Run the tasks that are not complete, ``jobs`` processes at a time (default: every
-    core); returns each task's state afterwards.  Ctrl-C or SIGTERM stops every running point
-    (each marks its file interrupted) and is raised again."""
+    """Run the tasks that are not complete, in order, on ``jobs`` cores (default: every core; a
+    task takes a core per rank, and one of more ranks than ``jobs`` runs alone); returns each
+    task's state afterwards.  Ctrl-C or SIGTERM stops every running point (each marks its file
+    interrupted) and is raised again."""
     jobs = max(1, jobs or os.cpu_count() or 1)
     pending = [t for t in todo if t.state() != "complete"]
     log.info(f"{len(todo) - len(pending)} of {len(todo)} runs complete already; {len(pending)} to run, "
@@ -123,7 +137,7 @@ def run(todo: list[Task], jobs: int | None = None) -> dict[Task, str]:
     old = handle_sigterm()   # SIGTERM raises Interrupted here: the points are stopped below
     try:
         while pending or running:
-            while pending and len(running) < jobs:
+            while pending and (not running or sum(r.ranks for r in running) + pending[0].ranks <= jobs):
                 t = pending.pop(0)
                 started += 1
                 resume = t.state() == "resumable"
@@ -155,12 +169,11 @@ def run(todo: list[Task], jobs: int | None = None) -> dict[Task, str]:
 
 
 def _start(task: Task, resume: bool) -> subprocess.Popen:
-    """One ``lmpdem run`` process (one core: no OpenMP threads), its output in PATH.log."""
-    args = ["run", str(task.path), "--resume"] if resume else task.args() + ["--overwrite"]
+    """One ``lmpdem run`` process (a core per rank: no OpenMP threads), its output in PATH.log."""
     env = dict(os.environ, OMP_NUM_THREADS="1")
     with open(task.path.with_suffix(".log"), "a") as log:
         log.write(f"$ {task.command()}{' (resumed)' if resume else ''}\n")
         log.flush()
-        return subprocess.Popen([sys.executable, "-m", "lmpdem.cli", *args], stdout=log,
-                                stderr=subprocess.STDOUT, env=env, start_new_session=True)
+        return subprocess.Popen(task.argv(resume), stdout=log, stderr=subprocess.STDOUT, env=env,
+                                start_new_session=True)
 

@@ -1,7 +1,8 @@
-"""Two-sphere cases: R_A = 1 mm at the origin, R_B = 2 mm on +x (one equal-radii case), the
-paper's one-phase concrete (E_c 15 GPa, nu_c 0.2, mu 30 deg, T 25 MPa, C 140 MPa, rho 2500), no
-gravity.  Forces are measured on the particles themselves (law-agnostic): with n the unit vector
-from A to B, F_n = f_B . n (compression positive) and F_s = |f_B - (f_B . n) n|.
+"""Two-sphere cases on the verification pair (``pair``: R_A = 1 mm at the origin, R_B = 2 mm on
++x, the paper's one-phase concrete; one equal-radii case), no gravity.  Forces are measured on
+the particles themselves (law-agnostic): with n the unit vector from A to B, F_n = f_B . n
+(compression positive) and F_s = |f_B - (f_B . n) n|.  Each bond law is verified with its own
+(default) contact law: lmpdem's pair style for both.
 """
 from __future__ import annotations
 
@@ -9,43 +10,25 @@ import math
 
 import numpy as np
 
-from ..model.contact import Interaction, cohesion_limit, normal_stiffness, tensile_limit
+from ..model.contact import cohesion_limit, normal_stiffness, tensile_limit
 from ..engine.deck import build
 from ..engine.laws import BOND_LAWS
 from ..engine.settings import Numerics
 from ..errors import StabilityError
 from ..engine.operations import Displace, Hold, Move, Orbit, Stage
-from ..model.material import CONCRETE, Material
-from ..model.scene import Scene, element_mass, inertia_factor
+from ..model.material import Material
+from ..model.scene import Scene, inertia_factor
 from ..engine.simulation import Simulation
 from ..model.timestep import stability_limit
 from . import CaseResult
+from .pair import INTER, MAT, RA, RB, omega_normal, pair_scene
 
-RA, RB = 1e-3, 2e-3
-# each bond law is verified with its own (default) contact law: lmpdem's pair style for both
-MAT = CONCRETE
-INTER = Interaction.of(MAT)
 CASES = {}
 
 
 def case(fn):
     CASES[fn.__name__] = fn
     return fn
-
-
-def pair_scene(ra=RA, rb=RB, distance=None, bonded=True) -> Scene:
-    d = ra + rb if distance is None else distance
-    return Scene(positions=[[0, 0, 0], [d, 0, 0]], radii=[ra, rb], phases=(MAT,),
-                 bonds=[[0, 1]] if bonded else None, roles=("a", "b"), role=[0, 1])
-
-
-def masses(ra=RA, rb=RB):
-    return element_mass(np.array([ra, rb]), MAT.density, 3)
-
-
-def omega_normal(ra=RA, rb=RB):
-    m = masses(ra, rb)
-    return math.sqrt(normal_stiffness(MAT.E_c, ra, rb) / (m[0] * m[1] / (m[0] + m[1])))
 
 
 class Recorder:

@@ -7,8 +7,7 @@ import pytest
 from lmpdem.model.contact import (Interaction, break_mode, cohesion_limit, normal_stiffness,
                             shear_limit, shear_stiffness, tensile_limit)
 from lmpdem import Material
-
-RA, RB = 1e-3, 2e-3
+from lmpdem.verify.pair import RA, RB
 
 
 def test_stiffness_and_limits_of_the_verification_pair():

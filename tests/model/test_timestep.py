@@ -6,8 +6,9 @@ import pytest
 
 from lmpdem import StabilityError
 from lmpdem.model.timestep import choose_timestep, stability_limit
+from lmpdem.verify.pair import MAT, RA, RB
 
-RA, RB, RHO = 1e-3, 2e-3, 2500.0
+RHO = MAT.density
 
 
 def pair():

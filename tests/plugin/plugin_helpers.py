@@ -1,6 +1,7 @@
 """Small builders for the plugin tests: a LAMMPS instance with lmpdem's plugin, the standard
-lmpdem setup (SI units, bpm/sphere, newton on off, special_bonds lj 0 1 1 coul 1 1 1), two-sphere
-scenes with the reference material, and readers for per-atom arrays and the tally computes."""
+lmpdem setup (SI units, bpm/sphere, newton on off, special_bonds lj 0 1 1 coul 1 1 1), the
+verification pair and bonded lattice clusters as decks (the plugin benchmarks, bench/plugin, run
+the same lattices), and readers for per-atom arrays and the tally computes."""
 from __future__ import annotations
 
 import math
@@ -11,16 +12,11 @@ from pathlib import Path
 import numpy as np
 
 from lmpdem.engine import runtime
+from lmpdem.verify.pair import FC, FT, KN, KS, MAT, RA, RB  # noqa: F401  (the tests take them from here)
 
-# reference material of the tests (paper values): radii, E_c, nu_c, tan(mu), T, C, density
-RA, RB = 1.0e-3, 2.0e-3
-EC, NUC, TANMU = 15.0e9, 0.2, math.tan(math.radians(30.0))
-TSTR, CSTR = 25.0e6, 140.0e6
-RHO = 2500.0
-KN = EC * 2 * RA * RB / (RA + RB)          # 2.0e7 N/m
-KS = NUC * KN                               # 4.0e6 N/m
-FT = TSTR * min(RA, RB) ** 2                # 25 N
-FC = CSTR * min(RA, RB) ** 2                # 140 N
+# the verification pair (lmpdem.verify.pair) in the deck's spelling: E_c, nu_c, tan(mu), T, C, rho
+EC, NUC, TANMU = MAT.E_c, MAT.nu_c, MAT.tan_mu
+TSTR, CSTR, RHO = MAT.tensile, MAT.cohesion, MAT.density
 
 BOND_KEYS = ["E_n", "E_s", "E_released", "D_friction", "n_intact", "n_sliding",
              "n_tension", "n_shear", "E_released_tension", "E_released_shear"]

@@ -1,0 +1,1 @@
+"""Benchmarks of the plugin's LAMMPS styles (bench/plugin_speed.md)."""

@@ -1,0 +1,1 @@
+"""lmpdem against YADE 2023.02a (bench/speed.md, bench/yade_writer.md)."""
