@@ -221,9 +221,28 @@ def energies(quick: bool) -> Study:
                  "50 times that in tension", "", tuple(pts), kind="energies", numeric=False)
 
 
+def platen_friction(quick: bool) -> Study:
+    """Frictional platens (plates.model wall) against smooth ones, in 2D compression: the end
+    faces held by friction cannot spread.  The runs may go on to twice the scene's final strain:
+    friction delays the peak (and the stop rule's end after it)."""
+    values = (0.0, 0.2, 0.5) if quick else (0.0, 0.1, 0.2, 0.3, 0.5)
+    scene, sets = base("compression", quick)
+    sets += ("plates.model=wall", "loading.final_strain=0.008")
+    pts = tuple(Point("compression", v, f"mu_p = {v:g}", scene, sets + (f"plates.friction={v:g}",))
+                for v in values)
+    return Study("platen-friction", "", "platen friction has a big impact on the results; the paper "
+                 "left it out (smooth boundaries: its plate grains are free horizontally)", "mu_p",
+                 pts, notes=("f_c is the peak, the strain at the peak the table's 'at'; the crack "
+                             "pattern: lmpdem plot OUT/points/POINT.h5 -o DIR (the broken bonds "
+                             "at the peak and at the end)",
+                             "mu_p = 0 is the frictionless platen, not the paper's plate grains "
+                             "(lmpdem study density --values 90)"))
+
+
 STUDIES = {"density": density, "contact-modulus": contact_modulus, "strain-rate": strain_rate,
            "damping": damping, "min-size": min_size, "size-effect": size_effect,
-           "dimension": dimension, "phases": phases, "energies": energies}
+           "dimension": dimension, "phases": phases, "energies": energies,
+           "platen-friction": platen_friction}
 
 
 def study(name: str, quick: bool = False) -> Study:
