@@ -52,7 +52,7 @@ const Style STYLES[] = {
     {"fix", "lmpdem/damping/tally", "dissipation of fix damping/cundall", nullptr,
      &make2<FixLmpdemDampingTally>},
     {"fix", "lmpdem/work", "external work of a driven group", nullptr, &make2<FixLmpdemWork>},
-    {"fix", "lmpdem/platen", "flat frictionless moving platen with its work and energy", nullptr,
+    {"fix", "lmpdem/platen", "flat moving platen (smooth or frictional) with its work and energy", nullptr,
      &make2<FixLmpdemPlaten>},
     {"fix", "lmpdem/peakstop", "stop rule: a variable below a fraction of its peak", nullptr,
      &make2<FixLmpdemPeakStop>},
