@@ -13,6 +13,7 @@ from lmpdem import Simulation
 from lmpdem.engine import runtime
 
 from lmpdem.io import compose, scenefile
+from lmpdem.apparatus import APPARATUS
 from lmpdem.io.export import export_deck
 from lmpdem.engine.laws import BREAK_LOG
 
@@ -74,15 +75,17 @@ def test_bpm_python_deck_reproduces_api(tmp_path, scene_file, overrides):
     assert any(api[s] != lmp[s] for s in after)
 
 
-def test_a_uniaxial_deck_says_what_it_is_and_its_thermo_gives_the_apis_stress_and_strain(tmp_path):
+@pytest.mark.parametrize("apparatus", list(APPARATUS))
+def test_a_uniaxial_deck_says_what_it_is_and_its_thermo_gives_the_apis_stress_and_strain(tmp_path, apparatus):
     """The header names the lmp that can load the plugin; lmp's thermo columns of stress and
-    strain are the API run's series at the same steps."""
+    strain are the API run's series at the same steps, whichever apparatus loads the specimen."""
     import numpy as np
 
     from lmpdem.io.export import DECK_NAME
 
     scene = ROOT / "lmpdem" / "presets" / "demo_compression_2d.toml"
-    sets = ["output.progress=false", "loading.final_strain=0.0006", "loading.stop_fraction=0"]
+    sets = ["output.progress=false", "loading.final_strain=0.0006", "loading.stop_fraction=0",
+            f"plates.model={apparatus}"]
     spec = scenefile.load(scene, sets)
     test = compose.uniaxial_test(spec)
     test.run(tmp_path / "api.h5")
