@@ -1,4 +1,5 @@
-"""``lmpdem plot``: PNG figures of a results file (stress-strain, energies, contacts, crack maps)."""
+"""``lmpdem plot``: PNG figures of a results file (stress-strain, energies, contacts, crack maps;
+a cyclic run's loops: ``loops``)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -70,24 +71,29 @@ def plot_all(path, outdir, crack_strains=None) -> list[Path]:
     files.append(_save(fig, out / "contacts.png"))
 
     files += crack_maps(r, out, crack_strains)
-    return files
+    from .loops import loop_figure   # loops draws with this module's helpers
+
+    loops = loop_figure(path, out, sign, word)
+    return files + ([loops] if loops else [])
 
 
 def crack_maps(r, out: Path, strains=None) -> list[Path]:
-    """Broken bonds (tension red, shear blue) on the specimen outline at the given strains
-    (default: at the peak and at the end)."""
+    """Broken bonds (tension red, shear blue) on the specimen outline at the first output at
+    each of the given strains (magnitudes; a cyclic run passes one several times), by default at
+    the peak and at the last output."""
     plt = _plt()
     s = r.series
-    stress = np.abs(s["stress"])
-    ip = int(np.argmax(stress))
+    strain = np.abs(s["strain"])
+    last = len(strain) - 1
     if strains is None:
-        strains = [abs(s["strain"][ip]), abs(s["strain"][-1])]
+        rows = [int(np.argmax(np.abs(s["stress"]))), last]
+    else:
+        rows = [int(np.argmax(strain >= abs(e))) if abs(e) <= strain.max() else last for e in strains]
     spec = r.attrs.get("scene")
     axis = 1 if int(r.attrs.get("dimension", 2)) == 2 else 2
     files = []
-    for k, target in enumerate(strains):
-        step = s["step"][np.searchsorted(np.abs(s["strain"]), target)] if \
-            abs(target) <= np.abs(s["strain"]).max() else s["step"][-1]
+    for k, row in enumerate(rows):
+        step, target = s["step"][row], strain[row] if strains is None else abs(strains[k])
         b = r.breaks[r.breaks["step"] <= step] if len(r.breaks) else r.breaks
         fig, ax = plt.subplots(figsize=(4.5, 5))
         _outline(ax, spec)

@@ -103,3 +103,9 @@ def tally(fix_id: str) -> str:
 #: along x, y, z (N; 0 along its axis)
 PLATEN_VECTOR = Vector(PLATE_VECTOR.names + ("touching", "shear_energy", "friction", "lateral_x",
                                              "lateral_y", "lateral_z"))
+
+
+# cyclic loading (run.protocol.Cyclic, run.reporters.StageEnd)
+CYCLE_HALT = "lmpdem_cycle_halt"    # fix halt (an operation of each stage of a cyclic program)
+CYCLE_END = "lmpdem_cycle_end"      # variable: the stage's target is reached (and the gate open)
+CYCLE_GATE = "lmpdem_cycle_gate"    # variable: 0 at a checkpoint's steps (no stage ends there)

@@ -23,6 +23,7 @@ from ..model.phases import PhaseModel
 from ..params import declared, param
 from ..run.loading import UniaxialLoading
 from ..run.output import RunOutput
+from ..run.protocol import check_apparatus
 from ..specimen.builder import SpecimenSpec
 from ..specimen.geometry import Outline, named_outline
 from ..specimen.imported import PackingSource
@@ -153,8 +154,7 @@ class SceneSpec:
         self.model(), self.loading(), self.output()
         if self.is_specimen:
             spec = self.specimen_spec()
-            loading = self.loading()   # the protocol's apparatus check, before anything is packed
-            spec.plates.apparatus.check(loading.mode, loading.adaptive_rate is not None)
+            check_apparatus(self.loading(), spec.plates.apparatus)   # before anything is packed
             if spec.source.file and not Path(spec.source.file).is_file():
                 raise ParameterError(f"import.file {spec.source.file!r} does not exist")
         else:

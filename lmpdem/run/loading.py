@@ -39,12 +39,30 @@ class UniaxialLoading:
     adaptive_target: float = param(1e-3, "adaptive loading: the kinetic/elastic energy ratio of "
                                    "the specimen above which the plate slows down", lo=0, hi=1,
                                    lo_open=True)
+    cycle_strains: tuple[float, ...] = param((), "cyclic loading: the strain magnitudes the top plate "
+                                             "loads to, in order, unloading after each (empty: "
+                                             "monotonic loading)", lo=0, hi=0.5, lo_open=True)
+    cycle_stresses: tuple[float, ...] = param((), "cyclic loading to stress targets: the stress "
+                                              "magnitudes each loading ends at (one that is not "
+                                              "reached ends at the final strain); instead of "
+                                              "cycle_strains", "Pa", lo=0, lo_open=True)
+    cycle_repeats: int = param(1, "cyclic loading: loops to each target (1: each once)", lo=1, hi=1000)
+    unload_strain: float | None = param(None, "cyclic loading: the strain magnitude each unloading "
+                                        "ends at (None: at unload_stress)", lo=0, hi=0.5)
+    unload_stress: float = param(0.0, "cyclic loading: the stress magnitude each unloading ends at "
+                                 "when unload_strain is None (0: zero stress, where the plastic "
+                                 "strain is read)", "Pa", lo=0)
 
     def __post_init__(self):
         check(self, "loading")
         if self.adaptive_rate is not None and self.adaptive_rate < self.strain_rate:
             raise ParameterError(f"loading.adaptive_rate = {self.adaptive_rate:g} /s must be at least "
                                  f"loading.strain_rate = {self.strain_rate:g} /s (the slowest rate)")
+        _check_cycles(self)
+
+    @property
+    def cyclic(self) -> bool:
+        return bool(self.cycle_strains or self.cycle_stresses)
 
     @property
     def sign(self) -> int:
@@ -52,9 +70,44 @@ class UniaxialLoading:
 
     @property
     def strain_limit(self) -> float:
+        """The final strain (cyclic loading to strain targets: the largest target by default)."""
         if self.final_strain is not None:
             return self.final_strain
+        if self.cycle_strains:
+            return max(self.cycle_strains)
         return 4e-3 if self.mode == "compression" else 6e-4
+
+
+def _check_cycles(lo: UniaxialLoading) -> None:
+    """The cyclic keys agree with each other and with the monotonic ones (one line naming the key)."""
+    if not lo.cyclic:
+        given = [k for k in ("unload_strain", "unload_stress", "cycle_repeats")
+                 if getattr(lo, k) != getattr(UniaxialLoading, k)]
+        if given:
+            raise ParameterError(f"loading.{given[0]} is a key of cyclic loading: give "
+                                 "loading.cycle_strains or loading.cycle_stresses")
+        return
+    if lo.cycle_strains and lo.cycle_stresses:
+        raise ParameterError("loading.cycle_strains and loading.cycle_stresses: give one of them")
+    if lo.stop_fraction > 0:
+        raise ParameterError(f"loading.stop_fraction = {lo.stop_fraction:g} would end a cyclic run at its "
+                             "first unloading: set it to 0")
+    if lo.adaptive_rate is not None:
+        raise ParameterError("loading.adaptive_rate: cyclic loading runs at loading.strain_rate (remove one)")
+    if lo.cycle_strains and max(lo.cycle_strains) > lo.strain_limit:
+        raise ParameterError(f"loading.cycle_strains: target {max(lo.cycle_strains):g} above "
+                             f"loading.final_strain = {lo.strain_limit:g}")
+    if lo.unload_strain is not None and lo.unload_stress > 0:
+        raise ParameterError("loading.unload_strain and loading.unload_stress: give one of them")
+    if lo.unload_strain is not None:
+        top = min(lo.cycle_strains) if lo.cycle_strains else lo.strain_limit
+        if lo.unload_strain >= top:
+            raise ParameterError(f"loading.unload_strain = {lo.unload_strain:g} must be below every loading "
+                                 f"target (the smallest: {top:g}): an unloading target above its loading target")
+    elif lo.cycle_stresses and lo.unload_stress >= min(lo.cycle_stresses):
+        raise ParameterError(f"loading.unload_stress = {lo.unload_stress:g} Pa must be below every loading "
+                             f"target (the smallest: {min(lo.cycle_stresses):g} Pa): an unloading target "
+                             "above its loading target")
 
 
 @dataclass(frozen=True)

@@ -309,6 +309,25 @@ class StopAtStrain(Reporter):
         return run.sim.engine.variable(ids.STRAIN_REACHED) > 0.5
 
 
+class StageEnd(Reporter):
+    """End the current stage (a branch of ``protocol.Cyclic``) at the first output where its
+    target is reached.  LAMMPS evaluates the stage's rule (``protocol.EndAt``: ``fix halt`` on
+    ``ids.CYCLE_END``), which ends a stage of a deck run by ``lmp`` at the same step.  The rule
+    is shut at a checkpoint's steps (``ids.CYCLE_GATE``): a checkpoint resumes the stage it was
+    written in, so a stage that ended there would go on in the resumed run."""
+
+    def __init__(self, every: int):
+        self.trigger = Periodic(every)
+
+    def commands(self, run):
+        periods = [r.trigger.period for r in run.reporters if isinstance(r, Checkpoint)]
+        gate = f"(step%{periods[0]})!=0" if periods else "1"
+        return [f"variable {ids.CYCLE_GATE} equal {gate}"]
+
+    def report(self, run, row):
+        return run.sim.engine.variable(ids.CYCLE_END) > 0.5
+
+
 def _displacement() -> str:
     """The top plate's axial displacement relative to the bottom plate's, as LAMMPS computes it."""
     top, bottom = (ids.PLATE_VECTOR.ref(ids.PLATE_FIXES[end], "displacement") for end in ("top", "bottom"))

@@ -2,7 +2,9 @@
 
 Young's modulus is the slope of a least-squares line through the stress-strain points whose
 stress magnitude lies between 10 % and 40 % of the first peak, before it (the linear elastic
-start; the window is returned with the value).  Stresses are positive in tension; peak_stress
+start; the window is returned with the value), of the first loading branch (a cyclic run's:
+``cycles``); Poisson's ratio -d(lateral strain)/d(axial strain) over the same points.  A cyclic
+run's summary adds its loops (``cycles.loops``).  Stresses are positive in tension; peak_stress
 is a magnitude.  The first peak is the running maximum of |stress| at the first output where
 |stress| has fallen FIRST_PEAK_DROP below it, counting only outputs after the running maximum
 has reached FIRST_PEAK_FLOOR of the global peak (start-up transients of the plate are no peak):
@@ -17,6 +19,7 @@ import math
 
 import numpy as np
 
+from .cycles import branches, loops
 from .results import MODE_CODE
 from .reader import read
 from .units import shown
@@ -28,18 +31,35 @@ FIRST_DROP = 0.10        # post-peak shape: the first fall of 10 % below the run
 SOFTENED = 0.80          # ... and the first stress below 80 % of the peak after the peak
 
 
-def young_modulus(strain, stress, window=E_WINDOW) -> tuple[float, tuple[float, float]]:
-    """Slope [Pa] through points with |stress| in window x first peak before it; the strain range."""
+def elastic_window(stress, window=E_WINDOW) -> np.ndarray | None:
+    """The points Young's modulus is fitted over: |stress| in window x the first peak, before it
+    (every point up to the peak where fewer than two are); None without load."""
     s = np.abs(stress)
     if len(s) < 3 or s.max() <= 0:
-        return math.nan, (math.nan, math.nan)
+        return None
     ip = first_peak(s)
     sel = np.zeros(len(s), bool)
     sel[: ip + 1] = (s[: ip + 1] >= window[0] * s[ip]) & (s[: ip + 1] <= window[1] * s[ip])
     if sel.sum() < 2:
         sel[: ip + 1] = True
+    return sel
+
+
+def young_modulus(strain, stress, window=E_WINDOW) -> tuple[float, tuple[float, float]]:
+    """Slope [Pa] through points with |stress| in window x first peak before it; the strain range."""
+    sel = elastic_window(stress, window)
+    if sel is None:
+        return math.nan, (math.nan, math.nan)
     slope = np.polyfit(strain[sel], stress[sel], 1)[0] if sel.sum() >= 2 else math.nan
     return float(slope), (float(strain[sel].min()), float(strain[sel].max()))
+
+
+def poisson_ratio(strain, lateral, stress, window=E_WINDOW) -> float:
+    """-d(lateral strain)/d(axial strain) through the points of Young's modulus (``elastic_window``)."""
+    sel = elastic_window(stress, window)
+    if sel is None or sel.sum() < 2:
+        return math.nan
+    return float(-np.polyfit(strain[sel], lateral[sel], 1)[0])
 
 
 def first_peak(stress, drop=FIRST_PEAK_DROP, floor=FIRST_PEAK_FLOOR) -> int:
@@ -109,7 +129,9 @@ def summary(path) -> dict:
         out["error"] = "no outputs recorded"
         return out
     strain, stress = s["strain"], s["stress"]
-    E, win = young_modulus(strain, stress)
+    rows = branches(s)
+    first = rows[0]   # the first loading branch: the whole of a monotonic run
+    E, win = young_modulus(strain[first], stress[first])
     ip = int(np.argmax(np.abs(stress)))
     i1 = first_peak(stress)
     modes = r.breaks["mode"] if len(r.breaks) else np.zeros(0)
@@ -117,8 +139,11 @@ def summary(path) -> dict:
     out.update({
         "young_modulus": E,
         "young_modulus_strain_window": list(win),
+        "poisson_ratio": poisson_ratio(strain[first], s["lateral_strain"][first], stress[first])
+        if "lateral_strain" in s else math.nan,
         "peak_stress": float(abs(stress[ip])),
         "strain_at_peak": float(strain[ip]),
+        "volumetric_strain_at_peak": float(s["volumetric_strain"][ip]) if "volumetric_strain" in s else math.nan,
         **_first_peak(s, stress, strain, i1),
         **_peak_over_sections(r.attrs, float(abs(stress[ip]))),
         "n_particles": int(r.attrs.get("n_particles", 0)),
@@ -136,10 +161,13 @@ def summary(path) -> dict:
         "strain_rate": float(r.attrs.get("strain_rate", math.nan)),
         "final_strain": float(strain[-1]),
     })
+    if len(rows) > 1:
+        out.update(loops(s, rows, E))
     steps = out["steps"]
     if out["wall_time_s"] > 0:
         out["particle_steps_per_s"] = out["n_particles"] * steps / out["wall_time_s"]
-    out["post_peak"] = post_peak_shape(strain, stress)
+    if len(rows) == 1:   # a cyclic run's unloadings are no softening
+        out["post_peak"] = post_peak_shape(strain, stress)
     ie = s.get("inertial_number")
     if ie is not None and np.any(np.isfinite(ie[: ip + 1])):
         out["inertial_number_max_prepeak"] = float(np.nanmax(ie[: ip + 1]))
@@ -197,13 +225,15 @@ def _first_peak(s: dict, stress, strain, i1: int) -> dict:
 def format_summary(d: dict) -> str:
     """The summary for people: aligned ``key: value`` lines with units and engineering prefixes
     (``units.shown``), strains and energy shares in %; stresses and strains as magnitudes, as
-    the first line says (``--json`` keeps the SI values of ``summary``)."""
-    lines = ["stresses and strains as magnitudes; --json: SI values, strains signed (tension positive)"]
+    the first line says (``--json`` keeps the SI values of ``summary``); a cyclic run's values
+    per cycle in a row."""
+    lines = ["stresses and strains as magnitudes, volumetric strain signed (positive: dilation); "
+             "--json: SI values, strains signed (tension positive)"]
     for k, v in d.items():
         if isinstance(v, float):
             v = shown(k, v)
         elif isinstance(v, list) and all(isinstance(x, float) for x in v):
-            v = " .. ".join(shown(k, x) for x in v)
+            v = (", " if k.startswith("cycle_") else " .. ").join(shown(k, x) for x in v)
         elif isinstance(v, dict) and k.startswith("energy_shares"):
             v = ", ".join(f"{a} {b * 100:.3g} %" for a, b in v.items())
         elif isinstance(v, dict):

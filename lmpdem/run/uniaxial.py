@@ -2,10 +2,10 @@
 
 ``UniaxialTest(specimen, loading, model, output).run("out.h5")`` composes a run from parts: the
 specimen, the apparatus of its plates (``lmpdem.apparatus``: grain layers, platens: their fixes
-and energy terms), the protocol (``protocol.Monotonic``: the stages and the rules that steer and
-end them), observables that bring their own LAMMPS commands and read named quantities
-(``observables``: strain and stress, lateral strain, contacts and bonds, every energy term,
-quasi-static indicators) and reporters, hooks of the simulation with their own triggers
+and energy terms), the protocol (``protocol.Monotonic`` or ``protocol.Cyclic``: the stages and
+the rules that steer and end them), observables that bring their own LAMMPS commands and read
+named quantities (``observables``: strain and stress, lateral strain, contacts and bonds, every
+energy term, quasi-static indicators) and reporters, hooks of the simulation with their own triggers
 (``reporters``: the results file's series and snapshots, the progress bar, LAMMPS' log and
 dumps, checkpoints).  ``add_observable`` / ``add_reporter`` extend a test without editing the
 package.  ``deck()`` is the deck the run executes (and ``lmpdem export`` writes), built once,
@@ -40,7 +40,7 @@ from .output import LONG_RUN, STRESS_AREAS, RunOutput
 from .provenance import provenance
 from .observables import (Energies, Interactions, LateralStrain, PlateGauge, QuasiStatic, Snapshot,
                           StressPeaks)
-from .protocol import Monotonic
+from .protocol import protocol
 from .reporters import Checkpoint, DumpWriter, ProgressBar, SeriesWriter, SnapshotWriter, ThermoLog
 from .results import ResultsFile
 from .summary import summary
@@ -103,8 +103,8 @@ class Run:
 
 
 class UniaxialTest(Facts):
-    """A specimen, the apparatus that loads it and a monotonic protocol (``loading``:
-    ``run.protocol``), with what the run records (``output``).  apparatus: an
+    """A specimen, the apparatus that loads it and a protocol (``loading``: monotonic or
+    cyclic, ``run.protocol``), with what the run records (``output``).  apparatus: an
     ``lmpdem.apparatus.Apparatus`` (default the one ``specimen.spec.plates`` names)."""
 
     def __init__(self, specimen: Specimen, loading: UniaxialLoading, model: Numerics = Numerics(),
@@ -124,7 +124,7 @@ class UniaxialTest(Facts):
         self.apparatus = spec.plates.apparatus if apparatus is None else apparatus
         self.apparatus.check_grains(scene)
         self.gauge = Gauge.of(o, spec.plate_t, self.depth_2d, output.stress_area, output.strain_length)
-        self.protocol = Monotonic(loading, self.gauge)
+        self.protocol = protocol(loading, self.gauge)
         self.protocol.check(self.apparatus)
         # E_c of each grain against a platen: the phase's contact with the plate phase
         plate = spec.phases.plate_phase
@@ -136,12 +136,16 @@ class UniaxialTest(Facts):
                                          or bool(output.snapshots) or bool(output.dump_every))
         self.laws = pick(scene, self.model)   # the run's one set of law objects
         self.wall_moduli = [(float(wall_e[p]), scene.phases[p].nu_c) for p in self.laws.contact.types().phase]
-        self.stages = self.protocol.stages(self.apparatus, o.dimension, self.timestep.dt, self.model.damping)
-        self.total_steps = sum(s.steps for s in self.stages)
         # adaptive loading: DEFAULT_ROWS outputs at the fast rate, more where it slows down
         fast = loading.strain_rate / (loading.adaptive_rate or loading.strain_rate)
-        self.every = output.every or min(max(1, int(self.total_steps * fast) // DEFAULT_ROWS[loading.mode]),
-                                         self._every_to_break(spec.phases.materials[:-1]))
+        planned = self.protocol.steps(self.timestep.dt)
+        self.every = output.every or min(max(1, int(planned * fast) // DEFAULT_ROWS[loading.mode]),
+                                         self._every_to_break(spec.phases.materials[:-1]),
+                                         self.protocol.longest_every(self.timestep.dt))
+        # the stages of a cyclic program end on outputs
+        self.stages = self.protocol.stages(self.apparatus, o.dimension, self.timestep.dt, self.model.damping,
+                                           self.every)
+        self.total_steps = sum(s.steps for s in self.stages)
         self.attrs = dict(attrs or {})
         self.observables = [PlateGauge(self.gauge), StressPeaks(self.gauge),
                             LateralStrain(scene, o, spec.grading.d_max),
@@ -186,10 +190,9 @@ class UniaxialTest(Facts):
         self.observables.append(observable)
 
     def facts(self) -> list[tuple[str, str]]:
-        lo, n = self.loading, self.scene.n_particles
+        n = self.scene.n_particles
         hours = one_core_seconds(self.scene.dimension, n, self.total_steps) / 3600
-        stop = f", stop below {lo.stop_fraction:g} x peak" if lo.stop_fraction > 0 else ""
-        return [("loading", f"{lo.mode} at {lo.strain_rate:g} /s to {lo.strain_limit * 100:.3g} %{stop}"),
+        return [("loading", self.protocol.describe()),
                 ("grains", str(n)), ("bonds", str(self.scene.n_bonds)),
                 ("time step", f"{self.model.timestep * 1e9:.3g} ns"), ("steps", str(self.total_steps)),
                 ("planned", f"{hours * 3600:.0f} s on one core at most" if hours < 1 else f"{hours:.2f} h on one core at most")]
@@ -240,7 +243,8 @@ class UniaxialTest(Facts):
                for a in STRESS_AREAS},
             "dimension": self.scene.dimension, "n_particles": self.scene.n_particles,
             "n_bonds": self.scene.n_bonds, "output_every": self.every,
-            "specimen_stats": self.specimen.stats, "workdir": str(workdir), **provenance(self.scene), **self.attrs}
+            "specimen_stats": self.specimen.stats, "workdir": str(workdir), **self.protocol.attrs(),
+            **provenance(self.scene), **self.attrs}
 
     def run(self, h5path, resume: bool = False, folder: RunFolder | None = None,
             overwrite: bool = False) -> dict:
@@ -288,7 +292,7 @@ class UniaxialTest(Facts):
             rep.start(run)
             if rep.trigger is not None:
                 sim.add(rep)
-        end = {"status": "finished", "stop_reason": "final strain"}
+        end = {"status": "finished", "stop_reason": self.protocol.finished}
         old = handle_sigterm()
         try:
             sim.run()

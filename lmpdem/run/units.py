@@ -39,6 +39,8 @@ ATTRS = {
 #: the summary (``lmpdem.summary``; nested keys joined by '.'), beyond what ATTRS names
 SUMMARY = {
     **ATTRS, "young_modulus": "Pa", "young_modulus_strain_window": "1", "peak_stress": "Pa", "strain_at_peak": "1",
+    "poisson_ratio": "1", "volumetric_strain_at_peak": "1", "cycle_peak_strain": "1", "cycle_peak_stress": "Pa",
+    "cycle_unloading_modulus": "Pa", "cycle_damage": "1", "cycle_plastic_strain": "1",
     "first_peak_stress": "Pa", "strain_at_first_peak": "1", "peak_stress_every_step": "Pa",
     "peak_stress_over_neck": "Pa", "peak_stress_over_end": "Pa", "n_bonds_broken": "1", "n_broken_tension": "1",
     "n_broken_shear": "1", "energy_balance_error": "1", "particle_steps_per_s": "1/s",
@@ -56,9 +58,11 @@ def is_strain(key: str) -> bool:
 
 def shown(key: str, value: float) -> str:
     """``value`` of summary ``key`` for people: an engineering prefix on its unit (6.06 GPa), a
-    strain in %, stresses and strains as magnitudes (``format_summary`` says so once)."""
+    strain in %, stresses and strains as magnitudes but the volumetric strain, whose sign says
+    compaction or dilation (``format_summary`` says so once)."""
     unit = SUMMARY.get(key)
-    v = abs(value) if "stress" in key or is_strain(key) else value
+    magnitude = ("stress" in key or is_strain(key)) and not key.startswith("volumetric")
+    v = abs(value) if magnitude else value
     if unit == "1" and is_strain(key):
         return f"{v * 100:.4g} %"
     if unit in (None, "1", "m^2") or not math.isfinite(v) or v == 0:

@@ -1,0 +1,90 @@
+"""The loops of a cyclic run (``protocol.Cyclic``), read from its series.
+
+A branch is a run of rows in which the top plate moves one way (the sign of ``velocity_top``);
+a branch after the first starts at the row where the last one turned, which a cyclic program
+records (its stages end on outputs).  Per cycle (a loading branch and the unloading after it):
+the turning point; the unloading stiffness E_unload, the slope of a least-squares line through
+the points of the unloading branch whose stress lies within UNLOAD_WINDOW of the turning
+point's (the whole branch where fewer than MIN_ROWS do); the damage d = 1 - E_unload / E_0, E_0
+the initial loading modulus (the summary's Young's modulus, over the first loading branch); and
+the plastic strain, where the unloading branch crosses zero stress (NaN where it ends before).
+
+Why the window starts below the turning point: a specimen unloaded past its peak goes on
+cracking after the turn.  Measured on the third loop of inputs/cyclic_compression_quick.toml
+(`lmpdem run` it; the loop turns at 0.19 %, past the peak at 0.186 %): 38 of the 48 bonds that
+broke on its unloading branch broke before its stress had fallen by 10 %, and a line
+through the first half of the fall is stiffer than the second loop's (5.92 against 5.55 GPa),
+the window's is not (4.22 against 5.44 GPa).  Strains and stresses signed (tension positive);
+SI units.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+UNLOAD_WINDOW = (0.3, 0.7)   # fractions of the turning point's stress
+MIN_ROWS = 3
+
+
+def branches(series: dict) -> list[np.ndarray]:
+    """The row indices of each branch (one branch: a monotonic run, or a file without
+    ``velocity_top``)."""
+    n = len(series["strain"])
+    v = np.sign(np.asarray(series.get("velocity_top", np.ones(n)), float))
+    turns = np.flatnonzero(v[1:] * v[:-1] < 0)
+    edges = [0, *turns.tolist(), n - 1]
+    return [np.arange(a, b + 1) for a, b in zip(edges[:-1], edges[1:])]
+
+
+def loops(series: dict, rows: list[np.ndarray], E0: float) -> dict:
+    """Per cycle (lists, in order): its turning point (``cycle_peak_strain``,
+    ``cycle_peak_stress``), ``cycle_unloading_modulus`` [Pa], ``cycle_damage`` and
+    ``cycle_plastic_strain``; ``rows``: the run's ``branches``, E0 [Pa] its initial modulus."""
+    strain = np.asarray(series["strain"], float)
+    stress = np.asarray(series["stress"], float)
+    sign = _sign(series)
+    out: dict[str, list] = {k: [] for k in ("cycle_peak_strain", "cycle_peak_stress", "cycle_unloading_modulus",
+                                            "cycle_damage", "cycle_plastic_strain")}
+    for down, (modulus, _) in zip(rows[1::2], unloading_lines(series, rows)):
+        out["cycle_peak_strain"].append(float(strain[down[0]]))
+        out["cycle_peak_stress"].append(float(stress[down[0]]))
+        out["cycle_unloading_modulus"].append(modulus)
+        out["cycle_damage"].append(1.0 - modulus / E0 if E0 else math.nan)
+        out["cycle_plastic_strain"].append(_at_zero_stress(strain[down], sign * stress[down]))
+    return out
+
+
+def unloading_lines(series: dict, rows: list[np.ndarray]) -> list[tuple[float, float]]:
+    """(slope [Pa], intercept [Pa]) of the line of stress against strain fitted to each
+    unloading branch (its UNLOAD_WINDOW; NaN for a branch of one row)."""
+    strain = np.asarray(series["strain"], float)
+    stress = np.asarray(series["stress"], float)
+    sign = _sign(series)
+    out = []
+    for down in rows[1::2]:
+        s = sign * stress[down]   # the stress falls along an unloading branch
+        sel = (s >= UNLOAD_WINDOW[0] * s[0]) & (s <= UNLOAD_WINDOW[1] * s[0])
+        if sel.sum() < MIN_ROWS:
+            sel[:] = True
+        fit = np.polyfit(strain[down][sel], stress[down][sel], 1) if len(s) >= 2 else (math.nan, math.nan)
+        out.append((float(fit[0]), float(fit[1])))
+    return out
+
+
+def _sign(series: dict) -> float:
+    """The loading direction: +1 where the top plate starts away from the bottom one (tension)."""
+    return math.copysign(1.0, series["velocity_top"][0])
+
+
+def _at_zero_stress(strain: np.ndarray, falling: np.ndarray) -> float:
+    """The strain where ``falling`` (the stress of an unloading branch in the loading direction)
+    first reaches zero, interpolated between the rows around it (NaN: it does not)."""
+    below = np.flatnonzero(falling <= 0.0)
+    if len(below) == 0:
+        return math.nan
+    j = int(below[0])
+    if j == 0:
+        return float(strain[0])
+    f0, f1 = falling[j - 1], falling[j]
+    return float(strain[j - 1] + (strain[j] - strain[j - 1]) * f0 / (f0 - f1))
