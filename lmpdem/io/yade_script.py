@@ -1,10 +1,13 @@
 """The equivalent YADE script of a specimen scene (``lmpdem export-yade SCENE -o SCRIPT``), to
 check a result in YADE 2023.02a.
 
-The script (``yade -n -x -j1 SCRIPT [RESULTS.csv]``) rebuilds the uniaxial test of the scene on
-the same spheres, bonds, masses, time step, damping, plates and plate velocity, and writes
-step, time, strain, stress, plate forces and intact bonds every output (``read_yade_results``
-turns that file into E, the peak and the broken bonds at the peak, as ``lmpdem summary`` does).
+The script (``yade -n -x -j1 SCRIPT [RESULTS.csv] [steps=N] [every=N] [stop_fraction=F]``)
+rebuilds the uniaxial test of the scene on the same spheres, bonds, masses, time step, damping,
+plates and plate velocity, and writes step, time, strain, stress, plate forces and intact bonds
+every output and at the last step, with the wall time of ``O.run`` alone (``read_yade_series``
+reads that file, ``read_yade_results`` turns it into E, the peak and the broken bonds at the peak,
+as ``lmpdem summary`` does).  The ``KEY=VALUE`` arguments (``RUN_KEYS``) change how long the
+run goes and how often it records, never its physics: a short run, a timing.
 
 Mapping (docs/interop.md): CohFrictMat + Ig2_Sphere_Sphere_ScGeom6D +
 Ip2_CohFrictMat_CohFrictMat_CohFrictPhys + Law2_ScGeom6D_CohFrictPhys_CohesionMoment (no
@@ -28,6 +31,7 @@ from __future__ import annotations
 
 import math
 import pprint
+import re
 import string
 from pathlib import Path
 
@@ -40,13 +44,18 @@ from ..model.scene import inertia_factor
 
 PLATEN_STIFFNESS_FACTOR = 1e6   # platen young / grain E_c: K_n = 2 E_c R (1 - 1e-6), lmpdem's
 RESULT_COLUMNS = ("step", "time", "strain", "stress", "force_bottom", "force_top", "intact_bonds")
+RUN_KEYS = ("steps", "every", "stop_fraction")   # what the script's command line may set
+# a results file's first line (older files have no steps)
+HEADER = re.compile(r"# yade (?P<yade>\S+), (?:steps (?P<steps>\d+), )?wall time (?P<wall>\S+) s.*"
+                    r"bonds (?P<bonds>\d+)")
 
 SCRIPT = string.Template('''\
 """$title
 
 Written by lmpdem $version (`lmpdem export-yade`) from $source.  Run with YADE 2023.02a:
-    yade -n -x -j1 $script [RESULTS.csv]
-(default RESULTS: $results beside this script).  Spheres and bonds: $spheres, $bonds.
+    yade -n -x -j1 $script [RESULTS.csv] [steps=N] [every=N] [stop_fraction=F]
+(default RESULTS: $results beside this script; steps, every, stop_fraction: P's).  Spheres and
+bonds: $spheres, $bonds.
 Stress positive in tension = (-F_top + F_bottom) / 2 / area; strain = change of the top minus
 the bottom plate position along the axis / gauge length.  SI units.
 $notes"""
@@ -57,7 +66,14 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(sys.argv[0]))
 P = $params
-OUT = sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, P["results"])
+files = [a for a in sys.argv[1:] if "=" not in a]
+for key, _, value in (a.partition("=") for a in sys.argv[1:] if "=" in a):
+    if key not in $run_keys:   # how long and how often, never the physics
+        sys.exit("%s=: only %s can be set on the command line" % (key, ", ".join($run_keys)))
+    P[key] = type(P[key])(value)
+if P["steps"] < 1:
+    sys.exit("steps must be at least 1 (O.run(0) would not stop)")
+OUT = files[0] if files else os.path.join(HERE, P["results"])
 AXIS = P["axis"]
 
 
@@ -146,11 +162,13 @@ series = []
 peak = [0.0]
 
 
-def record():
+def record(lag=0):
+    """A row (lag 1: after the run, the row of its last iteration, as the PyRunner would see it:
+    O.iter and O.time have moved on by one step)."""
     (hb, fb), (ht, ft) = plate(1), plate(2)
     strain = ((ht - start[2]) - (hb - start[1])) / P["gauge_length"]
     stress = 0.5 * (-ft + fb) / P["area"]
-    series.append((O.iter, O.time, strain, stress, fb, ft, intact()))
+    series.append((O.iter - lag, O.time - lag * O.dt, strain, stress, fb, ft, intact()))
     peak[0] = max(peak[0], abs(stress))
     if P["stop_fraction"] > 0 and abs(stress) < P["stop_fraction"] * peak[0]:
         O.pause()
@@ -160,8 +178,11 @@ record()
 t0 = time.perf_counter()
 O.run(P["steps"], True)
 wall = time.perf_counter() - t0
+if series[-1][0] < O.iter - 1:   # the run ended between outputs: the series ends where it does
+    record(1)
 with open(OUT, "w") as f:
-    f.write("# yade %s, wall time %.3f s, bonds %d\\n" % (yade.config.version, wall, P["n_bonds"]))
+    f.write("# yade %s, steps %d, wall time %.6f s (O.run alone), bonds %d\\n"
+            % (yade.config.version, O.iter, wall, P["n_bonds"]))
     f.write(",".join(P["columns"]) + "\\n")
     f.writelines(",".join(repr(v) for v in row) + "\\n" for row in series)
 print("wrote", OUT, "steps", O.iter, "wall", wall)
@@ -254,7 +275,8 @@ def write_yade(test, script, source: str = "", inputs=()) -> tuple[Path, list[st
               f"{sc.n_bonds} bonds, plates {test.plates.model}",
         version=__version__, source=source or "the Python API", script=script.name,
         results=P["results"], spheres=P["spheres"], bonds=P["bonds"],
-        notes="".join(f"Not expressed: {n}.\n" for n in found), params=pprint.pformat(P, width=96))
+        notes="".join(f"Not expressed: {n}.\n" for n in found), params=pprint.pformat(P, width=96),
+        run_keys=repr(RUN_KEYS))
     script.write_text(text)
     return script, found
 
@@ -269,18 +291,31 @@ def export_yade(spec, script) -> tuple[Path, list[str]]:
     return write_yade(uniaxial_test(spec), script, spec.source, inputs=spec.inputs())
 
 
+def read_yade_series(path) -> dict:
+    """A script's results file: its ``series`` (a column per name of ``RESULT_COLUMNS``), the
+    ``yade`` version, the ``steps`` run (None in a file whose header does not say), the
+    ``wall_s`` of ``O.run`` alone and the scene's ``n_bonds``."""
+    text = Path(path).read_text()
+    head = HEADER.match(text)
+    if head is None:
+        raise ParameterError(f"{path}: not a results file of an export-yade script (no header line)")
+    lines = [ln for ln in text.splitlines() if ln and ln[0] != "#"]
+    names = lines[0].split(",")
+    a = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]]).reshape(-1, len(names))
+    return {"series": {n: a[:, k] for k, n in enumerate(names)}, "yade": head["yade"],
+            "steps": int(head["steps"]) if head["steps"] else None, "wall_s": float(head["wall"]),
+            "n_bonds": int(head["bonds"])}
+
+
 def read_yade_results(path) -> dict:
     """The series of a script's results file and its E [Pa], peak |stress| [Pa], strain at the
     peak and broken bonds at the peak (``run.summary``'s definitions)."""
     from ..run.summary import young_modulus
 
-    lines = [ln for ln in Path(path).read_text().splitlines() if ln and ln[0] != "#"]
-    names = lines[0].split(",")
-    a = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
-    s = {n: a[:, k] for k, n in enumerate(names)}
-    n_bonds = int(Path(path).read_text().split("bonds ", 1)[1].split()[0])
+    r = read_yade_series(path)
+    s = r["series"]
     E, _ = young_modulus(s["strain"], s["stress"])
     ip = int(np.argmax(np.abs(s["stress"])))
     return {"series": s, "young_modulus": E, "peak_stress": float(abs(s["stress"][ip])),
             "strain_at_peak": float(s["strain"][ip]), "step_at_peak": int(s["step"][ip]),
-            "broken_at_peak": n_bonds - int(s["intact_bonds"][ip])}
+            "broken_at_peak": r["n_bonds"] - int(s["intact_bonds"][ip])}

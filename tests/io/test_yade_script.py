@@ -3,6 +3,7 @@ bonds are the scene's (the run in YADE itself: bench/yade/writer_check.py, bench
 import ast
 import math
 import py_compile
+import shutil
 import subprocess
 import sys
 
@@ -11,7 +12,7 @@ import pytest
 
 from helpers import small_spec
 from lmpdem import Numerics, ParameterError, PhaseModel, RunOutput, UniaxialLoading, UniaxialTest, build_specimen
-from lmpdem.io.yade_script import RESULT_COLUMNS, read_yade_results, write_yade
+from lmpdem.io.yade_script import RESULT_COLUMNS, RUN_KEYS, read_yade_results, read_yade_series, write_yade
 from lmpdem.model.scene import inertia_factor
 from lmpdem.run.loading import plate_velocity
 
@@ -60,6 +61,7 @@ def test_script_is_valid_python_with_the_tests_parameters(written):
                    "setCohesionOnNewContacts=False", "avoidSelfInteractionMask=6", "i.phys.unp = i.geom.penetrationDepth"):
         assert engine in text
     assert "from scene.toml" in text and "Not expressed: model.tension_break = 'contact'" in text
+    assert "[steps=N] [every=N] [stop_fraction=F]" in text and all(k in P for k in RUN_KEYS)
     assert len(notes) == 1
 
 
@@ -124,3 +126,39 @@ def test_read_yade_results(tmp_path):
     r = read_yade_results(path)
     assert math.isclose(r["young_modulus"], 20e9, rel_tol=1e-9)
     assert r["peak_stress"] == abs(stress[15]) and r["step_at_peak"] == 150 and r["broken_at_peak"] == 5
+    assert read_yade_series(path)["steps"] is None   # a header without the steps run
+
+
+def test_read_yade_series(tmp_path):
+    """The header's version, steps run, wall time of O.run and bonds; the columns."""
+    path = tmp_path / "case.csv"
+    path.write_text("# yade 2023.02a, steps 25, wall time 0.125000 s (O.run alone), bonds 7\n"
+                    + ",".join(RESULT_COLUMNS) + "\n0,0.0,0.0,0.0,0.0,0.0,7\n24,2.4e-07,-1e-05,-2.0,3.0,-1.0,6\n")
+    r = read_yade_series(path)
+    assert (r["yade"], r["steps"], r["wall_s"], r["n_bonds"]) == ("2023.02a", 25, 0.125, 7)
+    assert list(r["series"]) == list(RESULT_COLUMNS) and list(r["series"]["step"]) == [0, 24]
+    assert list(r["series"]["intact_bonds"]) == [7, 6] and r["series"]["force_top"][-1] == -1.0
+    path.write_text(",".join(RESULT_COLUMNS) + "\n")
+    with pytest.raises(ParameterError, match="not a results file"):
+        read_yade_series(path)
+
+
+@pytest.mark.skipif(shutil.which("yade") is None, reason="YADE is not installed")
+def test_script_run_control_in_yade(tmp_path):
+    """steps= and every= on the script's command line: the run, its rows (every N and the last
+    step) and the header; a key of the physics is refused.  Runs YADE (a few seconds)."""
+    test = make_test()
+    script, _ = write_yade(test, tmp_path / "case.py")
+    run = lambda *args: subprocess.run(["yade", "-n", "-x", "-j1", script.name, *args], cwd=tmp_path,
+                                       capture_output=True, text=True, timeout=300)
+    out = run("short.csv", "steps=25", "every=10")
+    assert out.returncode == 0, out.stdout[-2000:] + out.stderr[-2000:]
+    r = read_yade_series(tmp_path / "short.csv")
+    s = r["series"]
+    assert r["steps"] == 25 and r["n_bonds"] == test.scene.n_bonds and r["wall_s"] > 0
+    assert list(s["step"]) == [0, 10, 20, 24]
+    assert np.allclose(s["time"], s["step"] * test.timestep.dt, rtol=1e-12, atol=0)
+    assert s["intact_bonds"][0] == test.scene.n_bonds and np.all(s["stress"][1:] < 0)   # compressed
+    out = run("no.csv", "damping=0")
+    assert out.returncode != 0 and "damping=: only steps, every, stop_fraction" in out.stdout + out.stderr
+    assert not (tmp_path / "no.csv").exists()
