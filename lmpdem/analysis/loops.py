@@ -44,10 +44,13 @@ def loop_figure(path, out: Path, sign: float, word: str) -> Path | None:
     bx.plot(n, d["cycle_damage"], "ko-", ms=4, label="damage d = 1 - E_unload / E_0")
     bx.set_xlabel("cycle")
     bx.set_ylabel("damage d [-]")
-    bx.set_ylim(-0.05, 1.05)
+    bx.set_ylim(-0.05, 1.35)   # the legend above the curves
     cx = bx.twinx()
-    cx.plot(n, sign * np.array(d["cycle_plastic_strain"]) * 100, "s--", color="tab:orange", ms=4,
-            label="plastic strain at zero stress")
+    plastic = sign * np.array(d["cycle_plastic_strain"]) * 100
+    cx.plot(n, plastic, "s--", color="tab:orange", ms=4, label="plastic strain at zero stress")
+    top = np.nanmax(plastic) if np.any(np.isfinite(plastic)) else 0.0
+    if top > 0:
+        cx.set_ylim(top=1.35 * top)
     cx.set_ylabel(f"{word} plastic strain [%]")
     lines = bx.get_lines() + cx.get_lines()
     bx.legend(lines, [ln.get_label() for ln in lines], fontsize=7, loc="upper left")
