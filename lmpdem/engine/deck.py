@@ -221,7 +221,8 @@ def _program(scene: Scene, stages, resume: Resume | None = None) -> list:
             if name not in active:
                 raise ParameterError(f"stage {s_index}: cannot remove operation {name!r}: not active")
             released = active.pop(name)[0].release(name)
-            e += [] if quiet else tagged(released, "program")
+            # a resumed stage's own removals happened before its checkpoint: nothing to unfix
+            e += [] if quiet or (resume is not None and s_index == first) else tagged(released, "program")
         for name, op in stage.add.items():
             if name in active:
                 raise ParameterError(f"stage {s_index}: operation {name!r} is already active")

@@ -140,7 +140,10 @@ class Simulation:
         for hook in self.hooks:
             if hook.trigger.due(step) and hook.act(self):
                 stop = True
-        if self._reload is not None and not stop:
+        if self._reload is not None:
+            if stop:   # the stage ends here: the next one starts in this instance
+                self._reload = None
+                return True
             self._do_reload()   # the new deck holds the rest of this stage
             return True
         return stop

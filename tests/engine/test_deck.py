@@ -83,3 +83,12 @@ def test_contact_slots_follow_the_most_unbonded_neighbours():
     with pytest.raises(Exception, match="more than 24 contacts"):
         with Simulation.of(scene, Numerics(contact_slots=24), [Stage(2)]) as sim:
             sim.run()
+
+
+def test_a_deck_resumed_in_a_stage_does_not_release_what_that_stage_removed_at_its_start():
+    """The removals at the start of the resumed stage ran before its checkpoint: the restart
+    holds no such fix, and an unfix of it would stop LAMMPS."""
+    stages = [Stage(5, {"hold": Hold("a")}), Stage(5, remove=("hold",))]
+    deck = build(pair_scene(), Numerics(), stages)
+    assert "unfix hold" in deck.entries
+    assert "unfix hold" not in deck.resumed(Resume("state.restart", 1, 2)).entries

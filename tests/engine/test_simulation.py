@@ -3,6 +3,7 @@ name the deck line."""
 import pytest
 
 from lmpdem import Hold, Numerics, Move, Periodic, Simulation, Stage
+from lmpdem.engine.deck import Resume
 from lmpdem.engine.lammps_engine import LammpsError
 from lmpdem.engine.triggers import Scheduled
 from lmpdem.verify.two_spheres import pair_scene
@@ -57,3 +58,19 @@ def test_lammps_error_names_the_command_and_its_deck_line():
             sim.run()
     line = sim.deck.commands.index("fix bad all nosuchstyle") + 1
     assert f"deck line {line}" in str(err.value) and "`fix bad all nosuchstyle`" in str(err.value)
+
+
+def test_a_reload_asked_for_where_a_stage_ends_is_dropped():
+    """A hook that writes a restart, asks for a reload and ends the stage at the same step: the
+    next stage starts in this instance, and nothing restarts the stage that ended."""
+    def checkpoint_and_stop(sim):
+        if sim.step == 10:
+            sim.engine.command("write_restart cp.restart")
+            sim.reload(Resume("cp.restart", 0, 10))
+            return True
+        return False
+
+    with Simulation.of(pair_scene(), MODEL, [Stage(20), Stage(10)]) as sim:
+        sim.observe(checkpoint_and_stop, every=10)
+        sim.run()
+        assert sim.step == 20 and not any(c.startswith("read_restart") for c in sim.engine.journal)
