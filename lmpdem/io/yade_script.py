@@ -248,6 +248,7 @@ def write_yade(test, script, source: str = "", inputs=()) -> tuple[Path, list[st
     from .outputs import check_file_target
 
     test.apparatus.yade()   # refuses an apparatus without a YADE counterpart, before any file
+    test.protocol.yade()    # and a program it cannot run
     script = Path(script)
     script.parent.mkdir(parents=True, exist_ok=True)
     stem = script.stem

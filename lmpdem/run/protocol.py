@@ -65,6 +65,7 @@ def run_steps(strain: float, rate: float, dt: float) -> int:
 class _Protocol:
     name = ""
     finished = ""   # the stop reason of a run that went through its whole program
+    in_yade = False   # the YADE script runs this program
 
     def __init__(self, loading: UniaxialLoading, gauge: Gauge):
         self.loading = loading
@@ -83,12 +84,19 @@ class _Protocol:
         """What the results file records of the program."""
         return {"protocol": self.name}
 
+    def yade(self) -> None:
+        """Refuse a program the YADE script (``io.yade_script``: one monotonic stage) cannot run."""
+        if not self.in_yade:
+            raise ParameterError(f"export-yade writes a monotonic test; a {self.name} program "
+                                 "(loading.cycle_strains / cycle_stresses) has no YADE script yet")
+
 
 class Monotonic(_Protocol):
     """Monotonic uniaxial loading (``loading``) of the gauge ``gauge`` (see the module docstring)."""
 
     name = "monotonic"
     finished = "final strain"
+    in_yade = True
 
     @property
     def adaptive(self) -> bool:

@@ -159,3 +159,11 @@ def test_the_exported_deck_run_by_lmp_turns_where_the_api_run_turns(tmp_path):
     def strip_time(lines):   # LAMMPS sums elapsed time once per run command
         return [ln.split()[:1] + ln.split()[2:] for ln in lines]
     assert len(api_log) > 10 and strip_time(lmp_log) == strip_time(api_log)
+
+
+def test_export_yade_refuses_a_cyclic_program_before_writing_anything(tmp_path):
+    from lmpdem.io.yade_script import write_yade
+
+    with pytest.raises(ParameterError, match="export-yade writes a monotonic test; a cyclic program"):
+        write_yade(cyclic_test(1.0, (1e-3,)), tmp_path / "case.py")
+    assert not any(tmp_path.iterdir())
