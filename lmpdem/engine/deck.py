@@ -21,9 +21,9 @@ from .operations import Operation, Stage
 from .runtime import PLUGIN_NAME
 from .settings import Numerics, Timestep, resolve_timestep
 
-PLUGIN_FILE = PLUGIN_NAME   # copied next to an exported deck
-#: the deck's plugin line: an exported deck loads the copy beside it, the API the installed one
-PLUGIN_LINE = f"plugin load ./{PLUGIN_FILE}"   # dlopen() searches no folder for a bare name
+#: the deck's plugin line: an exported deck loads the copy beside it (``./``: dlopen() searches
+#: no folder for a bare name), the API the installed one
+PLUGIN_LINE = f"plugin load ./{PLUGIN_NAME}"
 DATA_NAME = "scene.data"
 
 

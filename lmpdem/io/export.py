@@ -13,8 +13,8 @@ import datetime
 from pathlib import Path
 
 from .._version import __version__
-from ..engine.deck import DATA_NAME, PLUGIN_FILE, Deck
-from ..engine.runtime import lmp_executable, plugin_path
+from ..engine.deck import DATA_NAME, Deck
+from ..engine.runtime import PLUGIN_NAME, lmp_executable, plugin_path
 from ..engine.simulation import replace_file, write_files
 
 DECK_NAME = "in.lmpdem"
@@ -27,10 +27,10 @@ def export_deck(deck: Deck, directory, inputs=()) -> tuple[Path, str]:
     from .outputs import check_file_target, check_folder_target
 
     out = check_folder_target(directory, inputs)
-    for name in (DECK_NAME, PLUGIN_FILE, DATA_NAME, *deck.files):
+    for name in (DECK_NAME, PLUGIN_NAME, DATA_NAME, *deck.files):
         check_file_target(out / name, inputs)
     write_files(deck, out)
-    replace_file(out / PLUGIN_FILE, plugin_path().read_bytes())
+    replace_file(out / PLUGIN_NAME, plugin_path().read_bytes())
     text = deck.text()
     path = replace_file(out / DECK_NAME, (header(deck, text, inputs) + text).encode())
     return path, deck.meta.laws.bond.export(out)

@@ -273,7 +273,7 @@ def write_yade(test, script, source: str = "", inputs=()) -> tuple[Path, list[st
     found = notes(test)
     text = SCRIPT.substitute(
         title=f"YADE run of the lmpdem uniaxial {test.loading.mode} test: {sc.n_particles} spheres, "
-              f"{sc.n_bonds} bonds, plates {test.plates.model}",
+              f"{sc.n_bonds} bonds, plates {test.apparatus.name}",
         version=__version__, source=source or "the Python API", script=script.name,
         results=P["results"], spheres=P["spheres"], bonds=P["bonds"],
         notes="".join(f"Not expressed: {n}.\n" for n in found), params=pprint.pformat(P, width=96),

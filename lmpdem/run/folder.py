@@ -26,11 +26,12 @@ BALLAST = ".reserve"   # the results file's reserve of disk space while the run 
 
 def own_files() -> tuple[str, ...]:
     """Names (and name stems: ``NAME.*`` too) of what a run writes into its folder."""
-    from ..engine.deck import DATA_NAME, PLUGIN_FILE
+    from ..engine.deck import DATA_NAME
+    from ..engine.runtime import PLUGIN_NAME
     from ..engine.laws import BREAK_LOG
     from .reporters import DUMP_NAME, Checkpoint
 
-    return (BREAK_LOG, DUMP_NAME, DATA_NAME, BALLAST, "log.lammps", PLUGIN_FILE, *Checkpoint.NAMES)
+    return (BREAK_LOG, DUMP_NAME, DATA_NAME, BALLAST, "log.lammps", PLUGIN_NAME, *Checkpoint.NAMES)
 
 
 class RunFolder:

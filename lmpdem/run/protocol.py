@@ -29,7 +29,7 @@ from ..engine import ids
 from ..engine.operations import Operation, Stage
 from ..errors import ParameterError
 from .loading import Gauge, UniaxialLoading, plate_velocity
-from .reporters import AdaptiveRate, StageEnd, StopAtStrain, StopBelowPeak
+from .reporters import AdaptiveRate, StageEnd, StopAtStrain, StopBelowPeak, halt
 
 MAX_RUN_STEPS = 2**31 - 1   # LAMMPS keeps output intervals in an int
 ADAPTIVE_EVERY = 100        # steps between two decisions of the adaptive loading
@@ -158,7 +158,7 @@ class EndAt(_Replaced):
 
     def commands(self, fix_id, step0):
         return [f"variable {ids.CYCLE_END} equal ({self.condition})*v_{ids.CYCLE_GATE}",
-                f"fix {fix_id} all halt {self.every} v_{ids.CYCLE_END} > 0.5 error continue message no"]
+                halt(fix_id, self.every, ids.CYCLE_END)]
 
 
 @dataclass(frozen=True)

@@ -251,7 +251,7 @@ class StopBelowPeak(Reporter):
         return [f"variable {ids.STOP_STRESS} equal v_{ids.STRESS_NOW}{armed}",
                 f"fix {ids.STOP} all lmpdem/peakstop {n} v_{ids.STOP_STRESS} {self.fraction!r}",
                 f"variable {ids.STOP} equal f_{ids.STOP}",
-                f"fix {ids.HALT} all halt {n} v_{ids.STOP} > 0.5 error continue message no"]
+                halt(ids.HALT, n, ids.STOP)]
 
     def report(self, run, row):
         if run.sim.engine.fix_scalar(ids.STOP) > 0.5:
@@ -303,7 +303,7 @@ class StopAtStrain(Reporter):
 
     def commands(self, run):
         return [f"variable {ids.STRAIN_REACHED} equal abs{_displacement()}/{self.length!r}>={self.final!r}",
-                f"fix {ids.FINAL_STRAIN} all halt {self.every} v_{ids.STRAIN_REACHED} > 0.5 error continue message no"]
+                halt(ids.FINAL_STRAIN, self.every, ids.STRAIN_REACHED)]
 
     def report(self, run, row):
         return run.sim.engine.variable(ids.STRAIN_REACHED) > 0.5
@@ -326,6 +326,12 @@ class StageEnd(Reporter):
 
     def report(self, run, row):
         return run.sim.engine.variable(ids.CYCLE_END) > 0.5
+
+
+def halt(fix_id: str, every: int, variable: str) -> str:
+    """``fix halt``: end a run command (a deck run by ``lmp``: the stage) at the first step of
+    ``every`` where equal-style ``variable`` is true; the API run reads the same variable."""
+    return f"fix {fix_id} all halt {every} v_{variable} > 0.5 error continue message no"
 
 
 def _displacement() -> str:

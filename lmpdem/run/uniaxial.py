@@ -120,7 +120,6 @@ class UniaxialTest(Facts):
                                         interactions=scene.interactions)
         self.scene = scene
         self.depth_2d = output.depth_2d if output.depth_2d is not None else spec.grading.d50
-        self.plates = spec.plates
         self.apparatus = spec.plates.apparatus if apparatus is None else apparatus
         self.apparatus.check_grains(scene)
         self.gauge = Gauge.of(o, spec.plate_t, self.depth_2d, output.stress_area, output.strain_length)
