@@ -5,8 +5,9 @@ from the imported packing file; bonds from the coordination numbers lmpdem's set
 show (measured on the paper's 2D and 3D presets, docs/specimens.md), or those of the imported
 packing, counted; the time step from the stiffest contact of the smallest spheres (a Gershgorin
 bound with ``Z_MAX`` neighbours, as lmpdem's exact limit is not known before packing); the steps
-to the final strain, and with a stop rule to the strain where it is expected to end the run
-(``PEAK_STRAIN`` scaled by T / E_c, times ``STOP_OVER_PEAK``); memory and wall time from
+over the strain the protocol's plate travels (``run.protocol``'s ``travel``): to the final
+strain, with a stop rule to the strain where it is expected to end the run (``PEAK_STRAIN``
+scaled by T / E_c, times ``STOP_OVER_PEAK``), a cyclic program's branches each to its target; memory and wall time from
 measured figures (``engine.settings.particle_steps_per_s``: the benchmark's throughput).
 
 Documented limits (``limit_warnings``): beyond any of them ``lmpdem plan`` warns, naming the scene
@@ -38,6 +39,7 @@ import os
 from ..specimen.grading import measure_coeff
 from ..engine.settings import one_core_seconds, particle_steps_per_s
 from ..run.loading import Gauge
+from ..run.protocol import protocol
 from ..model.scene import element_mass, inertia_factor
 
 #: bonds per particle (2 x bonds / particles) of settled frictionless packings at V_I ~ 0.9
@@ -173,8 +175,8 @@ def plan(spec) -> dict:
     gauge = Gauge.of(o, sp.plate_t, out.depth_2d or g.d50, out.stress_area, out.strain_length)
     lo = spec.loading()
     peak = expected_peak_strain(lo.mode, sp.phases.materials[:-1])
-    # the stop rule ends the run after the peak
-    strain = min(lo.strain_limit, STOP_OVER_PEAK[lo.mode] * peak) if lo.stop_fraction > 0 else lo.strain_limit
+    # the program knows how far its plate goes; a stop rule is expected to end it past the peak
+    strain, basis = protocol(lo, gauge).travel(STOP_OVER_PEAK[lo.mode] * peak)
     steps = strain / (lo.strain_rate * dt) if dt > 0 else math.inf
     steps = int(round(steps)) if math.isfinite(steps) else math.inf
     wall_s = one_core_seconds(dim, n, steps)
@@ -195,8 +197,8 @@ def plan(spec) -> dict:
         "strain_rate": lo.strain_rate,
         "final_strain": lo.strain_limit,
         "planned_strain": strain,
-        "planned_strain_basis": f"the stop rule's expected end: STOP_OVER_PEAK x the expected peak strain {peak:.3g}"
-                                if strain < lo.strain_limit else "the final strain",
+        "planned_strain_basis": basis + (f" (STOP_OVER_PEAK x the expected peak strain {peak:.3g})"
+                                         if basis.startswith("the stop rule") else ""),
         "plate_velocity_m_s": lo.sign * lo.strain_rate * gauge.length,
         "steps": steps,
         "memory_MB": (n * BYTES_PER_PARTICLE + n_bonds * BYTES_PER_BOND) / 1e6,

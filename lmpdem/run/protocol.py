@@ -111,6 +111,15 @@ class Monotonic(_Protocol):
         """The planned steps of time step ``dt`` [s] (adaptive: at the slowest rate)."""
         return run_steps(self.loading.strain_limit, self.loading.strain_rate, dt)
 
+    def travel(self, expected_end: float) -> tuple[float, str]:
+        """The strain the top plate is expected to travel [-] and why (``lmpdem plan``): with a
+        stop rule to ``expected_end`` (where the rule is expected to end the run, a magnitude)
+        if that comes first, else to the final strain."""
+        lo = self.loading
+        if lo.stop_fraction > 0 and expected_end < lo.strain_limit:
+            return expected_end, f"the stop rule's expected end {expected_end:.3g}"
+        return lo.strain_limit, "the final strain"
+
     def longest_every(self, dt: float) -> int:
         """The longest output interval [steps] that resolves the program: any."""
         return MAX_RUN_STEPS
@@ -232,6 +241,14 @@ class Cyclic(_Protocol):
     def steps(self, dt: float) -> int:
         """The planned steps of time step ``dt`` [s]: each branch's whole travel."""
         return sum(run_steps(b.travel, self.loading.strain_rate, dt) for b in self.branches())
+
+    def travel(self, expected_end: float) -> tuple[float, str]:
+        """The strain the top plate travels over the program (``lmpdem plan``): the sum of its
+        branches' travels, a bound, as an unloading to zero stress is counted back to the
+        strain it started from and the loading after it from there (the plastic strain is not
+        known in advance); ``expected_end``: unused (no stop rule)."""
+        return (sum(b.travel for b in self.branches()),
+                f"the {len(self.branches())} branches of the cyclic program, each its whole travel")
 
     def longest_every(self, dt: float) -> int:
         """The longest output interval [steps] that resolves the program: ROWS_TO_TARGET outputs

@@ -132,3 +132,35 @@ def test_plan_counts_an_imported_packings_bonds_and_ends_at_the_stop_rule(tmp_pa
     assert abs(d["planned_strain"] / abs(summary["final_strain"]) - 1) < 0.3, (d["planned_strain"], summary["final_strain"])
     assert summary["steps"] <= d["steps"]    # the planned time step is a safe (smaller) bound
     assert d["wall_time_s_1core"] == pytest.approx(3600 * d["wall_time_h_1core"])
+
+
+def test_plan_counts_the_steps_of_a_cyclic_program(tmp_path):
+    """A cyclic program is planned over its branches (each to its target and back), not as a
+    monotonic run to the final strain: the planned strain is the strain the run's plate
+    travels (a bound: an unloading is counted back to the strain its loading started from),
+    and the planned steps are the run's at the planned (safe, smaller) time step."""
+    import numpy as np
+
+    from lmpdem import read_results
+
+    scene = tmp_path / "c.toml"
+    scene.write_text('[specimen]\nshape = "prism"\ndimension = 2\nwidth = 0.03\nheight = 0.03\n'
+                     '[plates]\nthickness = 2e-3\n[grading]\nd_min = 1e-3\nd50 = 2e-3\nd_max = 4e-3\n'
+                     '[model]\ndamping = 0.08\n[loading]\nmode = "compression"\nstrain_rate = 1.0\n'
+                     'final_strain = 4e-3\ncycle_strains = [4e-4, 8e-4]\n[output]\nprogress = false\n')
+    spec = scenefile.load(scene)
+    p = plan(spec)
+    assert p["planned_strain"] == pytest.approx(2 * (4e-4 + 8e-4)) and "cyclic" in p["planned_strain_basis"]
+    test = compose.uniaxial_test(spec)
+    summary = test.run(tmp_path / "c.h5")
+    s = read_results(tmp_path / "c.h5").series
+    travelled = np.abs(np.diff(s["strain"])).sum()
+    assert summary["stop_reason"] == "last cycle"
+    # each of the 4 branches ends at the first output at its target, and an unloading to zero
+    # stress may end past zero strain: up to two outputs beyond its planned travel (the bound
+    # of protocol.Cyclic.stages; measured 2.3e-5 over 2.4e-3, 6 outputs)
+    per_output = test.loading.strain_rate * test.timestep.dt * test.every
+    assert 0.95 * p["planned_strain"] < travelled <= p["planned_strain"] + 2 * 4 * per_output, travelled
+    assert summary["steps"] <= p["steps"]
+    at_run_dt = p["steps"] * p["timestep_s"] / test.timestep.dt
+    assert summary["steps"] == pytest.approx(at_run_dt, rel=0.05), (summary["steps"], at_run_dt)
