@@ -1,14 +1,15 @@
 """The figure of a cyclic run (``lmpdem plot``: loops.png): the stress-strain loops, each
 cycle's unloading stiffness as its fitted line down to zero stress, and the damage and plastic
-strain per cycle (``run.cycles``).  Compression drawn positive, strains in % and stresses in
-MPa, as in the other figures (``plots``)."""
+strain per cycle (``run.cycles``; the cycles whose unloading fit was refused named above
+them).  Compression drawn positive, strains in % and stresses in MPa, as in the other figures
+(``plots``)."""
 from __future__ import annotations
 
 from pathlib import Path
 
 import numpy as np
 
-from ..run.cycles import branches, unloading_lines
+from ..run.cycles import FITTED, branches, unloading_lines
 from ..run.summary import summary
 from . import plots   # its helpers looked up when drawing (tests replace plots._save)
 
@@ -28,8 +29,8 @@ def loop_figure(path, out: Path, sign: float, word: str) -> Path | None:
     eps, sig = sign * s["strain"] * 100, sign * s["stress"] / 1e6
     for k, r in enumerate(rows):
         ax.plot(eps[r], sig[r], "-", color="k" if k % 2 == 0 else "tab:blue", lw=1)
-    for e0, (slope, intercept) in zip(d["cycle_peak_strain"], unloading_lines(s, rows)):
-        if np.isfinite(slope) and slope > 0:   # the fitted line, from the turning strain to zero stress
+    for e0, (slope, intercept, _) in zip(d["cycle_peak_strain"], unloading_lines(s, rows, d["young_modulus"])):
+        if np.isfinite(slope):   # the fitted line, from the turning strain to zero stress
             e = np.array([e0, -intercept / slope])
             ax.plot(sign * e * 100, sign * (slope * e + intercept) / 1e6, "r--", lw=0.8)
     ax.plot([], [], "k-", label="loading")
@@ -55,5 +56,8 @@ def loop_figure(path, out: Path, sign: float, word: str) -> Path | None:
     lines = bx.get_lines() + cx.get_lines()
     bx.legend(lines, [ln.get_label() for ln in lines], fontsize=7, loc="upper left")
     bx.set_xticks(n)
+    refused = [str(k) for k, note in zip(n, d["cycle_unloading_fit"]) if note != FITTED]
+    if refused:   # their damage is not drawn: the summary's cycle_unloading_fit says why
+        bx.set_title(f"no unloading fit for cycle {', '.join(refused)} (summary: cycle_unloading_fit)", fontsize=8)
     bx.grid(alpha=0.3)
     return plots._save(fig, out / "loops.png")

@@ -14,7 +14,7 @@ from lmpdem import (Numerics, ParameterError, RunOutput, UniaxialLoading, Uniaxi
 from lmpdem.engine import runtime
 from lmpdem.io import compose, scenefile
 from lmpdem.io.export import DECK_NAME, export_deck
-from lmpdem.run.cycles import branches
+from lmpdem.run.cycles import FITTED, MAX_STIFFENING, branches
 
 QUICK = ROOT / "inputs" / "cyclic_compression_quick.toml"
 
@@ -64,6 +64,7 @@ def test_past_the_peak_each_unloading_is_softer_and_leaves_more_strain(quick):
     reached = -np.array(summary["cycle_peak_strain"])
     assert np.all((reached >= targets) & (reached < np.array(targets) + step_strain * (1 + 1e-9))), reached
     unload = np.array(summary["cycle_unloading_modulus"])
+    assert summary["cycle_unloading_fit"] == [FITTED] * len(targets)
     assert unload[0] == pytest.approx(summary["young_modulus"], rel=0.05)   # the first loop: elastic
     assert np.all(np.diff(unload) <= 0), unload
     assert np.all(np.diff(summary["cycle_damage"]) >= 0) and summary["cycle_damage"][-1] > 0.3
@@ -89,6 +90,33 @@ def test_a_checkpoint_on_a_turning_step_delays_the_turn_by_one_output(tmp_path):
     steps, strains, _ = turns(s)
     assert steps[0] == first + test.every and len(steps) == 4
     assert summary["stop_reason"] == "last cycle" and -strains[2] >= 6e-4
+
+
+def test_an_unloading_the_specimen_fails_on_is_refused_not_fitted(tmp_path, monkeypatch):
+    """With a checkpoint every 20 000 steps the quick run's last unloading falls from 9.3 to 2.7
+    MPa over 0.032 % of strain (measured): a line three times as stiff as E_0 (d = -1.99 before
+    the fit refused it).  The fitted loops are each at most as stiff as the one before; the
+    loops figure names the refused one."""
+    from lmpdem.analysis import loops, plots
+
+    path = tmp_path / "c.h5"
+    summary = compose.uniaxial_test(scenefile.load(QUICK, ["output.checkpoint_every=20000"])).run(path)
+    notes = summary["cycle_unloading_fit"]
+    fitted = np.array([n == FITTED for n in notes])
+    assert 0 < fitted.sum() < len(notes), notes
+    assert all("steeper than an elastic unloading" in n for n in np.array(notes)[~fitted]), notes
+    modulus, damage = np.array(summary["cycle_unloading_modulus"]), np.array(summary["cycle_damage"])
+    assert np.isnan(modulus[~fitted]).all() and np.isnan(damage[~fitted]).all()
+    assert np.all(damage[fitted] >= -MAX_STIFFENING) and np.all(np.diff(modulus[fitted]) <= 0), modulus
+    made = {}
+
+    def keep(fig, where, dpi=120):
+        made[where.name] = fig
+        return where
+    monkeypatch.setattr(plots, "_save", keep)
+    loops.loop_figure(path, tmp_path, -1.0, "compressive")
+    refused = ", ".join(str(k + 1) for k in np.flatnonzero(~fitted))
+    assert made["loops.png"].axes[1].get_title() == f"no unloading fit for cycle {refused} (summary: cycle_unloading_fit)"
 
 
 def test_loops_to_a_stress_target_unloaded_to_a_strain_target_repeated(tmp_path):
