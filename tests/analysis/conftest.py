@@ -1,5 +1,6 @@
 """One small 2D tension run shared by the analysis tests that read a results file: snapshots
-before, at and after the peak (about 0.043 %), window positions 500 steps after each, a dump."""
+before, at and after the peak (about 0.043 %), window positions 500 steps after each, a dump;
+and the figures the plotting functions make, kept instead of written (``figures``)."""
 import pytest
 
 from helpers import small_spec
@@ -16,3 +17,19 @@ def tension_run(tmp_path_factory):
     path = tmp_path_factory.mktemp("analysis") / "t.h5"
     test.run(path)
     return path
+
+
+@pytest.fixture
+def figures(monkeypatch):
+    """The figures the plotting functions make, by file name (kept open, not written)."""
+    from lmpdem.analysis import maps, plots
+
+    made = {}
+
+    def keep(fig, path, dpi=120):
+        made[path.name] = fig
+        return path
+
+    monkeypatch.setattr(plots, "_save", keep)
+    monkeypatch.setattr(maps, "_save", keep)
+    return made

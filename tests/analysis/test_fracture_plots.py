@@ -7,21 +7,9 @@ import matplotlib.image as mpimg
 import numpy as np
 import pytest
 
-from lmpdem.analysis import fracture_plots, plots
+from lmpdem.analysis import fracture_plots
 from lmpdem.analysis.fracture import work_of_fracture
 from lmpdem.analysis.strain_field import strain_field
-
-
-@pytest.fixture
-def figures(monkeypatch):
-    made = {}
-
-    def keep(fig, path, dpi=120):
-        made[path.name] = fig
-        return path
-
-    monkeypatch.setattr(plots, "_save", keep)
-    return made
 
 
 def bending_series():

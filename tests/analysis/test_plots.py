@@ -8,20 +8,6 @@ import pytest
 from lmpdem.analysis import maps, plots
 
 
-@pytest.fixture
-def figures(monkeypatch):
-    """The figures the plotting functions make, by file name (kept open)."""
-    made = {}
-
-    def keep(fig, path, dpi=120):
-        made[path.name] = fig
-        return path
-
-    monkeypatch.setattr(plots, "_save", keep)
-    monkeypatch.setattr(maps, "_save", keep)
-    return made
-
-
 def test_the_contacts_legend_lists_every_curve_and_crack_maps_are_in_mm(tension_run, tmp_path, figures):
     plots.plot_all(tension_run, tmp_path)
     fig = figures["contacts.png"]
