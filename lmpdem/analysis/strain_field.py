@@ -91,7 +91,8 @@ def strain_field(X, x, h: float, origin=None, shape=None, min_grains: int | None
 
 def zone_width(X, x, start, end, cell: float, step: float, component=(1.0, 0.0), linear: bool = False) -> dict:
     """The width of the localized zone across the section ``start`` -> ``end`` [m] (in the
-    plane of the first two axes): the displacement x - X of the grains (at their reference
+    plane of the first two columns: a frame's in-plane ``readers.Frame.x``, the width and the
+    loading axis, for a 3D specimen): the displacement x - X of the grains (at their reference
     positions) projected on ``component`` (default the horizontal: across a vertical crack;
     or "jump", "resultant": ``localization.grain_profile``), averaged in cells of side
     ``cell`` moved by ``step`` along the section (``cell_profile``), fitted by
