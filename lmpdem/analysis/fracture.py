@@ -1,8 +1,7 @@
 """Closed forms and reductions of the splitting and bending tests (issue 27), on plain arrays.
 
-* ``work_of_fracture``: the fracture energy G_F of a notched beam by the RILEM work-of-fracture
-  method (RILEM TC-50 FMC, 1985): the work of the load on the load-point deflection, the area
-  under the load-deflection curve, over the ligament area (H - a) t.
+* ``work_of_fracture`` (in ``run.strengths``, where the summary computes G_F): the fracture energy
+  G_F of a notched beam by the RILEM work-of-fracture method (RILEM TC-50 FMC, 1985).
 * ``splitting_strength`` and the elastic stresses of a disc loaded on a diameter:
   ``hondros_centre`` (point loads) and ``hondros`` (loads spread over strips, Hondros 1959).
 * ``timoshenko_deflection`` / ``timoshenko_stiffness``: a simply supported beam under a central
@@ -19,55 +18,8 @@ import numpy as np
 
 from ..errors import ParameterError
 
-#: the load, as a fraction of its peak, at which the beam counts as separated (the curve's end)
-END_FRACTION = 0.01
 #: shear coefficient of a rectangular section (Timoshenko)
 KAPPA_RECTANGLE = 5.0 / 6.0
-
-
-def _in_loading_direction(v: np.ndarray) -> np.ndarray:
-    """``v`` signed so that its largest magnitude is positive."""
-    return v * (1.0 if v[np.argmax(np.abs(v))] >= 0 else -1.0)
-
-
-def work_of_fracture(deflection, force, ligament_area: float, end_fraction: float = END_FRACTION) -> dict:
-    """G_F [J/m^2] of a load-deflection curve (deflection [m], force [N], either sign: each is
-    taken in its loading direction, the deflection from its first row) over ``ligament_area``
-    [m^2], (H - a) t.  The area (trapezoids) runs from the first row to where the load, after
-    its peak, first falls to ``end_fraction`` of the peak (interpolated), or to the last row.
-
-    RILEM TC-50 integrates the whole curve, to the beam's separation.  A run that stopped
-    before (``complete`` False, ``tail_fraction`` = the last load over the peak above
-    ``end_fraction``) gives the measured area, a lower bound; ``tail_estimate`` is the work
-    beyond the last row of a tail P = A / delta^2 through it (Elices, Guinea and Planas 1992),
-    P_end delta_end, which ``G_F_with_tail`` adds.  Returned: ``G_F``, ``work`` [J],
-    ``tail_fraction``, ``complete``, ``peak_force`` [N], ``deflection_at_peak``,
-    ``end_deflection`` [m], ``tail_estimate`` [J], ``G_F_with_tail``."""
-    d = np.asarray(deflection, float).ravel()
-    f = np.asarray(force, float).ravel()
-    if len(d) != len(f) or len(d) < 2:
-        raise ParameterError(f"a load-deflection curve needs two arrays of the same length >= 2, got {len(d)} and {len(f)}")
-    if not ligament_area > 0:
-        raise ParameterError(f"ligament_area = {ligament_area!r} m^2 must be > 0: (H - a) t")
-    if not 0 < end_fraction < 1:
-        raise ParameterError(f"end_fraction = {end_fraction!r} must be in (0, 1)")
-    d = _in_loading_direction(d - d[0])
-    f = _in_loading_direction(f)
-    ip = int(np.argmax(f))
-    peak = float(f[ip])
-    low = np.flatnonzero(f[ip:] <= end_fraction * peak)
-    if len(low):   # cut at the crossing, interpolated between the rows around it
-        j = ip + int(low[0])
-        t = (f[j - 1] - end_fraction * peak) / (f[j - 1] - f[j])
-        d = np.append(d[:j], d[j - 1] + t * (d[j] - d[j - 1]))
-        f = np.append(f[:j], end_fraction * peak)
-    work = float(np.trapezoid(f, d))
-    complete = bool(len(low))
-    tail = 0.0 if complete else max(float(f[-1] * d[-1]), 0.0)
-    return {"G_F": work / ligament_area, "work": work, "tail_fraction": float(f[-1] / peak),
-            "complete": complete, "peak_force": peak, "deflection_at_peak": float(d[ip]),
-            "end_deflection": float(d[-1]), "tail_estimate": tail,
-            "G_F_with_tail": (work + tail) / ligament_area}
 
 
 def splitting_strength(F_max: float, D: float, t: float) -> float:

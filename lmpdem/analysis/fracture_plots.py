@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from . import plots   # its helpers looked up when drawing (tests replace plots._save)
-from .fracture import work_of_fracture
+from ..run.strengths import work_of_fracture
 
 
 def pressed_load(series: dict) -> np.ndarray:
@@ -81,7 +81,10 @@ def strain_map_figure(field, out: Path, component=(0, 0), title: str = "") -> Pa
     fig, ax = plt.subplots(figsize=(6, 4))
     ex, ey = field.edges[0] * 1e3, field.edges[1] * 1e3
     values = np.ma.masked_invalid(field.component(i, j).T * 100)   # rows: y, columns: x
-    mesh = ax.pcolormesh(ex, ey, values, cmap="turbo", shading="flat")
+    # the colours over the 2nd-98th percentile: a few cells of a grain pair torn apart would
+    # leave the rest of the map one colour
+    lo, hi = np.percentile(values.compressed(), [2, 98]) if values.count() else (None, None)
+    mesh = ax.pcolormesh(ex, ey, values, cmap="turbo", shading="flat", vmin=lo, vmax=hi)
     names = "xyz"
     bar = fig.colorbar(mesh, ax=ax, label=f"E_{names[i]}{names[j]} [%]")
     bar.formatter.set_useOffset(False)   # a nearly uniform field: its values, not an offset
@@ -92,3 +95,40 @@ def strain_map_figure(field, out: Path, component=(0, 0), title: str = "") -> Pa
     ax.set_title(title or f"Green-Lagrange strain E_{names[i]}{names[j]}, cells of "
                  f"{(ex[1] - ex[0]):.3g} mm", fontsize=10)
     return plots._save(fig, out / "strain_map.png")
+
+
+def bending_files(path, out: Path) -> list[Path]:
+    """The figures of a bending run's results file (``plots.plot_all`` draws them where the file
+    has a ligament area): load-deflection, load-CMOD, and where it has two snapshots or more,
+    the strain map of the last one against the least strained (cells of d_max, the largest
+    grain: a cell smaller than a grain holds too few grains for a gradient), with the width of the localized
+    zone across the ligament at its mid-height (``strain_field.zone_width`` of the horizontal
+    displacement, cells of 2 d50 moved by d50 / 2) in its title."""
+    from .readers import load
+    from .strain_field import strain_field, zone_width
+
+    rec = load(path)
+    files = bending_figures(rec.series, rec.attrs["ligament_area"], out)
+    if len(rec.frames) < 2:
+        return files
+    ref, last = rec.reference, rec.frames[-1]
+    keep = ref.specimen
+    X, x = ref.x[keep], last.x[last.index(ref.ids[keep])]
+    d50 = 2 * float(np.median(ref.radius[keep]))
+    field = strain_field(X, x, 2 * float(ref.radius[keep].max()))
+    width = float(X[:, 0].max())
+    a, H = _notch_and_height(rec, X)
+    h = a + 0.5 * (H - a)
+    try:
+        w = zone_width(X, x, (0.35 * width, h), (0.65 * width, h), 2 * d50, 0.5 * d50)["width"]
+        zone = f"\nlocalized zone {w * 1e3:.3g} mm wide across the ligament"
+    except Exception:   # no erf fit (no crack yet): the map without the width
+        zone = "\nno localized zone across the ligament"
+    files.append(strain_map_figure(field, out, title=f"E_xx at {abs(last.strain) * 100:.3g} % strain{zone}"))
+    return files
+
+
+def _notch_and_height(rec, X) -> tuple[float, float]:
+    """The notch depth and the height [m] of the beam of record ``rec`` (its scene's keys)."""
+    sp = rec.attrs.get("scene", {}).get("specimen", {}) if isinstance(rec.attrs.get("scene"), dict) else {}
+    return float(sp.get("notch_depth", 0.0)), float(sp.get("height", X[:, 1].max()))

@@ -71,7 +71,12 @@ def plot_all(path, outdir, crack_strains=None) -> list[Path]:
     files.append(_save(fig, out / "contacts.png"))
 
     files += crack_maps(r, out, crack_strains)
-    from .loops import loop_figure   # loops draws with this module's helpers
+    from .loops import loop_figure   # loops and fracture_plots draw with this module's helpers
+
+    if "ligament_area" in r.attrs:   # a bending run
+        from .fracture_plots import bending_files
+
+        files += bending_files(path, out)
 
     loops = loop_figure(path, out, sign, word)
     return files + ([loops] if loops else [])
@@ -113,6 +118,8 @@ def crack_maps(r, out: Path, strains=None) -> list[Path]:
 
 def _outline(ax, spec):
     """Draw the specimen outline from the scene recorded in the file."""
+    from dataclasses import fields
+
     from ..specimen.geometry import Outline, named_outline
 
     if not isinstance(spec, dict):
@@ -120,16 +127,11 @@ def _outline(ax, spec):
     sp = spec.get("specimen", {})
     try:
         o = named_outline(sp["preset"], sp["dimension"], sp.get("scale", 1.0)) if sp.get("preset") else \
-            Outline(sp["shape"], sp["width"], sp["height"], sp["depth"], sp["dimension"])
+            Outline(**{f.name: sp[f.name] for f in fields(Outline) if f.name in sp})
     except Exception:
         return
-    h = np.linspace(0, o.height, 200)
-    inset = o.half_narrowing(h)
-    mm = 1e3   # the maps are drawn in mm
-    ax.plot(inset * mm, h * mm, "k-", lw=1)
-    ax.plot((o.width - inset) * mm, h * mm, "k-", lw=1)
-    ax.plot([inset[0] * mm, (o.width - inset[0]) * mm], [0, 0], "k-", lw=1)
-    ax.plot([inset[-1] * mm, (o.width - inset[-1]) * mm], [o.height * mm, o.height * mm], "k-", lw=1)
+    xy = o.kind.boundary(o) * 1e3   # the maps are drawn in mm
+    ax.plot(xy[:, 0], xy[:, 1], "k-", lw=1)
 
 
 def _save(fig, path: Path, dpi: int = 120) -> Path:

@@ -73,8 +73,10 @@ class Apparatus:
         empty = [r for r in ROLES[1:] if r not in scene.roles or not len(scene.indices(r))]
         if empty:
             raise ParameterError(f"the specimen has no grains in {' or '.join(empty)} (no grain "
-                                 "centre within plates.thickness of that face): raise "
-                                 "plates.thickness, or use a plates.model without grain layers")
+                                 "centre within plates.thickness of that face, and within "
+                                 "specimen.strip_width of a disc's or beam's strips): raise "
+                                 "plates.thickness (or the strip width), or use a plates.model "
+                                 "without grain layers")
 
     def operations(self, velocity: float, axis: int, dimension: int, damping: float,
                    adaptive_velocity: float | None = None) -> dict:

@@ -43,6 +43,7 @@ PEAKS = "lmpdem_peaks"              # fix lmpdem/peaks
 STRESS_NOW = "lmpdem_stress_now"    # variable: the stress of the current step
 STRAIN_NOW = "lmpdem_strain_now"    # variable: the strain of the current step
 EDGE_GROUPS = ("lmpdem_edge_lo", "lmpdem_edge_hi")
+MOUTH_GROUPS = ("lmpdem_mouth_lo", "lmpdem_mouth_hi")   # a notched beam's crack mouth
 
 # reporters
 STOP = "lmpdem_stop"                # fix lmpdem/peakstop

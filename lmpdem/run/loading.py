@@ -3,7 +3,9 @@
 Strain = (axial displacement of the top plate - of the bottom plate) / L0, L0 = height - 2 x
 plate thickness (plates of grains: the concrete between the plates) or the height (platens);
 positive in tension.  Stress = mean axial reaction of the two plates / A, A = the narrowest
-cross-section (prism: width x depth; dog-bone: 0.6 D x depth), positive in tension.  In 2D the
+cross-section (prism: width x depth; dog-bone: 0.6 D x depth; disc: pi D t / 2, so that the
+stress is Hondros' splitting stress 2F/(pi D t) at the centre; beam: 2 t (H - a)^2 / (3 S), the
+nominal flexural stress of the net section), positive in tension.  In 2D the
 depth is ``depth_2d`` (see docs/conventions.md).  The plates themselves are the apparatus'
 (``lmpdem.apparatus``); the program that drives them is the protocol's (``run.protocol``).
 SI units.
@@ -131,11 +133,10 @@ class Gauge:
     @staticmethod
     def section(outline: Outline, depth_2d: float | None, stress_area: str) -> float:
         """The area [m^2] a force is divided by (``of``)."""
-        width = outline.min_width if stress_area == "neck" else outline.width
         depth = outline.depth if outline.dimension == 3 else depth_2d
         if depth is None:
             raise ValueError("a 2D gauge needs depth_2d")
-        return width * depth
+        return outline.kind.section(outline, depth, stress_area)
 
 
 def plate_velocity(loading: UniaxialLoading, gauge: Gauge, rate: float | None = None) -> float:

@@ -76,7 +76,26 @@ def _id_list(ids) -> str:
     return " ".join(str(int(i)) for i in ids)
 
 
-class LateralStrain(Observable):
+class _Gap(Observable):
+    """The distance along x between the mean positions of two groups of grains (``ids``
+    ``names``), and its start ``gap0`` [m]."""
+
+    def __init__(self, names, sides, x):
+        self.names, self.sides = names, sides
+        self.gap0 = float(x[sides[1]].mean() - x[sides[0]].mean())
+
+    def commands(self):
+        cmds = []
+        for name, sel in zip(self.names, self.sides):
+            cmds += [f"group {name} id {_id_list(np.flatnonzero(sel) + 1)}",
+                     f"compute {name} {name} reduce ave x"]
+        return cmds
+
+    def gap(self, sim) -> float:
+        return sim.engine.global_scalar(self.names[1]) - sim.engine.global_scalar(self.names[0])
+
+
+class LateralStrain(_Gap):
     """Mean lateral position of the specimen grains along both sides of the middle half of the
     height (a band of ``band`` from each side): lateral strain = change of the distance of the
     two means over its start; volumetric strain = axial + (dimension - 1) x lateral."""
@@ -86,22 +105,28 @@ class LateralStrain(Observable):
         mid = (np.abs(h - 0.5 * outline.height) < 0.25 * outline.height) & (scene.role == 0)
         half = 0.5 * outline.width_at(h)
         centre = 0.5 * outline.width
-        self.sides = (mid & (x < centre - half + band), mid & (x > centre + half - band))
-        self.width0 = float(x[self.sides[1]].mean() - x[self.sides[0]].mean())
+        super().__init__(ids.EDGE_GROUPS, (mid & (x < centre - half + band), mid & (x > centre + half - band)), x)
         self.dimension = scene.dimension
 
-    def commands(self):
-        cmds = []
-        for name, sel in zip(ids.EDGE_GROUPS, self.sides):
-            cmds += [f"group {name} id {_id_list(np.flatnonzero(sel) + 1)}",
-                     f"compute {name} {name} reduce ave x"]
-        return cmds
-
     def read(self, sim, row):
-        width = sim.engine.global_scalar(ids.EDGE_GROUPS[1]) - sim.engine.global_scalar(ids.EDGE_GROUPS[0])
-        lateral = (width - self.width0) / self.width0
+        lateral = (self.gap(sim) - self.gap0) / self.gap0
         return {"lateral_strain": lateral,
                 "volumetric_strain": row["strain"] + (self.dimension - 1) * lateral}
+
+
+class CrackMouth(_Gap):
+    """The crack-mouth opening displacement ``cmod`` [m] of a notched beam: the change of the
+    distance between the specimen grains within ``band`` of the bottom face and of either edge
+    of the mouth (``Outline.mouth``), as a clip gauge across the notch measures it."""
+
+    def __init__(self, scene, outline, band: float):
+        x, h = scene.positions[:, 0], scene.positions[:, outline.axis]
+        lo, hi = outline.mouth()
+        low = (h < band) & (scene.role == 0)
+        super().__init__(ids.MOUTH_GROUPS, (low & (x <= lo) & (x > lo - band), low & (x >= hi) & (x < hi + band)), x)
+
+    def read(self, sim, row):
+        return {"cmod": self.gap(sim) - self.gap0}
 
 
 class Interactions(Observable):

@@ -38,7 +38,7 @@ from .signals import handle_sigterm, restore_sigterm
 from .loading import Gauge, UniaxialLoading
 from .output import LONG_RUN, STRESS_AREAS, RunOutput
 from .provenance import provenance
-from .observables import (Energies, Interactions, LateralStrain, PlateGauge, QuasiStatic, Snapshot,
+from .observables import (CrackMouth, Energies, Interactions, LateralStrain, PlateGauge, QuasiStatic, Snapshot,
                           StressPeaks)
 from .protocol import protocol
 from .reporters import Checkpoint, DumpWriter, ProgressBar, SeriesWriter, SnapshotWriter, ThermoLog
@@ -150,6 +150,8 @@ class UniaxialTest(Facts):
                             LateralStrain(scene, o, spec.grading.d_max),
                             Interactions(), Energies(scene, self.apparatus, self.laws),
                             QuasiStatic(scene, loading.strain_rate, spec.grading.d50)]
+        if o.mouth() is not None:
+            self.observables.append(CrackMouth(scene, o, spec.grading.d_max))
         self.snapshot = Snapshot()
         self.reporters = [SeriesWriter(self.every), SnapshotWriter(self.every, output.snapshots,
                                                                    output.fluctuation_window)]
@@ -226,7 +228,7 @@ class UniaxialTest(Facts):
         return self._deck[1]
 
     def _attrs(self, sim, workdir) -> dict:
-        m, lo = self.model, self.loading
+        m, lo, o = self.model, self.loading, self.specimen.spec.outline
         return {
             "lmpdem_version": __version__, "lammps_version": str(sim.engine.lammps_version),
             "bond_law": m.bond_law, "contact_law": m.contact_law,
@@ -240,6 +242,7 @@ class UniaxialTest(Facts):
             "stress_area": self.output.stress_area, "strain_length": self.output.strain_length,
             **{f"area_{a}": Gauge.section(self.specimen.spec.outline, self.depth_2d, a)
                for a in STRESS_AREAS},
+            "shape": o.shape, **o.kind.attrs(o, o.depth if o.dimension == 3 else self.depth_2d),
             "dimension": self.scene.dimension, "n_particles": self.scene.n_particles,
             "n_bonds": self.scene.n_bonds, "output_every": self.every,
             "specimen_stats": self.specimen.stats, "workdir": str(workdir), **self.protocol.attrs(),

@@ -9,7 +9,7 @@ _J = "J"
 #: /series/<name>
 SERIES = {
     "step": "1", "time": "s", "strain": "1", "stress": "Pa", "force_top": "N", "force_bottom": "N",
-    "displacement": "m", "lateral_strain": "1", "volumetric_strain": "1", "n_contacts": "1",
+    "displacement": "m", "cmod": "m", "lateral_strain": "1", "volumetric_strain": "1", "n_contacts": "1",
     "n_bonds_intact": "1", "n_sliding": "1", "n_broken_tension": "1", "n_broken_shear": "1",
     "coordination": "1", "W": _J, "E_n_bond": _J, "E_s_bond": _J, "E_n_contact": _J, "E_s_contact": _J,
     "E_kin_trans": _J, "E_kin_rot": _J, "dE_kin": _J, "D_friction": _J, "D_damping": _J, "D_broken": _J,
@@ -34,7 +34,7 @@ ATTRS = {
     "gauge_length": "m", "n_bonds": "1", "n_particles": "1", "output_every": "1", "plate_thickness": "m",
     "resumed_from_step": "1", "rows_dropped_disk_full": "1", "stability_limit_dt": "s",
     "stability_limit_exact": "1", "steps": "1", "stop_fraction": "1", "strain_rate": "1/s", "timestep": "s",
-    "timestep_safety": "1", "wall_time_s": "s",
+    "timestep_safety": "1", "wall_time_s": "s", "diameter": "m", "ligament_area": "m^2", "span": "m",
 }
 #: the summary (``lmpdem.summary``; nested keys joined by '.'), beyond what ATTRS names
 SUMMARY = {
@@ -48,6 +48,8 @@ SUMMARY = {
     "post_peak.rehardening": "1", "post_peak.strain_softened": "1", "post_peak.softened_over_peak_strain": "1",
     "inertial_number_max_prepeak": "1", "kinetic_elastic_ratio_at_peak": "1", "work_at_peak": _J,
     "coordination_initial": "1", "bond_coordination_specimen": "1",
+    "splitting_strength": "Pa", "force_max": "N", "flexural_strength": "Pa", "fracture_energy": "J/m^2", "fracture_energy_with_tail": "J/m^2", "separated": "1",
+    "work_of_fracture": _J, "deflection_at_peak": "m", "cmod_at_peak": "m", "tail_force_fraction": "1",
 }
 PREFIXES = {-12: "p", -9: "n", -6: "µ", -3: "m", 0: "", 3: "k", 6: "M", 9: "G", 12: "T"}
 
@@ -65,7 +67,7 @@ def shown(key: str, value: float) -> str:
     v = abs(value) if magnitude else value
     if unit == "1" and is_strain(key):
         return f"{v * 100:.4g} %"
-    if unit in (None, "1", "m^2") or not math.isfinite(v) or v == 0:
-        return f"{v:.4g}" + (f" {unit}" if unit not in (None, "1") else "")
+    if unit in (None, "1", "m^2", "1/s") or not math.isfinite(v) or v == 0:   # no "m/s" for 1e-3 /s
+        return f"{v:.4g}" + (f" {unit.removeprefix('1')}" if unit not in (None, "1") else "")
     power = min(max(3 * math.floor(math.log10(abs(v)) / 3), -12), 12)
     return f"{v / 10.0 ** power:.3g} {PREFIXES[power]}{unit.removeprefix('1')}"

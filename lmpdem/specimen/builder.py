@@ -21,6 +21,7 @@ from ..errors import ParameterError, check_range
 from ..facts import Facts
 from ..params import check, param
 from .geometry import Outline
+from .shapes import in_windows
 from .grading import GradingCurve, Recipe, measure_coeff, snap_to_classes
 from .imported import ImportedPacking, PackingSource, check_overlaps, read_packing
 from .packing import Packing, PackingSettings
@@ -65,6 +66,10 @@ class SpecimenSpec:
         if smallest < 3 * g.d_max:
             raise ParameterError(f"specimen size {smallest} m is smaller than 3 x grading.d_max = "
                                  f"{3 * g.d_max} m")
+        if not self.plates.has_grains and any(w is not None for w in o.windows().values()):
+            raise ParameterError(f"specimen.shape = {o.shape!r} is gripped by strips of its grains "
+                                 f"(specimen.strip_width): plates.model = {self.plates.model!r} has none; "
+                                 "use a plates.model with grain layers")
         if self.plates.has_grains:
             check_range("plates.thickness", self.plate_t, 0.0, 0.25 * o.height, lo_open=True, unit="m")
 
@@ -110,13 +115,16 @@ class Specimen(Facts):
 
 def roles_and_bonds(spec: SpecimenSpec, pk, radii) -> tuple[np.ndarray, np.ndarray]:
     """Each grain's role (0 specimen; 1, 2 the bottom and top plate: the grains whose centres lie
-    within the plate thickness of a face) and the bonds of packing ``pk`` (every pair within
+    within the plate thickness of a face, and within the outline's grip windows: the strips of a
+    disc, the supports and the pin of a beam) and the bonds of packing ``pk`` (every pair within
     ``bond_range``, or the file's own bonds), plate-plate pairs left out."""
-    h = pk.positions[:, spec.outline.axis]
+    o = spec.outline
+    h = pk.positions[:, o.axis]
     role = np.zeros(len(radii), dtype=np.int64)
     if spec.plates.has_grains:
-        role[h <= spec.plate_t] = 1
-        role[h >= spec.outline.height - spec.plate_t] = 2
+        grip = {end: in_windows(pk.positions[:, 0], w) for end, w in o.windows().items()}
+        role[(h <= spec.plate_t) & grip["bottom"]] = 1
+        role[(h >= o.height - spec.plate_t) & grip["top"]] = 2
     bonds = pairs_in_range(pk.positions, radii, spec.bond_range) if pk.bonds is None else pk.bonds
     return role, bonds[~((role[bonds[:, 0]] > 0) & (role[bonds[:, 1]] > 0))]
 

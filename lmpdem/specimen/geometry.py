@@ -1,4 +1,5 @@
-"""Specimen outlines: the compression prism and the tension dog-bone, in 2D and 3D.
+"""Specimen outlines: the compression prism, the tension dog-bone, the splitting disc and the
+notched bending beam, in 2D and 3D (each shape's geometry: ``shapes``).
 
 Coordinates: x across the width (0..W), y along the loading axis in 2D / z in 3D (0..H), the
 third axis across the depth (0..t) in 3D.  SI units (m).
@@ -11,34 +12,85 @@ middle D of the height h = 1.5 D (0.25 D straight at each end).  With D = 0.1 m:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..errors import ParameterError
+from ..errors import ParameterError, check_range
 from ..params import check, param
+from .shapes import SHAPES
 
-SHAPES = ("prism", "dogbone")
-ARC_RADIUS = 0.725  # of D
-NARROWING = 0.2     # of D, each side
+SHAPE_NAMES = tuple(SHAPES)
 
 
 @dataclass(frozen=True)
 class Outline:
-    """A specimen outline.  shape: "prism" (W x H [x t]) or "dogbone" (D = width, H = 1.5 D)."""
+    """A specimen outline (``shapes``: prism, dog-bone, splitting disc, notched beam).
+    shape "prism": W x H [x t]; "dogbone": D = width, H = 1.5 D; "disc": diameter D = width =
+    height; "beam": length = width, height H, with span, notch and strips below."""
 
-    shape: str = param("prism", "prism (compression) or van Vliet & van Mier's dog-bone (tension)",
-                       choices=SHAPES)
-    width: float = param(0.1, "width across x (dog-bone: D, the end width)", "m", lo=0, lo_open=True)
-    height: float = param(0.1, "height along the loading axis (dog-bone: 1.5 D)", "m", lo=0, lo_open=True)
+    shape: str = param("prism", "prism (compression), van Vliet & van Mier's dog-bone (tension), "
+                       "disc (Brazilian splitting: a cylinder along the depth in 3D) or beam "
+                       "(three-point bending)", choices=SHAPE_NAMES)
+    width: float = param(0.1, "width across x (dog-bone: D, the end width; disc: the diameter D; "
+                         "beam: its length)", "m", lo=0, lo_open=True)
+    height: float = param(0.1, "height along the loading axis (dog-bone: 1.5 D; disc: D)", "m",
+                          lo=0, lo_open=True)
     depth: float = param(0.1, "3D depth t", "m", lo=0, lo_open=True)
     dimension: int = param(2, "2 (one layer of discs) or 3 (spheres)", lo=2, hi=3)
+    span: float | None = param(None, "beam: the distance S of its two supports, centred; default "
+                               "0.75 x length", "m", lo=0, lo_open=True)
+    notch_depth: float = param(0.0, "beam: depth a of the central notch from the bottom face "
+                               "(spheres removed; 0: unnotched)", "m", lo=0)
+    notch_width: float = param(3e-3, "beam: width of the notch", "m", lo=0, lo_open=True)
+    strip_width: float | None = param(None, "disc: width b of the two loading strips (default D/12); "
+                                      "beam: of the supports and the loading pin (default H/8); "
+                                      "grains of the plates lie within it", "m", lo=0, lo_open=True)
 
     def __post_init__(self):
         check(self, "specimen")
         if self.shape == "dogbone" and not math.isclose(self.height, 1.5 * self.width, rel_tol=1e-9):
             raise ParameterError(f"specimen.height = {self.height} m: a dog-bone has height 1.5 x width "
                                  f"= {1.5 * self.width} m (geometrically similar specimens)")
+        if self.shape == "disc":
+            if not math.isclose(self.height, self.width, rel_tol=1e-9):
+                raise ParameterError(f"specimen.height = {self.height} m: a disc has height = width "
+                                     f"(its diameter, {self.width} m)")
+            check_range("specimen.strip_width", self.strip, 0.0, 0.5 * self.width, lo_open=True, unit="m")
+        self._check_beam()
+
+    def _check_beam(self) -> None:
+        beam = {"span": self.span is not None, "notch_depth": self.notch_depth > 0}
+        if self.shape != "beam":
+            if any(beam.values()):
+                raise ParameterError(f"specimen.{next(k for k, v in beam.items() if v)} is a key of "
+                                     "specimen.shape = 'beam'")
+            if self.strip_width is not None and self.shape != "disc":
+                raise ParameterError("specimen.strip_width is a key of specimen.shape 'disc' or 'beam'")
+            return
+        check_range("specimen.span", self.span_length, 0.0, self.width, lo_open=True, hi_open=True, unit="m")
+        check_range("specimen.notch_depth", self.notch_depth, 0.0, 0.5 * self.height, hi_open=True, unit="m")
+        check_range("specimen.notch_width", self.notch_width, 0.0, 0.25 * self.span_length,
+                    lo_open=True, unit="m")
+        check_range("specimen.strip_width", self.strip, 0.0, self.width - self.span_length, lo_open=True,
+                    unit="m")   # the supports stay on the beam
+
+    @property
+    def kind(self):
+        """The shape object (``shapes.SHAPES``)."""
+        return SHAPES[self.shape]
+
+    @property
+    def span_length(self) -> float:
+        """Beam: the support span S [m]."""
+        return 0.75 * self.width if self.span is None else self.span
+
+    @property
+    def strip(self) -> float:
+        """Width [m] of the loading strips (disc) or of the supports and the pin (beam)."""
+        if self.strip_width is not None:
+            return self.strip_width
+        return self.width / 12 if self.shape == "disc" else self.height / 8
 
     @property
     def axis(self) -> int:
@@ -52,17 +104,7 @@ class Outline:
     # -- profile --------------------------------------------------------------------------------
     def half_narrowing(self, h) -> np.ndarray:
         """Inset of each side from the full width at loading-axis coordinate h (0 for a prism)."""
-        h = np.asarray(h, dtype=float)
-        if self.shape == "prism":
-            return np.zeros_like(h)
-        D = self.width
-        R = ARC_RADIUS * D
-        yc = 0.5 * self.height
-        dy = np.abs(h - yc)
-        centre = R - NARROWING * D  # distance of the arc centre outside the full width
-        inside = dy < 0.5 * D
-        inset = np.sqrt(np.maximum(R**2 - np.minimum(dy, 0.5 * D) ** 2, 0.0)) - centre
-        return np.where(inside, np.maximum(inset, 0.0), 0.0)
+        return self.kind.half_narrowing(self, h)
 
     def width_at(self, h) -> np.ndarray:
         return self.width - 2 * self.half_narrowing(h)
@@ -78,16 +120,7 @@ class Outline:
 
     def measure(self) -> float:
         """Area (2D) or volume (3D) of the outline."""
-        if self.shape == "prism":
-            a = self.width * self.height
-        else:
-            D = self.width
-            R = ARC_RADIUS * D
-            c = 0.5 * D  # half-chord
-            # area of one circular segment of half-chord c and radius R
-            theta = 2 * math.asin(c / R)
-            segment = 0.5 * R**2 * (theta - math.sin(theta))
-            a = self.width * self.height - 2 * segment
+        a = self.kind.area(self)
         return a if self.dimension == 2 else a * self.depth
 
     def contains(self, x, margin=0.0) -> np.ndarray:
@@ -99,15 +132,7 @@ class Outline:
         ok &= (x[:, 0] >= m) & (x[:, 0] <= self.width - m)
         if self.dimension == 3:
             ok &= (x[:, 1] >= m) & (x[:, 1] <= self.depth - m)
-        if self.shape == "dogbone":
-            D = self.width
-            R = ARC_RADIUS * D
-            centre = R - NARROWING * D
-            yc = 0.5 * self.height
-            for cx in (-centre, self.width + centre):
-                dist = np.hypot(x[:, 0] - cx, h - yc)
-                ok &= dist >= R + m
-        return ok
+        return ok & self.kind.inside(self, x[:, 0], h, m)
 
     def region_commands(self, name: str) -> list[str]:
         """LAMMPS regions of the outline (``name`` is the whole outline, interior side)."""
@@ -117,22 +142,23 @@ class Outline:
             box = f"region {name}_box block 0 {W!r} 0 {H!r} -{big!r} {big!r} side in units box"
         else:
             box = f"region {name}_box block 0 {W!r} 0 {self.depth!r} 0 {H!r} side in units box"
-        if self.shape == "prism":
-            return [box.replace(f"region {name}_box", f"region {name}")]
-        D = W
-        R = ARC_RADIUS * D
-        centre = R - NARROWING * D
-        yc = 0.5 * H
-        cmds = [box]
-        for side, cx in (("l", -centre), ("r", W + centre)):
-            if self.dimension == 2:
-                cmds.append(f"region {name}_{side} cylinder z {cx!r} {yc!r} {R!r} -{big!r} {big!r} "
-                            "side out units box")
-            else:
-                cmds.append(f"region {name}_{side} cylinder y {cx!r} {yc!r} {R!r} -{big!r} {big!r} "
-                            "side out units box")
-        cmds.append(f"region {name} intersect 3 {name}_box {name}_l {name}_r")
-        return cmds
+        return self.kind.regions(self, name, box, big)
+
+    def packing_fields(self) -> dict:
+        """The fields that shape the packing (its cache key): the span and strips only say where
+        the apparatus grips, and a beam without a notch has no notch width."""
+        d = {k: v for k, v in asdict(self).items() if k not in ("span", "strip_width")}
+        if not self.notch_depth:
+            del d["notch_depth"], d["notch_width"]
+        return d
+
+    def mouth(self) -> tuple[float, float] | None:
+        """A notched beam's crack mouth: the x of its two edges [m] (None: no notch)."""
+        return self.kind.mouth(self)
+
+    def windows(self) -> dict:
+        """Where the plates grip: end ("bottom"/"top") -> (x_lo, x_hi) windows, or None (the face)."""
+        return self.kind.windows(self)
 
     def random_points(self, n: int, margins, rng: np.random.Generator) -> np.ndarray:
         """n uniformly random points inside the outline, each at least its margin from the edge."""

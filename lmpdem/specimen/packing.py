@@ -90,7 +90,7 @@ def cache_dir() -> Path:
 def _key(outline: Outline, diameters: np.ndarray, material: Material, settings: PackingSettings) -> str:
     h = hashlib.sha256()
     recipe = {k: v for k, v in asdict(settings).items() if k != "cache"}
-    h.update(json.dumps({"v": PACKING_VERSION, "outline": asdict(outline), "material": asdict(material),
+    h.update(json.dumps({"v": PACKING_VERSION, "outline": outline.packing_fields(), "material": asdict(material),
                          "settings": recipe}, sort_keys=True).encode())
     h.update(np.ascontiguousarray(diameters, dtype=np.float64).tobytes())
     return h.hexdigest()[:24]

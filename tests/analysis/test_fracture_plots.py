@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from lmpdem.analysis import fracture_plots
-from lmpdem.analysis.fracture import work_of_fracture
+from lmpdem.run.strengths import work_of_fracture
 from lmpdem.analysis.strain_field import strain_field
 
 

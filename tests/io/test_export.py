@@ -79,13 +79,28 @@ def test_bpm_python_deck_reproduces_api(tmp_path, scene_file, overrides):
 def test_a_uniaxial_deck_says_what_it_is_and_its_thermo_gives_the_apis_stress_and_strain(tmp_path, apparatus):
     """The header names the lmp that can load the plugin; lmp's thermo columns of stress and
     strain are the API run's series at the same steps, whichever apparatus loads the specimen."""
+    scene = ROOT / "lmpdem" / "presets" / "demo_compression_2d.toml"
+    deck_matches_api(tmp_path, scene, ["output.progress=false", "loading.final_strain=0.0006",
+                                       "loading.stop_fraction=0", f"plates.model={apparatus}"])
+
+
+SHAPES = {"disc": 'shape = "disc"\nwidth = 0.03\nheight = 0.03\nstrip_width = 0.005',
+          "beam": 'shape = "beam"\nwidth = 0.08\nheight = 0.02\nnotch_depth = 0.004\nnotch_width = 0.002'}
+
+
+@pytest.mark.parametrize("shape", list(SHAPES))
+def test_the_deck_of_a_splitting_disc_and_a_notched_beam_gives_the_apis_stress_and_strain(tmp_path, shape):
+    scene = tmp_path / f"{shape}.toml"
+    scene.write_text(f"[specimen]\n{SHAPES[shape]}\ndimension = 2\n[grading]\nd_min = 1e-3\nd50 = 1.5e-3\n"
+                     "d_max = 3e-3\nvolume_ratio = 0.85\n[plates]\nthickness = 2e-3\n[loading]\nstrain_rate = 1.0\nfinal_strain = 3e-3\n")
+    deck_matches_api(tmp_path, scene, ["output.progress=false"], breaks=True)
+
+
+def deck_matches_api(tmp_path, scene, sets, breaks=False):
     import numpy as np
 
     from lmpdem.io.export import DECK_NAME
 
-    scene = ROOT / "lmpdem" / "presets" / "demo_compression_2d.toml"
-    sets = ["output.progress=false", "loading.final_strain=0.0006", "loading.stop_fraction=0",
-            f"plates.model={apparatus}"]
     spec = scenefile.load(scene, sets)
     test = compose.uniaxial_test(spec)
     test.run(tmp_path / "api.h5")
@@ -103,3 +118,5 @@ def test_a_uniaxial_deck_says_what_it_is_and_its_thermo_gives_the_apis_stress_an
     assert at.sum() > 10 and at.sum() == keep.sum()
     np.testing.assert_allclose(table["v_lmpdem_stress_now"][at], series["stress"][keep], rtol=1e-12, atol=1e-6)
     np.testing.assert_allclose(table["v_lmpdem_strain_now"][at], series["strain"][keep], rtol=1e-12, atol=1e-18)
+    if breaks:
+        assert series["n_broken_tension"][-1] > 0, "the run breaks bonds (and lmp follows it there)"
