@@ -288,6 +288,9 @@ def export_yade(spec, script) -> tuple[Path, list[str]]:
     from .compose import uniaxial_test
     from .outputs import check_file_target
 
+    if Path(script).suffix != ".py":   # YADE runs any other name as nothing, silently, with status 0
+        raise ParameterError(f"{script}: a YADE script's name must end in .py (yade -x runs a file "
+                             f"without it as nothing, exit status 0): use {Path(script).with_suffix('.py')}")
     check_file_target(script, spec.inputs())   # before packing
     return write_yade(uniaxial_test(spec), script, spec.source, inputs=spec.inputs())
 

@@ -49,7 +49,9 @@ from .summary import summary
 ROWS_TO_BREAK = 20       # default outputs at least up to the strain that breaks the weakest bond
 # default outputs over a run: a dog-bone fails within about a thousand steps (half of the 278
 # breaks of the paper-count tension case fell within 1 000 steps, 68 % within its former
-# interval of 1 692: the run judged itself untrustworthy), a prism over many
+# interval of 1 692: the run judged itself untrustworthy), a prism over many; a splitting disc
+# or a bending beam fails by one crack, as a dog-bone (``shapes.Prism.one_crack``; at 0.03 /s the
+# 2D disc's run at compression's rows judged itself untrustworthy: 53 % of 49 breaks in one interval)
 DEFAULT_ROWS = {"compression": 400, "tension": 4000}
 
 
@@ -138,7 +140,8 @@ class UniaxialTest(Facts):
         # adaptive loading: DEFAULT_ROWS outputs at the fast rate, more where it slows down
         fast = loading.strain_rate / (loading.adaptive_rate or loading.strain_rate)
         planned = self.protocol.steps(self.timestep.dt)
-        self.every = output.every or min(max(1, int(planned * fast) // DEFAULT_ROWS[loading.mode]),
+        rows = DEFAULT_ROWS["tension" if o.kind.one_crack else loading.mode]   # a splitting disc cracks as a pull
+        self.every = output.every or min(max(1, int(planned * fast) // rows),
                                          self._every_to_break(spec.phases.materials[:-1]),
                                          self.protocol.longest_every(self.timestep.dt))
         # the stages of a cyclic program end on outputs

@@ -67,7 +67,8 @@ def shown(key: str, value: float) -> str:
     v = abs(value) if magnitude else value
     if unit == "1" and is_strain(key):
         return f"{v * 100:.4g} %"
-    if unit in (None, "1", "m^2", "1/s") or not math.isfinite(v) or v == 0:   # no "m/s" for 1e-3 /s
+    slow = unit == "1/s" and math.isfinite(v) and abs(v) < 1   # 1e-3 /s, not "1 m/s" (a speed)
+    if unit in (None, "1", "m^2") or slow or not math.isfinite(v) or v == 0:
         return f"{v:.4g}" + (f" {unit.removeprefix('1')}" if unit not in (None, "1") else "")
     power = min(max(3 * math.floor(math.log10(abs(v)) / 3), -12), 12)
     return f"{v / 10.0 ** power:.3g} {PREFIXES[power]}{unit.removeprefix('1')}"

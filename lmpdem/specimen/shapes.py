@@ -28,6 +28,9 @@ class Prism:
     """W x H (x t); the base of every shape (the box is every outline's frame)."""
 
     name = "prism"
+    #: the specimen fails by one brittle crack whatever the mode (a run outputs as densely as a
+    #: tension run: ``run.uniaxial.DEFAULT_ROWS``)
+    one_crack = False
 
     @staticmethod
     def half_narrowing(o, h) -> np.ndarray:
@@ -120,6 +123,7 @@ class DogBone(Prism):
 
 class Disc(Prism):
     name = "disc"
+    one_crack = True
 
     @staticmethod
     def half_narrowing(o, h):
@@ -159,6 +163,7 @@ class Disc(Prism):
 
 class Beam(Prism):
     name = "beam"
+    one_crack = True
 
     def area(self, o):
         return o.width * o.height - o.notch_depth * o.notch_width

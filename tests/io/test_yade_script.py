@@ -111,6 +111,11 @@ def test_cli_export_yade(tmp_path):
     assert "yade -n -x -j1 case.py" in out.stdout and "note: model.tension_break" in out.stdout
     for name in ("case.py", "case_spheres.txt", "case_bonds.txt"):
         assert (tmp_path / "y" / name).is_file()
+    # yade -x runs a script named without .py as nothing, with exit status 0
+    out = subprocess.run([sys.executable, "-m", "lmpdem.cli", "export-yade", "s.toml", "-o", "y/case2"],
+                         capture_output=True, text=True, cwd=tmp_path)
+    assert out.returncode != 0 and "must end in .py" in out.stderr and "y/case2.py" in out.stderr
+    assert not (tmp_path / "y" / "case2").exists()
 
 
 def test_read_yade_results(tmp_path):

@@ -103,3 +103,15 @@ def test_strips_are_the_grains_within_their_width_on_the_loaded_diameter(splitti
         x = sc.positions[sc.indices(role), 0]
         assert len(x) >= 2
         assert np.all(np.abs(x - D / 2) <= o.strip / 2), "within the strip b = D/12"
+
+
+def test_a_disc_outputs_as_densely_as_a_tension_run(splitting):
+    """It fails by one brittle crack: at compression's 400 rows a 0.03 /s run of the 2D scene
+    saw 53 % of its 49 breaks within one output interval (judged untrustworthy)."""
+    from lmpdem.run.uniaxial import DEFAULT_ROWS
+
+    specimen = splitting[0]
+    test = UniaxialTest(specimen, UniaxialLoading("compression", 0.5, 4e-3, 0.3), Numerics(damping=0.08),
+                        RunOutput(progress=False))
+    planned = test.protocol.steps(test.timestep.dt)
+    assert test.every <= planned // DEFAULT_ROWS["tension"] < planned // DEFAULT_ROWS["compression"]

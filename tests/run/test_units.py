@@ -79,3 +79,10 @@ def test_the_file_says_where_it_came_from_and_reads_lazily(run):
     df = r.to_dataframe()
     assert list(df.columns) == list(r.series) and len(df) == len(r.series["step"])
     assert df.attrs["units"]["stress"] == "Pa"
+
+
+def test_a_slow_rate_is_not_shown_as_a_speed():
+    """0.5 /s was printed "500 m/s" (milli per second, read as metres per second)."""
+    assert units.shown("strain_rate", 0.5) == "0.5 /s"
+    assert units.shown("strain_rate", 1e-3) == "0.001 /s"
+    assert units.shown("particle_steps_per_s", 4.11e6) == "4.11 M/s"
