@@ -73,7 +73,9 @@ def task(name: str):
 
 
 def collect() -> dict:
+    from lmpdem.analysis.fracture_plots import ligament_zones
     from lmpdem.analysis.plots import plot_all
+    from lmpdem.analysis.readers import load
     from lmpdem.run.summary import json_safe, summary
 
     runs = {}
@@ -84,6 +86,8 @@ def collect() -> dict:
         s = summary(t.path)
         runs[name] = {"what": what, "command": tasks.command(t), "file": str(t.path.relative_to(ROOT)),
                       "made_by": recorded_beside(t.path), **{k: s[k] for k in KEYS if k in s}}
+        if "fracture_energy" in s:   # a bending run: the localized zone across its ligament
+            runs[name]["zones"] = ligament_zones(load(t.path))
         if name in SHOWN:
             made = OUT / f"{name}_figures"
             plot_all(t.path, made)

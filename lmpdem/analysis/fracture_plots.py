@@ -101,34 +101,62 @@ def bending_files(path, out: Path) -> list[Path]:
     """The figures of a bending run's results file (``plots.plot_all`` draws them where the file
     has a ligament area): load-deflection, load-CMOD, and where it has two snapshots or more,
     the strain map of the last one against the least strained (cells of d_max, the largest
-    grain: a cell smaller than a grain holds too few grains for a gradient), with the width of the localized
-    zone across the ligament at its mid-height (``strain_field.zone_width`` of the horizontal
-    displacement, cells of 2 d50 moved by d50 / 2) in its title."""
+    grain: a cell smaller than a grain holds too few grains for a gradient), with the width of
+    the localized zone across the ligament (``ligament_zones``) in its title."""
     from .readers import load
-    from .strain_field import strain_field, zone_width
+    from .strain_field import strain_field
 
     rec = load(path)
     files = bending_figures(rec.series, rec.attrs["ligament_area"], out)
-    if len(rec.frames) < 2:
+    zones = ligament_zones(rec)
+    if not zones:
         return files
     ref, last = rec.reference, rec.frames[-1]
-    keep = ref.specimen
-    X, x = ref.x[keep], last.x[last.index(ref.ids[keep])]
-    d50 = 2 * float(np.median(ref.radius[keep]))
-    field = strain_field(X, x, 2 * float(ref.radius[keep].max()))
-    width = float(X[:, 0].max())
-    a, H = _notch_and_height(rec, X)
-    h = a + 0.5 * (H - a)
-    try:
-        w = zone_width(X, x, (0.35 * width, h), (0.65 * width, h), 2 * d50, 0.5 * d50)["width"]
-        zone = f"\nlocalized zone {w * 1e3:.3g} mm wide across the ligament"
-    except Exception:   # no erf fit (no crack yet): the map without the width
-        zone = "\nno localized zone across the ligament"
-    files.append(strain_map_figure(field, out, title=f"E_xx at {abs(last.strain) * 100:.3g} % strain{zone}"))
+    X, x = _positions(ref, last)
+    field = strain_field(X, x, 2 * float(ref.radius[ref.specimen].max()))
+    w = zones[-1]["width"]
+    zone = "no localized zone across the ligament" if w is None else \
+        f"localized zone {w * 1e3:.3g} mm wide across the ligament"
+    files.append(strain_map_figure(field, out, title=f"E_xx at {abs(last.strain) * 100:.3g} % strain\n{zone}"))
     return files
 
 
-def _notch_and_height(rec, X) -> tuple[float, float]:
-    """The notch depth and the height [m] of the beam of record ``rec`` (its scene's keys)."""
+def ligament_zones(rec) -> list[dict]:
+    """The width of the localized zone across the ligament at each snapshot after the least
+    strained one of a bending run's record (``readers.load``): ``strain_field.zone_width`` of
+    the grains' horizontal displacement along the horizontal line at the ligament's mid-height
+    over the middle 30 % of the length, in cells of 2 d50 moved by d50 / 2 (d50: the median
+    grain diameter); per frame its strain, the pin's deflection [m] and, where the profile is a
+    jump (``localization_width``'s ``localized``), the ``width`` [m] and the crack's ``x`` [m]
+    (None before a crack crosses the line)."""
+    from .strain_field import zone_width
+
+    if len(rec.frames) < 2:
+        return []
+    ref = rec.reference
+    d50 = 2 * float(np.median(ref.radius[ref.specimen]))
+    length = float(ref.x[:, 0].max())
     sp = rec.attrs.get("scene", {}).get("specimen", {}) if isinstance(rec.attrs.get("scene"), dict) else {}
-    return float(sp.get("notch_depth", 0.0)), float(sp.get("height", X[:, 1].max()))
+    a, H = float(sp.get("notch_depth", 0.0)), float(sp.get("height", ref.x[:, 1].max()))
+    h = a + 0.5 * (H - a)
+    out = []
+    for fr in rec.frames:
+        if fr is ref:
+            continue
+        X, x = _positions(ref, fr)
+        row = {"strain": float(fr.strain), "deflection": float(abs(fr.strain) * rec.attrs["gauge_length"]),
+               "width": None, "x": None, "localized": False}
+        try:
+            fit = zone_width(X, x, (0.35 * length, h), (0.65 * length, h), 2 * d50, 0.5 * d50)
+        except Exception:   # no erf fit
+            fit = None
+        if fit is not None and fit["localized"]:   # a jump: a crack across the line
+            row.update(width=float(fit["width"]), x=0.35 * length + float(fit["x0"]), localized=True)
+        out.append(row)
+    return out
+
+
+def _positions(ref, frame):
+    """The specimen grains' positions in ``ref`` and, row for row, in ``frame``."""
+    keep = ref.specimen
+    return ref.x[keep], frame.x[frame.index(ref.ids[keep])]

@@ -12,10 +12,10 @@ L, H, S = 0.15, 0.03, 0.12
 GRADING = GradingCurve(1e-3, 1.5e-3, 3e-3)
 
 
-def run(tmp, outline, final_strain=4e-3, stop=0.3, rate=1.0):
+def run(tmp, outline, final_strain=4e-3, stop=0.3, rate=1.0, snapshots=()):
     specimen = build_specimen(SpecimenSpec(outline, GRADING, plates=Plates("grains", 1.5e-3)))
     test = UniaxialTest(specimen, UniaxialLoading("compression", rate, final_strain, stop), Numerics(damping=0.08),
-                        RunOutput(progress=False))
+                        RunOutput(progress=False, snapshots=snapshots))
     path = tmp / f"{outline.shape}.h5"
     return specimen, test.run(path), read_results(path)
 
@@ -46,7 +46,7 @@ def test_an_unnotched_beam_is_as_stiff_as_timoshenko_says(tmp_path):
 @pytest.fixture(scope="module")
 def notched(tmp_path_factory):
     outline = Outline("beam", L, H, span=S, notch_depth=0.2 * H, notch_width=2e-3)
-    return run(tmp_path_factory.mktemp("notched"), outline, final_strain=0.05, stop=0.05)
+    return run(tmp_path_factory.mktemp("notched"), outline, final_strain=0.05, stop=0.05, snapshots=(0.0, 0.003))
 
 
 def test_a_notched_beam_separates_and_its_fracture_energy_is_the_work_over_the_ligament(notched):
@@ -72,3 +72,12 @@ def test_the_crack_mouth_opens_as_the_beam_softens(notched):
     assert cmod[-1] > 3 * cmod[ip], "the crack opens after the peak"
     b = r.breaks
     assert len(b) and np.median(np.abs(b["x"] - L / 2)) < 0.1 * L, "the crack runs up from the notch"
+
+
+def test_the_localized_zone_crosses_the_ligament_above_the_notch(notched):
+    from lmpdem.analysis.fracture_plots import ligament_zones
+    from lmpdem.analysis.readers import load
+
+    zones = ligament_zones(load(notched[1]["file"]))
+    assert len(zones) == 1 and zones[0]["localized"], zones
+    assert abs(zones[0]["x"] - L / 2) < 0.1 * L and 0 < zones[0]["width"] < H
