@@ -36,7 +36,13 @@ CASES = {
                             "compression, C = 280 MPa (as bench/validation.json's compression_2d_grains_r1e-1)"),
     "tension_2d_C280": ("tension_2d.toml", ["loading.strain_rate=0.01", "material.cohesion=280e6"],
                         "tension, C = 280 MPa (as bench/validation.json's tension_2d_grains_r1e-2)"),
-    "cyclic_quick": ("cyclic_compression_quick.toml", [], "cyclic compression of a small prism to strain targets"),
+    # the friction angle raises f_c through the shear criterion and the contacts of broken bonds
+    "splitting_2d_mu45": ("splitting_2d.toml", ["material.friction_deg=45"], "mu = 45 deg"),
+    "compression_2d_mu45": ("compression_2d.toml", ["loading.strain_rate=0.1", "material.friction_deg=45"],
+                            "compression, mu = 45 deg"),
+    "tension_2d_mu45": ("tension_2d.toml", ["loading.strain_rate=0.01", "material.friction_deg=45"],
+                        "tension, mu = 45 deg"),
+    "cyclic_quick": ("cyclic_compression_quick.toml", [], "cyclic compression of a 60 mm prism to strain targets"),
     # beside YADE (``yade_side_by_side``): a small disc the exported script runs in a minute
     "splitting_small": ("splitting_2d.toml", ["specimen.width=0.04", "specimen.height=0.04", "grading.d50=0.0015",
                                               "grading.d_max=0.003", "grading.volume_ratio=0.85",
@@ -46,6 +52,7 @@ YADE_STRAINS = (2e-4, 5e-4, 1e-3)   # the elastic branch, before the first break
 # the direct tension of the same material and conventions (2D area convention, depth d50, the
 # dog-bone's neck): bench/validation.json's three seeds
 TENSION = ("bench/validation.json", "tension_2d_grains_r1e-2")
+CONCRETE_F_C_OVER_F_T = 10.0   # about concrete's (the paper's experiments: 43 / 4.5 MPa)
 # published values for normal concrete that docs/tests.md sets beside ours (issue 27's list)
 PUBLISHED = {
     "f_sp_over_f_t": {"range": [1.0, 1.1], "source": "splitting over direct tensile strength of normal "
@@ -57,7 +64,7 @@ PUBLISHED = {
 KEYS = ("status_line", "n_particles", "n_bonds", "steps", "wall_time_s", "peak_stress", "strain_at_peak",
         "splitting_strength", "force_max", "fracture_energy", "fracture_energy_with_tail", "separated",
         "tail_force_fraction", "deflection_at_peak", "cmod_at_peak", "flexural_strength", "energy_balance_error",
-        "young_modulus", "poisson_ratio", "volumetric_strain_at_peak", "cycle_peak_strain", "cycle_peak_stress",
+        "n_broken_tension", "n_broken_shear", "young_modulus", "poisson_ratio", "volumetric_strain_at_peak", "cycle_peak_strain", "cycle_peak_stress",
         "cycle_unloading_modulus", "cycle_damage", "cycle_plastic_strain", "cycle_unloading_fit")
 # figure of `lmpdem plot` -> the name docs/tests.md shows it under, per case
 SHOWN = {"splitting_2d": {"cracks_1.png": "splitting_2d_cracks.png", "stress_strain.png": "splitting_2d_curve.png"},
@@ -110,9 +117,10 @@ def _ratios(runs: dict) -> dict:
             "f_c": spreads["compression_2d_grains_r1e-1"]["peak_stress"]["values"][0],
             "f_sp": runs.get("splitting_2d", {}).get("splitting_strength")}
     sets = {"C140": base}
-    if all(k in runs for k in ("splitting_2d_C280", "compression_2d_C280", "tension_2d_C280")):
-        sets["C280"] = {"f_t": runs["tension_2d_C280"]["peak_stress"], "f_c": runs["compression_2d_C280"]["peak_stress"],
-                        "f_sp": runs["splitting_2d_C280"]["splitting_strength"]}
+    for tag in ("C280", "mu45"):
+        if all(f"{k}_2d_{tag}" in runs for k in ("splitting", "compression", "tension")):
+            sets[tag] = {"f_t": runs[f"tension_2d_{tag}"]["peak_stress"], "f_c": runs[f"compression_2d_{tag}"]["peak_stress"],
+                         "f_sp": runs[f"splitting_2d_{tag}"]["splitting_strength"]}
     out = {}
     for name, v in sets.items():
         if v["f_sp"] is None:
@@ -120,22 +128,26 @@ def _ratios(runs: dict) -> dict:
         line = 1.0 / (1.0 / v["f_t"] + 3.0 / v["f_c"])
         out[name] = {**v, "f_c_over_f_t": v["f_c"] / v["f_t"], "f_sp_over_f_t": v["f_sp"] / v["f_t"],
                      "f_sp_mohr_coulomb": line, "f_sp_mohr_coulomb_over_f_t": line / v["f_t"]}
+    per_run = {name: r["splitting_strength"] / base["f_t"] for name, r in runs.items()
+               if "splitting_strength" in r and name.startswith("splitting_2d")}
+    concrete = CONCRETE_F_C_OVER_F_T
     return {"tension": {"run": TENSION[1], "file": TENSION[0], "compression_run": "compression_2d_grains_r1e-1"},
-            "strength_ratios": out}
+            "strength_ratios": out, "f_sp_over_f_t": per_run,
+            "mohr_coulomb_line_for_concrete": {"f_c_over_f_t": concrete, "f_sp_over_f_t": 1.0 / (1.0 + 3.0 / concrete)}}
 
 
 def yade_side_by_side() -> dict:
     """The exported YADE script of case splitting_small run by YADE on one core beside its
-    lmpdem run: the stress at ``YADE_STRAINS`` and the first peak of each (YADE's script stops
-    at its stop rule; after the first breaks the codes part: export-yade's note on
-    model.tension_break)."""
+    lmpdem run: the stress at ``YADE_STRAINS`` (the elastic branch) and the strain and stress at
+    the output before the first bond breaks in each (YADE's intact-bond count, lmpdem's break
+    log).  After the first breaks the codes part (export-yade's note on model.tension_break),
+    and YADE's plate force, read at single steps, swings to twice the stress of the branch."""
     import subprocess
 
     import numpy as np
 
     from lmpdem.io.yade_script import read_yade_series
     from lmpdem.run.reader import read
-    from lmpdem.run.summary import first_peak
 
     t = task("splitting_small")
     script, csv = OUT / "yade" / "splitting_small.py", OUT / "yade" / "splitting_small.csv"
@@ -145,19 +157,20 @@ def yade_side_by_side() -> dict:
                     *sets], cwd=ROOT, check=True, capture_output=True)
     subprocess.run(["yade", "-n", "-x", "-j1", str(script), str(csv)], cwd=ROOT, check=True, capture_output=True,
                    env={**os.environ, "OMP_NUM_THREADS": "1"})
-    y, a = read_yade_series(csv), read(t.path).series
-    ys, yi, ai = y["series"], first_peak(y["series"]["stress"]), first_peak(a["stress"])
+    ys, r = read_yade_series(csv)["series"], read(t.path)
+    a = r.series
+    yi = int(np.argmax(ys["intact_bonds"] < ys["intact_bonds"][0])) - 1   # the output before the first break
+    ai = int(np.searchsorted(a["step"], r.breaks["step"].min())) - 1
 
     def at(s, e):
         return float(np.interp(e, -s["strain"], -s["stress"]))
 
     return {"command": f"yade -n -x -j1 {script.relative_to(ROOT)} {csv.relative_to(ROOT)}",
             "export": f"lmpdem export-yade inputs/{scene} -o {script.relative_to(ROOT)} {' '.join(sets)}",
-            "yade": y["yade"], "strains": list(YADE_STRAINS),
+            "yade": read_yade_series(csv)["yade"], "strains": list(YADE_STRAINS),
             "stress_yade": [at(ys, e) for e in YADE_STRAINS], "stress_lmpdem": [at(a, e) for e in YADE_STRAINS],
-            "first_peak_yade": float(abs(ys["stress"][yi])), "first_peak_lmpdem": float(abs(a["stress"][ai])),
-            "strain_at_first_peak_yade": float(abs(ys["strain"][yi])),
-            "strain_at_first_peak_lmpdem": float(abs(a["strain"][ai]))}
+            "before_first_break_yade": {"strain": float(abs(ys["strain"][yi])), "stress": float(abs(ys["stress"][yi]))},
+            "before_first_break_lmpdem": {"strain": float(abs(a["strain"][ai])), "stress": float(abs(a["stress"][ai]))}}
 
 
 def main(argv=None) -> None:
