@@ -6,7 +6,9 @@
 #include "atom.h"
 #include "domain.h"
 #include "error.h"
+#include "input.h"
 #include "update.h"
+#include "variable.h"
 
 #include <cmath>
 #include <cstring>
@@ -17,15 +19,19 @@ using namespace FixConst;
 FixLmpdemPlaten::FixLmpdemPlaten(LAMMPS *_lmp, int narg, char **arg) :
     Fix(_lmp, narg, arg), mu(0.0), idx_ref(-1), idx_shear(-1), refset(false), work(0.0), disp(0.0),
     fprev(0.0), fnow(0.0), slip(0.0), lateral{0.0, 0.0, 0.0}, energy_local(0.0),
-    shear_energy_local(0.0), touching_local(0.0)
+    shear_energy_local(0.0), touching_local(0.0), servo(false), sigma(0.0), gain(0.0), vmax(0.0),
+    ivar(-1), ktouch(0.0), target(0.0)
 {
   const int ntypes = atom->ntypes;
-  const bool friction = narg == 9 + 2 * ntypes && strcmp(arg[7 + ntypes], "friction") == 0;
-  if (narg != 7 + ntypes && !friction)
+  const int base = 7 + ntypes;
+  const bool friction = narg >= base + 2 + ntypes && strcmp(arg[base], "friction") == 0;
+  const int after = friction ? base + 2 + ntypes : base;
+  const bool servoed = narg == after + 5 && strcmp(arg[after], "servo") == 0;
+  if (narg != after && !servoed)
     error->all(FLERR,
                "Illegal fix lmpdem/platen command: fix ID group lmpdem/platen x|y|z lower|upper "
-               "position velocity Ec_1 ... Ec_{} [friction mu nu_1 ... nu_{}] (one modulus and "
-               "one K_s/K_n per atom type)",
+               "position velocity Ec_1 ... Ec_{} [friction mu nu_1 ... nu_{}] [servo sigma "
+               "v_area gain vmax] (one modulus and one K_s/K_n per atom type)",
                ntypes, ntypes);
   if (strcmp(arg[3], "x") == 0)
     dim = 0;
@@ -58,16 +64,17 @@ FixLmpdemPlaten::FixLmpdemPlaten(LAMMPS *_lmp, int narg, char **arg) :
       if (nu[t] < 0.0) error->all(FLERR, "fix lmpdem/platen: nu of type {} must be >= 0", t);
     }
   }
+  if (servoed) servo_args(5, arg + after);
   if (!atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR, "fix lmpdem/platen requires finite-size particles (sphere, bpm/sphere)");
   if (mu > 0.0 && (!atom->omega_flag || !atom->torque_flag))
     error->all(FLERR, "fix lmpdem/platen friction requires spins and torques (sphere, bpm/sphere)");
   scalar_flag = 1;
   vector_flag = 1;
-  size_vector = 11;
+  size_vector = 12;
   extscalar = 1;
   extvector = -1;
-  extlist = new int[11]{1, 1, 0, 0, 1, 1, 1, 1, 1, 1, 1};
+  extlist = new int[12]{1, 1, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1};
   global_freq = 1;
   restart_global = 1;
   ref_name = std::string("lmpdem_platen_") + id;
@@ -108,6 +115,60 @@ void FixLmpdemPlaten::init()
     idx_shear = atom->find_custom(shear_name.c_str(), flag, cols);
     if (idx_shear < 0) error->all(FLERR, "fix lmpdem/platen {}: tangential forces are missing", id);
   }
+  if (servo) {
+    ivar = input->variable->find(area_name.c_str());
+    if (ivar < 0) error->all(FLERR, "fix lmpdem/platen {}: variable {} does not exist", id, area_name);
+    if (!input->variable->equalstyle(ivar))
+      error->all(FLERR, "fix lmpdem/platen {}: variable {} is not equal-style", id, area_name);
+  }
+}
+
+// `servo SIGMA v_AREA GAIN VMAX` (constructor and fix_modify) or `velocity V` (fix_modify):
+// returns the arguments used
+int FixLmpdemPlaten::servo_args(int narg, char **arg)
+{
+  if (narg >= 2 && strcmp(arg[0], "velocity") == 0) {
+    vel = utils::numeric(FLERR, arg[1], false, lmp);
+    servo = false;
+    target = 0.0;
+    return 2;
+  }
+  if (narg < 5 || strcmp(arg[0], "servo") != 0) return 0;
+  sigma = utils::numeric(FLERR, arg[1], false, lmp);
+  if (strncmp(arg[2], "v_", 2) != 0)
+    error->all(FLERR, "fix lmpdem/platen servo: the area must be an equal-style variable v_name");
+  area_name = arg[2] + 2;
+  gain = utils::numeric(FLERR, arg[3], false, lmp);
+  vmax = utils::numeric(FLERR, arg[4], false, lmp);
+  if (!(sigma >= 0.0)) error->all(FLERR, "fix lmpdem/platen servo: sigma must be >= 0");
+  if (!(gain > 0.0 && gain <= 1.0)) error->all(FLERR, "fix lmpdem/platen servo: gain must be in (0, 1]");
+  if (!(vmax > 0.0)) error->all(FLERR, "fix lmpdem/platen servo: vmax must be > 0");
+  servo = true;
+  ivar = -1;    // looked up at init: the variable may be defined after the fix
+  return 5;
+}
+
+int FixLmpdemPlaten::modify_param(int narg, char **arg)
+{
+  const int used = servo_args(narg, arg);
+  if (used && servo && update->whichflag) init();
+  return used;
+}
+
+// The platen's velocity this step from the force error of the last: a move of gain x error /
+// K (the step the touching grains' springs alone would need to cancel the error; the grains
+// behind are softer, so it undershoots and never oscillates), capped at vmax
+double FixLmpdemPlaten::servo_velocity()
+{
+  target = sigma * input->variable->compute_equal(ivar);
+  const double error = -side * fprev - target;    // the grains' push minus the target
+  double v;
+  if (ktouch > 0.0)
+    v = gain * error / (ktouch * update->dt);
+  else
+    v = error < 0.0 ? -vmax : 0.0;    // nothing touches: approach
+  v = v > vmax ? vmax : (v < -vmax ? -vmax : v);
+  return -side * v;    // a positive error moves the platen away from the grains
 }
 
 void FixLmpdemPlaten::apply(bool advance)
@@ -119,7 +180,8 @@ void FixLmpdemPlaten::apply(bool advance)
   const int nlocal = atom->nlocal;
   const double plane = pos0 + disp;
   // summed over ranks: axial force, then with friction dissipation and lateral force
-  double sums[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
+  // and the summed stiffness of the touching grains (the servo's)
+  double sums[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   double e = 0.0, n = 0.0;
   shear_energy_local = 0.0;
   for (int i = 0; i < nlocal; i++) {
@@ -137,10 +199,15 @@ void FixLmpdemPlaten::apply(bool advance)
     sums[0] += side * fn;
     e += 0.5 * fn * delta;
     n += 1.0;
+    sums[5] += k;
     if (mu > 0.0) sums[1] += shear(i, k, fn, geometric, advance, sums + 2);
   }
-  double all[5];
-  MPI_Allreduce(sums, all, mu > 0.0 ? 5 : 1, MPI_DOUBLE, MPI_SUM, world);
+  double all[6];
+  if (servo) {
+    MPI_Allreduce(sums, all, 6, MPI_DOUBLE, MPI_SUM, world);
+    ktouch = all[5];
+  } else
+    MPI_Allreduce(sums, all, mu > 0.0 ? 5 : 1, MPI_DOUBLE, MPI_SUM, world);
   fnow = -all[0];    // force of the grains on the platen
   if (mu > 0.0) {
     slip += all[1];
@@ -211,11 +278,13 @@ void FixLmpdemPlaten::setup(int)
   }
   apply(false);    // the setup call reproduces the last step's forces: no shear increment
   fprev = fnow;
+  if (servo) target = sigma * input->variable->compute_equal(ivar);
 }
 
 void FixLmpdemPlaten::post_force(int)
 {
   // the plane moves first: the positions of this step are those after the drift
+  if (servo) vel = servo_velocity();
   const double du = vel * update->dt;
   disp += du;
   apply(true);
@@ -246,6 +315,8 @@ double FixLmpdemPlaten::compute_vector(int n)
       return disp;
     case 7:
       return slip;
+    case 11:
+      return -side * target;
     default:
       return lateral[n - 8];
   }

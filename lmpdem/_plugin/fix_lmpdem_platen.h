@@ -1,6 +1,6 @@
 // A flat, moving platen (the steel plate of a lab test), frictionless or with Coulomb friction:
 //   fix ID group lmpdem/platen x|y|z lower|upper POSITION VELOCITY Ec_1 ... Ec_ntypes
-//       [friction MU nu_1 ... nu_ntypes]
+//       [friction MU nu_1 ... nu_ntypes] [servo SIGMA v_AREA GAIN VMAX]
 // Each grain of the group whose surface crosses the plane is pushed back with the contact law's
 // normal stiffness against a flat (R_B -> infinity): K_n = 2 E_c(type) R.  Overlaps are measured
 // from the grain's overlap when the fix first sets up (a ground face: the specimen starts
@@ -10,7 +10,13 @@
 // files) and vanishes when the grain leaves the platen.  Global vector: work done on the grains
 // (J), force on the platen along the axis (N), velocity (m/s), displacement (m), normal elastic
 // energy (J), touching grains, tangential elastic energy (J), frictional dissipation (J),
-// force of the grains on the platen along x, y, z (N; 0 along the axis).  The scalar is the work.
+// force of the grains on the platen along x, y, z (N; 0 along the axis), the servo's target force
+// in the sign of the force (N; 0 without servo).  The scalar is the work.
+// With `servo` (or `fix_modify ID servo SIGMA v_AREA GAIN VMAX`) the platen's velocity follows
+// the force error, as YADE's TriaxialStressController moves its walls: each step it moves by
+// GAIN (P - SIGMA A) / K, P the grains' push on it, A the equal-style variable AREA, K the
+// summed K_n of the grains touching it, at most VMAX dt (VMAX towards the grains while none
+// touches and the push is short).  `fix_modify ID velocity V` goes back to a constant velocity.
 #ifndef LMPDEM_FIX_PLATEN_H
 #define LMPDEM_FIX_PLATEN_H
 
@@ -33,6 +39,7 @@ class FixLmpdemPlaten : public Fix {
   double compute_scalar() override;
   double compute_vector(int) override;
   void write_restart(FILE *) override;
+  int modify_param(int, char **) override;
   void restart(char *) override;
 
  protected:
@@ -53,6 +60,14 @@ class FixLmpdemPlaten : public Fix {
   double energy_local;         // this rank's stored normal elastic energy (J)
   double shear_energy_local;   // this rank's stored tangential elastic energy (J)
   double touching_local;
+  bool servo;                  // the velocity follows the force error (servo_velocity)
+  double sigma, gain, vmax;    // target stress (Pa), gain (per step, of error / K), speed cap (m/s)
+  std::string area_name;       // equal-style variable: the platen's current area (m^2)
+  int ivar;
+  double ktouch;               // summed K_n of the touching grains at the last step (N/m)
+  double target;               // SIGMA A at the last step (N)
+  int servo_args(int narg, char **arg);
+  double servo_velocity();
   void apply(bool advance);
   double shear(int i, double kn, double fn, double delta, bool advance, double *lat);
 };
