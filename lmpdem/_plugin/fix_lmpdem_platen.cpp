@@ -20,7 +20,7 @@ FixLmpdemPlaten::FixLmpdemPlaten(LAMMPS *_lmp, int narg, char **arg) :
     Fix(_lmp, narg, arg), mu(0.0), idx_ref(-1), idx_shear(-1), refset(false), work(0.0), disp(0.0),
     fprev(0.0), fnow(0.0), slip(0.0), lateral{0.0, 0.0, 0.0}, energy_local(0.0),
     shear_energy_local(0.0), touching_local(0.0), servo(false), sigma(0.0), gain(0.0), vmax(0.0),
-    ivar(-1), ktouch(0.0), target(0.0)
+    ivar(-1), ktouch(0.0), vtouch(0.0), target(0.0), impulse(0.0)
 {
   const int ntypes = atom->ntypes;
   const int base = 7 + ntypes;
@@ -71,10 +71,10 @@ FixLmpdemPlaten::FixLmpdemPlaten(LAMMPS *_lmp, int narg, char **arg) :
     error->all(FLERR, "fix lmpdem/platen friction requires spins and torques (sphere, bpm/sphere)");
   scalar_flag = 1;
   vector_flag = 1;
-  size_vector = 12;
+  size_vector = 13;
   extscalar = 1;
   extvector = -1;
-  extlist = new int[12]{1, 1, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1};
+  extlist = new int[13]{1, 1, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1};
   global_freq = 1;
   restart_global = 1;
   ref_name = std::string("lmpdem_platen_") + id;
@@ -155,20 +155,18 @@ int FixLmpdemPlaten::modify_param(int narg, char **arg)
   return used;
 }
 
-// The platen's velocity this step from the force error of the last: a move of gain x error /
-// K (the step the touching grains' springs alone would need to cancel the error; the grains
-// behind are softer, so it undershoots and never oscillates), capped at vmax
+// The platen's velocity this step: that of the grains touching it at the last step (their
+// K_n-weighted mean: a face moving as one keeps its push) plus the correction of the last
+// step's force error, gain x error / K (the move that the touching grains' springs alone would
+// need to cancel it; the grains behind are softer, so it undershoots), capped at vmax
 double FixLmpdemPlaten::servo_velocity()
 {
   target = sigma * input->variable->compute_equal(ivar);
   const double error = -side * fprev - target;    // the grains' push minus the target
-  double v;
-  if (ktouch > 0.0)
-    v = gain * error / (ktouch * update->dt);
-  else
-    v = error < 0.0 ? -vmax : 0.0;    // nothing touches: approach
+  if (ktouch <= 0.0) return error < 0.0 ? side * vmax : 0.0;    // nothing touches: approach
+  double v = gain * error / (ktouch * update->dt);
   v = v > vmax ? vmax : (v < -vmax ? -vmax : v);
-  return -side * v;    // a positive error moves the platen away from the grains
+  return vtouch - side * v;
 }
 
 void FixLmpdemPlaten::apply(bool advance)
@@ -180,8 +178,9 @@ void FixLmpdemPlaten::apply(bool advance)
   const int nlocal = atom->nlocal;
   const double plane = pos0 + disp;
   // summed over ranks: axial force, then with friction dissipation and lateral force
-  // and the summed stiffness of the touching grains (the servo's)
-  double sums[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  // and the summed stiffness of the touching grains and their stiffness-weighted axial velocity
+  // (the servo's)
+  double sums[7] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   double e = 0.0, n = 0.0;
   shear_energy_local = 0.0;
   for (int i = 0; i < nlocal; i++) {
@@ -200,12 +199,14 @@ void FixLmpdemPlaten::apply(bool advance)
     e += 0.5 * fn * delta;
     n += 1.0;
     sums[5] += k;
+    sums[6] += k * atom->v[i][dim];
     if (mu > 0.0) sums[1] += shear(i, k, fn, geometric, advance, sums + 2);
   }
-  double all[6];
+  double all[7];
   if (servo) {
-    MPI_Allreduce(sums, all, 6, MPI_DOUBLE, MPI_SUM, world);
+    MPI_Allreduce(sums, all, 7, MPI_DOUBLE, MPI_SUM, world);
     ktouch = all[5];
+    vtouch = ktouch > 0.0 ? all[6] / ktouch : 0.0;
   } else
     MPI_Allreduce(sums, all, mu > 0.0 ? 5 : 1, MPI_DOUBLE, MPI_SUM, world);
   fnow = -all[0];    // force of the grains on the platen
@@ -289,6 +290,7 @@ void FixLmpdemPlaten::post_force(int)
   disp += du;
   apply(true);
   work -= du * 0.5 * (fprev + fnow);
+  impulse += update->dt * 0.5 * (fprev + fnow);
   fprev = fnow;
 }
 
@@ -317,6 +319,8 @@ double FixLmpdemPlaten::compute_vector(int n)
       return slip;
     case 11:
       return -side * target;
+    case 12:
+      return impulse;
     default:
       return lateral[n - 8];
   }
@@ -324,9 +328,10 @@ double FixLmpdemPlaten::compute_vector(int n)
 
 void FixLmpdemPlaten::write_restart(FILE *fp)
 {
-  // the frictional dissipation only with friction: a frictionless restart file is unchanged
-  const double list[4] = {work, disp, fprev, slip};
-  LMPDEM::write_restart_values(lmp, fp, list, mu > 0.0 ? 4 : 3);
+  // the frictional dissipation only with friction, the impulse only with servo: a frictionless
+  // restart file is unchanged
+  const double list[5] = {work, disp, fprev, slip, impulse};
+  LMPDEM::write_restart_values(lmp, fp, list, servo ? 5 : (mu > 0.0 ? 4 : 3));
 }
 
 void FixLmpdemPlaten::restart(char *buf)
@@ -335,6 +340,7 @@ void FixLmpdemPlaten::restart(char *buf)
   work = list[0];
   disp = list[1];
   fprev = list[2];
-  if (mu > 0.0) slip = list[3];
+  if (mu > 0.0 || servo) slip = list[3];
+  if (servo) impulse = list[4];
   refset = true;
 }

@@ -11,12 +11,14 @@
 // (J), force on the platen along the axis (N), velocity (m/s), displacement (m), normal elastic
 // energy (J), touching grains, tangential elastic energy (J), frictional dissipation (J),
 // force of the grains on the platen along x, y, z (N; 0 along the axis), the servo's target force
-// in the sign of the force (N; 0 without servo).  The scalar is the work.
+// in the sign of the force (N; 0 without servo), the time integral of the force (N s: its mean
+// over an interval is the difference over the time).  The scalar is the work.
 // With `servo` (or `fix_modify ID servo SIGMA v_AREA GAIN VMAX`) the platen's velocity follows
-// the force error, as YADE's TriaxialStressController moves its walls: each step it moves by
-// GAIN (P - SIGMA A) / K, P the grains' push on it, A the equal-style variable AREA, K the
-// summed K_n of the grains touching it, at most VMAX dt (VMAX towards the grains while none
-// touches and the push is short).  `fix_modify ID velocity V` goes back to a constant velocity.
+// the force error, as YADE's TriaxialStressController moves its walls: each step it moves with
+// the grains touching it (their K_n-weighted mean velocity) and by GAIN (P - SIGMA A) / K, P the
+// grains' push on it, A the equal-style variable AREA, K the summed K_n of the grains touching
+// it, that correction at most VMAX dt (VMAX towards the grains while none touches and the push
+// is short).  `fix_modify ID velocity V` goes back to a constant velocity.
 #ifndef LMPDEM_FIX_PLATEN_H
 #define LMPDEM_FIX_PLATEN_H
 
@@ -65,7 +67,9 @@ class FixLmpdemPlaten : public Fix {
   std::string area_name;       // equal-style variable: the platen's current area (m^2)
   int ivar;
   double ktouch;               // summed K_n of the touching grains at the last step (N/m)
+  double vtouch;               // their K_n-weighted mean velocity along the axis (m/s)
   double target;               // SIGMA A at the last step (N)
+  double impulse;              // time integral of the force on the platen (N s; trapezoid)
   int servo_args(int narg, char **arg);
   double servo_velocity();
   void apply(bool advance);

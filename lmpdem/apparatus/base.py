@@ -27,7 +27,9 @@ class Apparatus:
     thickness: the grains whose centres lie within this distance [m] of a face form that
     face's plate (None: d_max / 2); apparatus without grain layers ignore it.
     friction: the coefficient of friction between the plates and the specimen, refused (above 0)
-    by an apparatus whose plates have none (``frictional``)."""
+    by an apparatus whose plates have none (``frictional``).
+    confinement: the lateral pressure sigma_3 [Pa] of an apparatus that holds one
+    (``confining``), refused (above 0) by the others."""
 
     name: ClassVar[str] = ""
     #: one line: what the boundary is physically (the scene file's plates.model doc)
@@ -40,14 +42,25 @@ class Apparatus:
     adaptive: ClassVar[bool] = False
     #: the plates can have friction with the specimen (plates.friction)
     frictional: ClassVar[bool] = False
+    #: lateral platens hold a confining pressure (plates.confinement)
+    confining: ClassVar[bool] = False
 
-    def __init__(self, thickness: float | None = None, friction: float = 0.0):
+    def __init__(self, thickness: float | None = None, friction: float = 0.0, confinement: float = 0.0):
         if friction and not self.frictional:
             raise ParameterError(f"plates.friction = {friction:g} needs plates.model = "
                                  f"{' or '.join(repr(n) for n, c in _registry().items() if c.frictional)}: "
                                  f"{self.name!r} has no friction with the specimen")
+        if confinement and not self.confining:
+            raise ParameterError(f"plates.confinement = {confinement:g} Pa needs plates.model = "
+                                 f"{' or '.join(repr(n) for n, c in _registry().items() if c.confining)}: "
+                                 f"{self.name!r} has no lateral platens")
         self.thickness = thickness
         self.friction = friction
+        self.confinement = confinement
+
+    def mount(self, outline, depth_2d: float) -> None:
+        """Fit the apparatus to the specimen's ``outline`` (``depth_2d`` [m]: a 2D specimen's
+        depth) before its fixes are asked for; refuse an outline it cannot load."""
 
     def layer(self, d_max: float) -> float:
         """Thickness [m] of each plate's grain layer (0: none)."""
@@ -90,8 +103,8 @@ class Apparatus:
         return [f"fix {fid} {PLATE_ROLES[end]} lmpdem/work {dim}" for end, fid in ids.PLATE_FIXES.items()]
 
     def wall_springs(self, axis: int, height: float, positions, radii, moduli) -> tuple | None:
-        """(particle indices, stiffness [N/m]) of the platens' springs at the start, for the
-        stability limit (None: no platens)."""
+        """(particle indices, stiffness [N/m], axis of each or of all) of the platens' springs
+        at the start, for the stability limit (None: no platens)."""
         return None
 
     def work(self, engine) -> float:

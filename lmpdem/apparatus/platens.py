@@ -38,7 +38,7 @@ class Platens(Apparatus):
         h = np.asarray(positions)[:, axis]
         r = np.asarray(radii)
         touch = np.flatnonzero((h - r <= 0.0) | (h + r >= height))
-        return touch, 2.0 * np.asarray(moduli)[touch] * r[touch]
+        return touch, 2.0 * np.asarray(moduli)[touch] * r[touch], axis
 
     def energies(self, engine, damping):
         if not self.friction:

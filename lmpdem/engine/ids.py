@@ -37,6 +37,12 @@ EROT_ATOM = "lmpdem_erot_a"         # atom variable: each grain's rotational ene
 PLATE_FIXES = {"bottom": "lmpdem_plate_bottom", "top": "lmpdem_plate_top"}
 ADAPT = "lmpdem_adapt"              # fix lmpdem/adaptive; scalar: the top plate's speed
 ADAPT_VELOCITY = "lmpdem_vtop"      # variable of that speed
+# confined compression (apparatus.confined): the servo-controlled lateral platens, the
+# variables of the faces' current areas, the operation that switches the top platen's mode
+WALL_FIXES = {"left": "lmpdem_wall_left", "right": "lmpdem_wall_right",
+              "front": "lmpdem_wall_front", "back": "lmpdem_wall_back"}
+FACE_AREAS = {"x": "lmpdem_area_x", "y": "lmpdem_area_y", "axial": "lmpdem_area_axial"}
+TOP_MODE = "lmpdem_top_mode"
 
 # observables
 PEAKS = "lmpdem_peaks"              # fix lmpdem/peaks
@@ -100,9 +106,10 @@ def tally(fix_id: str) -> str:
 
 #: fix lmpdem/platen's whole vector: PLATE_VECTOR, the touching grains, the tangential elastic
 #: energy and frictional dissipation (J) of plates.friction, the grains' force on the platen
-#: along x, y, z (N; 0 along its axis)
+#: along x, y, z (N; 0 along its axis), the servo's target force (N, in the sign of the force),
+#: the time integral of the force (N s)
 PLATEN_VECTOR = Vector(PLATE_VECTOR.names + ("touching", "shear_energy", "friction", "lateral_x",
-                                             "lateral_y", "lateral_z"))
+                                             "lateral_y", "lateral_z", "target", "impulse"))
 
 
 # cyclic loading (run.protocol.Cyclic, run.reporters.StageEnd)

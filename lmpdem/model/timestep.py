@@ -74,7 +74,8 @@ def stiffness_matrix(positions, radii, pairs, kn, ks, dimension=3, ground=None):
 
     For pair (a, b) with normal n (a to b): normal energy K_n (n.(u_b-u_a))^2 / 2, tangential
     energy K_s |P(u_b-u_a) + R_a [n]x th_a + R_b [n]x th_b|^2 / 2 (contact point at the radii).
-    ground: (particle indices, stiffnesses, axis) of springs to a fixed wall along one axis."""
+    ground: (particle indices, stiffnesses, axis) of springs to fixed walls, each along its axis
+    (one for all, or one per spring)."""
     x = np.asarray(positions, dtype=float)
     r = np.asarray(radii, dtype=float)
     pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
@@ -168,9 +169,11 @@ def gershgorin_bound(positions, radii, masses, pairs, kn, ks, inertia_factor=0.4
     if ground is not None:
         idx, kg, axis = ground
         idx = np.asarray(idx, dtype=np.int64)
-        k = np.flatnonzero(local == axis)
-        if k.size:
-            np.add.at(diag[:, k[0], k[0]], idx, np.broadcast_to(np.asarray(kg, float), idx.shape))
+        kg, axes = (np.broadcast_to(np.asarray(v), idx.shape) for v in (np.asarray(kg, float), axis))
+        for a in np.unique(axes):
+            k = np.flatnonzero(local == a)
+            if k.size:
+                np.add.at(diag[:, k[0], k[0]], idx[axes == a], kg[axes == a])
     rows = s * (off + np.einsum("nij,nj->ni", np.abs(diag), s))
     return float(rows.max()) if rows.size else 0.0
 

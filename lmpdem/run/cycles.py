@@ -1,6 +1,7 @@
 """The loops of a cyclic run (``protocol.Cyclic``), read from its series.
 
-A branch is a run of rows in which the top plate moves one way (the sign of ``velocity_top``);
+A branch is a run of rows in which the top plate moves one way (the sign of ``velocity_top``;
+a confined run's rows before its ``drive`` count as its first);
 a branch after the first starts at the row where the last one turned, which a cyclic program
 records (its stages end on outputs).  Per cycle (a loading branch and the unloading after it):
 the turning point; the unloading stiffness E_unload, the slope of a least-squares line through
@@ -32,6 +33,9 @@ def branches(series: dict) -> list[np.ndarray]:
     ``velocity_top``)."""
     n = len(series["strain"])
     v = np.sign(np.asarray(series.get("velocity_top", np.ones(n)), float))
+    drive = np.asarray(series.get("drive", np.ones(n))) > 0.5
+    if drive.any():   # a confined run's top platen turns as its servo applies the pressure: no branch
+        v[~drive] = v[np.argmax(drive)]
     turns = np.flatnonzero(v[1:] * v[:-1] < 0)
     edges = [0, *turns.tolist(), n - 1]
     return [np.arange(a, b + 1) for a, b in zip(edges[:-1], edges[1:])]

@@ -34,10 +34,14 @@ from .reporters import AdaptiveRate, StageEnd, StopAtStrain, StopBelowPeak, halt
 MAX_RUN_STEPS = 2**31 - 1   # LAMMPS keeps output intervals in an int
 ADAPTIVE_EVERY = 100        # steps between two decisions of the adaptive loading
 ROWS_TO_TARGET = 100        # default outputs of a cyclic run up to its smallest strain target
+PRESSURE_SHARE = 0.25       # the confining stage's bound: this share of the drive's steps
 
 
-def protocol(loading: UniaxialLoading, gauge: Gauge) -> "Monotonic | Cyclic":
-    """The protocol ``loading`` asks for: ``Cyclic`` where it has cycle targets."""
+def protocol(loading: UniaxialLoading, gauge: Gauge, apparatus=None) -> "Monotonic | Cyclic | Confined":
+    """The protocol ``loading`` asks for: ``Cyclic`` where it has cycle targets, ``Confined`` on
+    an apparatus that holds a confining pressure (``Apparatus.confining``)."""
+    if apparatus is not None and apparatus.confining and not loading.cyclic:
+        return Confined(loading, gauge, apparatus)
     return (Cyclic if loading.cyclic else Monotonic)(loading, gauge)
 
 
@@ -267,3 +271,39 @@ class Cyclic(_Protocol):
         lo = self.loading
         keys = ("cycle_strains", "cycle_stresses", "cycle_repeats", "unload_strain", "unload_stress")
         return {**super().attrs(), "cycles": json.dumps({k: getattr(lo, k) for k in keys})}
+
+
+class Confined(Monotonic):
+    """Confined compression (``apparatus.confined``): the confining pressure sigma_3 first, on
+    every face (the apparatus' ``pressure`` operations), in a stage that ends at the first output
+    where every servo platen has settled (``EndAt`` on the apparatus' ``settled`` rule; at most
+    PRESSURE_SHARE of the drive's steps), then ``Monotonic``'s drive with the lateral platens
+    holding sigma_3.  Without confinement (0) only the drive."""
+
+    name = "confined"
+    in_yade = False
+
+    def __init__(self, loading: UniaxialLoading, gauge: Gauge, apparatus):
+        super().__init__(loading, gauge)
+        self.confinement = apparatus.confinement
+
+    def describe(self) -> str:
+        return f"confined at {self.confinement / 1e6:.4g} MPa, then {super().describe()}"
+
+    def stages(self, apparatus, dimension: int, dt: float, damping: float = 0.0, every: int = 1) -> list[Stage]:
+        drive = super().stages(apparatus, dimension, dt, damping, every)
+        if not self.confinement:
+            return drive
+        v = self.velocity
+        bound = max(int(PRESSURE_SHARE * drive[0].steps), 2 * every)
+        pressure = Stage(bound, {**apparatus.pressure(v), ids.CYCLE_HALT: EndAt(ROLES[0], apparatus.settled(v), every)},
+                         name="confinement")
+        drive[0].add[ids.CYCLE_HALT] = EndAt(ROLES[0], "0", every)   # the drive ends as Monotonic's
+        return [pressure, *drive]
+
+    def steering(self, every: int) -> list:
+        """The reporter that ends the confining stage (and what ``Monotonic`` steers)."""
+        return super().steering(every) + ([StageEnd(every)] if self.confinement else [])
+
+    def attrs(self) -> dict:
+        return {**super().attrs(), "confinement": self.confinement}

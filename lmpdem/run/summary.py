@@ -19,6 +19,7 @@ import math
 
 import numpy as np
 
+from .confinement import confined_summary
 from .cycles import branches, loops
 from .results import MODE_CODE
 from .reader import read
@@ -161,6 +162,7 @@ def summary(path) -> dict:
         "strain_rate": float(r.attrs.get("strain_rate", math.nan)),
         "final_strain": float(strain[-1]),
     })
+    out.update(confined_summary(s, r.attrs))
     if len(rows) > 1:
         out.update(loops(s, rows, E))
     steps = out["steps"]

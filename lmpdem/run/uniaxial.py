@@ -35,6 +35,7 @@ from .folder import RunFolder
 from . import prechecks
 from .judge import judge
 from .signals import handle_sigterm, restore_sigterm
+from .confinement import Confinement
 from .loading import Gauge, UniaxialLoading
 from .output import LONG_RUN, STRESS_AREAS, RunOutput
 from .provenance import provenance
@@ -122,14 +123,15 @@ class UniaxialTest(Facts):
         self.depth_2d = output.depth_2d if output.depth_2d is not None else spec.grading.d50
         self.apparatus = spec.plates.apparatus if apparatus is None else apparatus
         self.apparatus.check_grains(scene)
+        self.apparatus.mount(o, self.depth_2d)
         self.gauge = Gauge.of(o, spec.plate_t, self.depth_2d, output.stress_area, output.strain_length)
-        self.protocol = protocol(loading, self.gauge)
+        self.protocol = protocol(loading, self.gauge, self.apparatus)
         self.protocol.check(self.apparatus)
         # E_c of each grain against a platen: the phase's contact with the plate phase
         plate = spec.phases.plate_phase
         wall_e = np.array([scene.interactions(int(p), plate).E_c for p in range(len(scene.phases))])
         ground = self.apparatus.wall_springs(o.axis, o.height, scene.positions, scene.radii, wall_e[scene.phase])
-        self.timestep = resolve_timestep(scene, model, None if ground is None else (*ground, o.axis))
+        self.timestep = resolve_timestep(scene, model, ground)
         # snapshots and dumps carry the orientations (rotation analysis): integrate them
         self.model = dataclasses.replace(model, timestep=self.timestep.dt, orientation=model.orientation
                                          or bool(output.snapshots) or bool(output.dump_every))
@@ -150,6 +152,8 @@ class UniaxialTest(Facts):
                             LateralStrain(scene, o, spec.grading.d_max),
                             Interactions(), Energies(scene, self.apparatus, self.laws),
                             QuasiStatic(scene, loading.strain_rate, spec.grading.d50)]
+        if self.apparatus.confining:
+            self.observables.append(Confinement(self.apparatus))
         self.snapshot = Snapshot()
         self.reporters = [SeriesWriter(self.every), SnapshotWriter(self.every, output.snapshots,
                                                                    output.fluctuation_window)]

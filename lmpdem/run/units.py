@@ -16,6 +16,8 @@ SERIES = {
     "D_damping_yade": _J, "E_elastic": _J, "E_internal": _J, "E_wall": _J, "balance_error": "1",
     "inertial_number": "1", "kinetic_elastic_ratio": "1", "peak_stress_every_step": "Pa", "peak_step": "1",
     "first_peak_stress_every_step": "Pa", "first_peak_step": "1", "wall_time": "s", "velocity_top": "m/s",
+    "sigma_1": "Pa", "sigma_3": "Pa", "deviator": "Pa", "axial_strain_walls": "1", "lateral_strain_walls": "1",
+    "volumetric_strain_walls": "1", "drive": "1",
 }
 #: /snapshots/NNNNN/<name> (datasets and attributes)
 SNAPSHOT = {
@@ -29,7 +31,7 @@ BREAKS = {"step": "1", "time": "s", "id_a": "1", "id_b": "1", "mode": "1", "x": 
           "F_n": "N", "F_s": "N", "energy": _J}
 #: the numeric attributes of /
 ATTRS = {
-    "area": "m^2", "area_end": "m^2", "area_neck": "m^2", "complete": "1", "damping": "1", "density_scaling": "1",
+    "area": "m^2", "area_end": "m^2", "area_neck": "m^2", "complete": "1", "confinement": "Pa", "damping": "1", "density_scaling": "1",
     "depth_2d": "m", "dimension": "1", "energy_balance_error_max": "1", "error_step": "1", "final_strain": "1",
     "gauge_length": "m", "n_bonds": "1", "n_particles": "1", "output_every": "1", "plate_thickness": "m",
     "resumed_from_step": "1", "rows_dropped_disk_full": "1", "stability_limit_dt": "s",
@@ -48,6 +50,10 @@ SUMMARY = {
     "post_peak.rehardening": "1", "post_peak.strain_softened": "1", "post_peak.softened_over_peak_strain": "1",
     "inertial_number_max_prepeak": "1", "kinetic_elastic_ratio_at_peak": "1", "work_at_peak": _J,
     "coordination_initial": "1", "bond_coordination_specimen": "1",
+    "sigma_3_mean": "Pa", "sigma_3_error_max": "1", "peak_deviator": "Pa",
+    "sigma_1_at_peak": "Pa", "axial_strain_at_peak_deviator": "1", "volumetric_strain_at_peak_deviator": "1",
+    "deviator_drop": "1", "young_modulus_confined": "Pa", "poisson_ratio_confined": "1",
+    "bulk_modulus_confined": "Pa",
 }
 PREFIXES = {-12: "p", -9: "n", -6: "µ", -3: "m", 0: "", 3: "k", 6: "M", 9: "G", 12: "T"}
 

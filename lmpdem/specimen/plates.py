@@ -20,7 +20,9 @@ class Plates:
     thickness: apparatus with grain layers: the grains whose centres lie within this distance
       [m] of the bottom / top face form the plates; default d_max / 2.
     friction: mu_p between the plates and the specimen (0: smooth), for the apparatus that
-      have it (``Apparatus.frictional``); the others refuse it."""
+      have it (``Apparatus.frictional``); the others refuse it.
+    confinement: the lateral pressure sigma_3 [Pa] of the apparatus that hold one
+      (``Apparatus.confining``); the others refuse it."""
 
     model: str = param("grains", "; ".join(f"{n}: {c.description}" for n, c in APPARATUS.items()),
                        choices=PLATE_MODELS)
@@ -29,14 +31,17 @@ class Plates:
                                     lo_open=True)
     friction: float = param(0.0, "wall: Coulomb friction coefficient mu_p of the platens with the "
                             "grains (tangential stiffness nu_c K_n); 0: smooth", lo=0)
+    confinement: float = param(0.0, "confined: the lateral pressure sigma_3 the servo-controlled side "
+                               "platens hold (first on every face, then through the axial drive); "
+                               "0: unconfined", "Pa", lo=0)
 
     def __post_init__(self):
         check(self, "plates")
-        self.apparatus   # an apparatus without friction refuses plates.friction > 0
+        self.apparatus   # an apparatus without friction (confinement) refuses plates.friction (confinement) > 0
 
     @property
     def apparatus(self) -> Apparatus:
-        return APPARATUS[self.model](self.thickness, self.friction)
+        return APPARATUS[self.model](self.thickness, self.friction, self.confinement)
 
     @property
     def has_grains(self) -> bool:
