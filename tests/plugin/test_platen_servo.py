@@ -1,10 +1,11 @@
 """fix lmpdem/platen's servo mode against closed forms: one sphere held in place (not
 integrated; R = 1 mm, E_c 15 GPa: K_n = 2 E_c R = 3e7 N/m) under an upper platen that just
-touches it.  The servo moves the platen by gain x (P - sigma A) / K_n per step, at most vmax dt,
-and by vmax dt towards the grain while nothing touches: with gain 1 the push is
-min(n K_n vmax dt, sigma A) after n steps; with gain 1/2 the error halves every step.  The
-platen's work (trapezoid) is the spring's energy: W = P^2 / (2 K_n).  Tolerance 1e-12 relative
-(round-off)."""
+touches it.  The servo moves the platen with the grains it touches and by gain x (P - sigma A) /
+K_n per step, that correction at most vmax dt, and by vmax dt towards the grain while nothing
+touches: with gain 1 the push is min(n K_n vmax dt, sigma A) after n steps; with gain 1/2 the
+error halves every step; a grain moving at a constant speed keeps its push (the platen moves
+with it).  The platen's work (trapezoid) is the spring's energy: W = P^2 / (2 K_n).  Tolerance
+1e-12 relative (round-off; a speed 1e-6: a round-off error over K_n dt)."""
 import pytest
 from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR
 
@@ -62,6 +63,19 @@ def test_gain_one_half_halves_the_error_each_step(L):
         L.command("run 1")
         assert push(L) == pytest.approx(TARGET - 0.5 * TARGET * 0.5 ** (n - 1), rel=1e-12), n
     assert push(L) == pytest.approx(TARGET, rel=1e-8)
+
+
+def test_a_grain_moving_at_constant_speed_keeps_its_push(L):
+    """The grain driven towards the platen at 0.01 m/s: the first step's lag (K_n v dt) is gone
+    after the second (the platen moves at twice the speed: the grain's and the correction's),
+    then the platen moves at the grain's speed."""
+    vmax = TARGET / (KN * DT)
+    L.commands_list(setup(1.0, vmax) + ["run 5", "fix m all move linear 0 0.01 0 units box"])
+    L.command("run 1")
+    assert push(L) == pytest.approx(TARGET + KN * 0.01 * DT, rel=1e-12)
+    for speed in (0.02, 0.01, 0.01):
+        L.command("run 1")
+        assert push(L) == pytest.approx(TARGET, rel=1e-12) and vector(L)["v"] == pytest.approx(speed, rel=1e-6)
 
 
 def test_the_target_follows_the_area_variable_and_fix_modify_switches_modes(L):
