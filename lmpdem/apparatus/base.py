@@ -58,9 +58,13 @@ class Apparatus:
         self.friction = friction
         self.confinement = confinement
 
+    def check_outline(self, outline) -> None:
+        """Refuse a specimen outline this apparatus cannot load (before anything is packed)."""
+
     def mount(self, outline, depth_2d: float) -> None:
         """Fit the apparatus to the specimen's ``outline`` (``depth_2d`` [m]: a 2D specimen's
-        depth) before its fixes are asked for; refuse an outline it cannot load."""
+        depth) before its fixes are asked for."""
+        self.check_outline(outline)
 
     def layer(self, d_max: float) -> float:
         """Thickness [m] of each plate's grain layer (0: none)."""

@@ -73,10 +73,13 @@ class ConfinedPlatens(Platens):
     confining = True
     yade = Apparatus.yade   # YADE's triaxial cell is not exported: export-yade refuses it
 
-    def mount(self, outline, depth_2d):
+    def check_outline(self, outline):
         if outline.shape != "prism":
             raise ParameterError(f"plates.model = 'confined' needs specimen.shape = 'prism' (flat sides "
                                  f"for its lateral platens), got {outline.shape!r}")
+
+    def mount(self, outline, depth_2d):
+        super().mount(outline, depth_2d)
         self.outline, self.depth_2d = outline, depth_2d
 
     def faces(self) -> list[Face]:

@@ -155,6 +155,7 @@ class SceneSpec:
         if self.is_specimen:
             spec = self.specimen_spec()
             check_apparatus(self.loading(), spec.plates.apparatus)   # before anything is packed
+            spec.plates.apparatus.check_outline(spec.outline)
             if spec.source.file and not Path(spec.source.file).is_file():
                 raise ParameterError(f"import.file {spec.source.file!r} does not exist")
         else:

@@ -34,7 +34,10 @@ from .reporters import AdaptiveRate, StageEnd, StopAtStrain, StopBelowPeak, halt
 MAX_RUN_STEPS = 2**31 - 1   # LAMMPS keeps output intervals in an int
 ADAPTIVE_EVERY = 100        # steps between two decisions of the adaptive loading
 ROWS_TO_TARGET = 100        # default outputs of a cyclic run up to its smallest strain target
-PRESSURE_SHARE = 0.25       # the confining stage's bound: this share of the drive's steps
+# the confining stage's bound: the steps of this strain at the loading rate (a pressure strain
+# sigma_3 / E of 1e-4 at the servo's cap of 10x the rate takes a hundredth of it; settling at 1 /s
+# took 6 000 steps of the 10 000 this gives, on the small 2D prism)
+PRESSURE_TRAVEL = 1e-3
 
 
 def protocol(loading: UniaxialLoading, gauge: Gauge, apparatus=None) -> "Monotonic | Cyclic | Confined":
@@ -277,7 +280,7 @@ class Confined(Monotonic):
     """Confined compression (``apparatus.confined``): the confining pressure sigma_3 first, on
     every face (the apparatus' ``pressure`` operations), in a stage that ends at the first output
     where every servo platen has settled (``EndAt`` on the apparatus' ``settled`` rule; at most
-    PRESSURE_SHARE of the drive's steps), then ``Monotonic``'s drive with the lateral platens
+    the steps of PRESSURE_TRAVEL at the loading rate), then ``Monotonic``'s drive with the lateral platens
     holding sigma_3.  Without confinement (0) only the drive."""
 
     name = "confined"
@@ -295,7 +298,7 @@ class Confined(Monotonic):
         if not self.confinement:
             return drive
         v = self.velocity
-        bound = max(int(PRESSURE_SHARE * drive[0].steps), 2 * every)
+        bound = max(run_steps(PRESSURE_TRAVEL, self.loading.strain_rate, dt), 2 * every)
         pressure = Stage(bound, {**apparatus.pressure(v), ids.CYCLE_HALT: EndAt(ROLES[0], apparatus.settled(v), every)},
                          name="confinement")
         drive[0].add[ids.CYCLE_HALT] = EndAt(ROLES[0], "0", every)   # the drive ends as Monotonic's
