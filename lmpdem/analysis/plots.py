@@ -73,8 +73,10 @@ def plot_all(path, outdir, crack_strains=None) -> list[Path]:
     files += crack_maps(r, out, crack_strains)
     from .loops import loop_figure   # loops draws with this module's helpers
 
-    loops = loop_figure(path, out, sign, word)
-    return files + ([loops] if loops else [])
+    from .triaxial import confined_figure
+
+    extra = [loop_figure(path, out, sign, word), confined_figure(path, out)]
+    return files + [f for f in extra if f]
 
 
 def crack_maps(r, out: Path, strains=None) -> list[Path]:

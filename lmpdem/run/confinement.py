@@ -8,7 +8,8 @@ confining pressure is applied, 1 from the axial drive on).  ``confined_summary``
 the strains of the drive are counted from its start (the confined state), Poisson's ratio
 -d(lateral)/d(axial) and the modulus d(deviator)/d(-axial) over the drive's points whose
 deviator lies in ``summary.E_WINDOW`` of the peak deviator before it, the post-peak drop of
-the deviator (brittle: the deviator falls to the stop rule; ductile: it holds), and the bulk
+the deviator over DROP_STRAIN of axial strain past the peak, or to the end of a run that stops
+before (brittle: it falls to the stop rule; ductile: it holds a residual strength), and the bulk
 modulus of the confined state: the mean pressure over the volumetric strain where the confining
 stage ended (3D p = (sigma_1 + 2 sigma_3) / 3; 2D, a plane of discs, p = (sigma_1 + sigma_3) / 2
 over the area strain).  SI units.
@@ -21,8 +22,8 @@ import numpy as np
 
 from .observables import Observable
 
-SERIES = ("sigma_1", "sigma_3", "deviator", "axial_strain_walls", "lateral_strain_walls",
-          "volumetric_strain_walls", "drive")
+#: the post-peak drop of the deviator is read this far (axial strain) past the peak
+DROP_STRAIN = 5e-3
 
 
 class Confinement(Observable):
@@ -77,11 +78,19 @@ def confined_summary(series: dict, attrs: dict) -> dict:
            "peak_deviator": float(q[ip]), "sigma_1_at_peak": float(series["sigma_1"][drive][ip]),
            "axial_strain_at_peak_deviator": float(ax[ip]),
            "volumetric_strain_at_peak_deviator": float(vol[ip]),
-           "deviator_drop": float((q[ip] - q[-1]) / q[ip]) if q[ip] > 0 else math.nan,
+           "deviator_drop": _drop(q, ax, ip),
            **_elastic(ax, lat, q, ip)}
     if i0 > 0:
         out["bulk_modulus_confined"] = _bulk(series, i0 - 1, int(attrs.get("dimension", 3)))
     return out
+
+
+def _drop(q, ax, ip) -> float:
+    """The deviator's fall over DROP_STRAIN of axial strain past its peak (or to the end of a
+    run that stops before), over the peak."""
+    past = np.flatnonzero((np.arange(len(q)) > ip) & (ax <= ax[ip] - DROP_STRAIN))
+    j = int(past[0]) if len(past) else len(q) - 1
+    return float((q[ip] - q[j]) / q[ip]) if q[ip] > 0 else math.nan
 
 
 def _elastic(ax, lat, q, ip, window=None) -> dict:

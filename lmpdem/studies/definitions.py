@@ -62,7 +62,8 @@ class Study:
 
     ``axis``: the studied quantity and its unit (the metric panel's x axis); ``metric``: the
     summary key drawn against it; ``log``: logarithmic x axis; ``kind``: 'stress' (stress-strain
-    curves, one panel per mode) or 'energies' (the energy terms of each mode, Fig. 12)."""
+    curves, one panel per mode) or 'energies' (the energy terms of each mode, Fig. 12); ``curve``:
+    the name of the curves' stress (``metrics.curves``)."""
 
     name: str
     figure: str
@@ -74,6 +75,7 @@ class Study:
     kind: str = "stress"
     numeric: bool = True
     notes: tuple[str, ...] = ()
+    curve: str = "stress"   # what the curves panel draws against the strain (its y axis)
 
     @property
     def modes(self) -> list[str]:
@@ -239,10 +241,38 @@ def platen_friction(quick: bool) -> Study:
                              "(lmpdem study density --values 90)"))
 
 
+#: the unconfined strengths [Pa] the confinement study's sigma_3 are fractions of: the study's
+#: 2D specimens between frictionless platens (quick: 12.2 MPa, tests/apparatus/test_confined.py's
+#: uniaxial run; full: 13.06 MPa at the paper's counts, docs/validation.md, compression_2dL_wall)
+CONFINED_FC = {True: 12e6, False: 13e6}
+
+
+def confinement(quick: bool) -> Study:
+    """Confined compression (plates.model confined) over sigma_3 = 0 ... 0.5 f_c: the failure
+    envelope (peak sigma_1 against sigma_3, Mohr-Coulomb c and phi) and the post-peak drop of
+    the deviator, which shrinks from brittle to ductile.  The runs go on to 2 % strain: a
+    confined specimen peaks late, or hardens to the end."""
+    fractions = (0.0, 0.1, 0.25, 0.5) if quick else (0.0, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5)
+    scene, sets = base("compression", quick)
+    sets += ("plates.model=confined", "loading.final_strain=0.02")
+    pts = []
+    for f in fractions:
+        sigma = float(f"{f * CONFINED_FC[quick]:.6g}")
+        pts.append(Point("compression", sigma / 1e6, f"sigma_3 = {f:g} f_c ({sigma / 1e6:g} MPa)", scene,
+                         sets + (f"plates.confinement={sigma:g}",)))
+    return Study("confinement", "", "concrete's friction angle is about 30-40 deg (issue 27: the "
+                 "envelope's expected range); confinement turns the brittle failure ductile",
+                 "sigma_3 [MPa]", tuple(pts), metric="sigma_1_at_peak", curve="deviator sigma_1 - sigma_3",
+                 notes=("curves: the deviator sigma_1 - sigma_3 against the axial strain of the drive "
+                        "(from the confined state); the envelope figure NAME_envelope.png",
+                        f"f_c = {CONFINED_FC[quick] / 1e6:g} MPa: the unconfined strength between the "
+                        "same frictionless platens"))
+
+
 STUDIES = {"density": density, "contact-modulus": contact_modulus, "strain-rate": strain_rate,
            "damping": damping, "min-size": min_size, "size-effect": size_effect,
            "dimension": dimension, "phases": phases, "energies": energies,
-           "platen-friction": platen_friction}
+           "platen-friction": platen_friction, "confinement": confinement}
 
 
 def study(name: str, quick: bool = False) -> Study:

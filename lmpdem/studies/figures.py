@@ -11,7 +11,8 @@ import numpy as np
 from . import metrics
 from .definitions import Study
 
-METRIC_UNITS = {"peak_stress": ("peak stress [MPa]", 1e-6), "young_modulus": ("E [GPa]", 1e-9)}
+METRIC_UNITS = {"peak_stress": ("peak stress [MPa]", 1e-6), "young_modulus": ("E [GPa]", 1e-9),
+                "sigma_1_at_peak": ("peak sigma_1 [MPa]", 1e-6)}
 ENERGY_LABELS = {"W": "external work W", "E_elastic": "elastic", "D_friction": "plastic (friction)",
                  "D_damping": "numerical damping", "D_broken": "released by broken bonds",
                  "dE_kin": "kinetic"}
@@ -32,7 +33,7 @@ def figure(study: Study, rows: list[dict], path: Path) -> Path:
         if study.kind == "energies":
             _energies(ax, mine)
         else:
-            _curves(ax, mine, plt.get_cmap("viridis"))
+            _curves(ax, mine, plt.get_cmap("viridis"), study.curve)
         ax.set_title(f"{'A' if mode == 'compression' else 'B'}) {mode}", fontsize=10)
         ax.set_xlabel(f"{'compressive' if mode == 'compression' else 'tensile'} strain [%]")
         ax.grid(alpha=0.3)
@@ -45,7 +46,7 @@ def figure(study: Study, rows: list[dict], path: Path) -> Path:
     return path
 
 
-def _curves(ax, rows, cmap) -> None:
+def _curves(ax, rows, cmap, name: str = "stress") -> None:
     for k, r in enumerate(rows):
         color = cmap(0.9 * k / max(1, len(rows) - 1))
         for j, run in enumerate(r["runs"]):
@@ -53,7 +54,7 @@ def _curves(ax, rows, cmap) -> None:
             ax.plot(c["strain"], c["stress"], color=color, lw=1.5 if j == 0 else 0.7,
                     alpha=1.0 if j == 0 else 0.45,
                     label=f"{r['label']} ({_seeds(len(r['runs']))})" if j == 0 else None)
-    ax.set_ylabel("stress [MPa]")
+    ax.set_ylabel(f"{name} [MPa]")
     ax.set_ylim(bottom=0)
     ax.set_xlim(left=0)
     ax.legend(fontsize=7)

@@ -17,11 +17,14 @@ import numpy as np
 #: energy terms of the results file's series and the paper's names for them
 SHARES = {"elastic": "E_elastic", "plastic": "D_friction", "damping": "D_damping",
           "broken": "D_broken", "kinetic": "dE_kin"}
+#: a confined run's numbers (``run.confinement``; NaN for the others)
+CONFINED = ("sigma_1_at_peak", "peak_deviator", "deviator_drop", "sigma_3_error_max",
+            "axial_strain_at_peak_deviator", "volumetric_strain_at_peak_deviator", "poisson_ratio_confined")
 #: the per-run numbers that are averaged over seeds (summary keys and the ones made here)
 KEYS = ("young_modulus", "peak_stress", "strain_at_peak", "first_peak_stress", "ductility",
         "nonlinearity", "prepeak_fluctuation", "kinetic_max_after_peak", "n_particles", "coordination", "work_at_peak", "work_at_end",
         "work_after_peak", "wall_time_s", "energy_balance_error",
-        *(f"{k}_at_peak" for k in SHARES), *(f"{k}_at_end" for k in SHARES))
+        *(f"{k}_at_peak" for k in SHARES), *(f"{k}_at_end" for k in SHARES), *CONFINED)
 
 
 def run_metrics(path) -> dict:
@@ -43,6 +46,7 @@ def run_metrics(path) -> dict:
         if d["peak_stress"] > 0 else math.nan
     out["prepeak_fluctuation"] = float(falls.sum() / stress[ip]) if stress[ip] > 0 else math.nan
     out["coordination"] = float(s["coordination"][0])
+    out.update({k: d.get(k, math.nan) for k in CONFINED})
     W = s["W"]
     out.update(work_at_peak=float(W[ip]), work_at_end=float(W[-1]), work_after_peak=float(W[-1] - W[ip]))
     after = s["dE_kin"][ip:] / np.where(W[ip:] != 0, W[ip:], np.nan)
@@ -54,11 +58,17 @@ def run_metrics(path) -> dict:
 
 
 def curves(path) -> dict:
-    """Strain [%] and stress [MPa] magnitudes, and every energy term [J], of a results file."""
+    """Strain [%] and stress [MPa] magnitudes, and every energy term [J], of a results file (a
+    confined run's: the axial strain of its drive and the deviator)."""
     from ..run.reader import read
 
     s = read(path).series
     out = {"strain": np.abs(s["strain"]) * 100, "stress": np.abs(s["stress"]) / 1e6}
+    if "deviator" in s:   # a confined run: the deviator over the drive, from the confined state
+        drive = s["drive"] > 0.5
+        ax = s["axial_strain_walls"][drive]
+        out = {"strain": np.abs((1 + ax) / (1 + ax[0]) - 1) * 100, "stress": s["deviator"][drive] / 1e6}
+        s = {k: v[drive] for k, v in s.items()}
     for key in ("W", *SHARES.values()):
         out[key] = s[key]
     return out

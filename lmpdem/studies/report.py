@@ -41,7 +41,10 @@ QUANTITIES = (("young_modulus", "E", "GPa", 1e-9), ("peak_stress", "peak", "MPa"
 EXTRA = {"damping": (("kinetic_max_after_peak", "largest kinetic / W after the peak", "", 1.0),),
          "strain-rate": (("kinetic_max_after_peak", "largest kinetic / W after the peak", "", 1.0),),
          "dimension": (("prepeak_fluctuation", "pre-peak falls / peak", "", 1.0),),
-         "phases": (("work_after_peak", "work after the peak", "J", 1.0),)}
+         "phases": (("work_after_peak", "work after the peak", "J", 1.0),),
+         "confinement": (("sigma_1_at_peak", "peak sigma_1", "MPa", 1e-6),
+                         ("deviator_drop", "post-peak drop of the deviator", "", 1.0),
+                         ("sigma_3_error_max", "largest sigma_3 error", "", 1.0))}
 
 
 def _mean(row, key):
@@ -71,6 +74,8 @@ def findings(study: Study, rows: list[dict]) -> list[str]:
                        f"{(f[min(f)] / f[max(f)] - 1) * 100:+.0f} %")
     if study.kind == "energies":
         out += _energy_findings(rows)
+    if study.name == "confinement":
+        out += _envelope_findings(rows)
     walls = [run["wall_time_s"] for r in rows for run in r["runs"]]
     if walls:
         out.append(f"{len(walls)} runs, {sum(walls):.0f} s of run wall time in all (packing excluded), "
@@ -96,6 +101,27 @@ def _energy_findings(rows) -> list[str]:
             ratio = _mean(byw["compression"], f"work_at_{when}") / _mean(byw["tension"], f"work_at_{when}")
             out.append(f"total energy W at the {when}: compression / tension = {ratio:.1f}")
     return out
+
+
+def _envelope(rows):
+    """(sigma_3 [Pa], peak sigma_1 [Pa], deviator drop) of the complete points, and their fit."""
+    from ..analysis.envelope import mohr_coulomb
+
+    mine = [r for r in rows if r["stats"]["n"]]
+    s3 = [r["value"] * 1e6 for r in mine]
+    s1 = [_mean(r, "sigma_1_at_peak") for r in mine]
+    return s3, s1, [_mean(r, "deviator_drop") for r in mine], mohr_coulomb(s3, s1)
+
+
+def _envelope_findings(rows) -> list[str]:
+    if sum(1 for r in rows if r["stats"]["n"]) < 2:
+        return []
+    s3, _, drops, env = _envelope(rows)
+    return [f"Mohr-Coulomb fit over {env.n} points: c = {env.cohesion / 1e6:.3g} MPa, phi = "
+            f"{env.friction_deg:.1f} deg (sigma_1 = {env.intercept / 1e6:.3g} MPa + {env.slope:.3g} "
+            f"sigma_3, rms residual {env.rms / 1e6:.2g} MPa)",
+            "post-peak drop of the deviator per sigma_3: " + ", ".join(
+                f"{a / 1e6:g} MPa: {d * 100:.0f} %" for a, d in zip(s3, drops))]
 
 
 def _pm(row, key, scale=1.0, fmt=".3g") -> str:
@@ -147,5 +173,11 @@ def write(study: Study, seed1: list[Task], outdir, name: str | None = None) -> l
 
     if any(r["stats"]["n"] for r in rows):
         files.append(figure(study, rows, outdir / f"{name}.png"))
+    if study.name == "confinement" and sum(1 for r in rows if r["stats"]["n"]) >= 2:
+        from ..analysis.envelope import envelope_figure
+
+        s3, s1, drops, env = _envelope(rows)
+        files.append(envelope_figure(s3, s1, drops, env, outdir / f"{name}_envelope.png",
+                                     f"{study.name}: failure envelope"))
     return files
 
