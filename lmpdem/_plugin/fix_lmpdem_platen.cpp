@@ -328,10 +328,10 @@ double FixLmpdemPlaten::compute_vector(int n)
 
 void FixLmpdemPlaten::write_restart(FILE *fp)
 {
-  // the frictional dissipation only with friction, the impulse only with servo: a frictionless
-  // restart file is unchanged
+  // every value whatever the mode: a platen servoed in one stage only (the top one of a confined
+  // test) keeps its impulse through a restart
   const double list[5] = {work, disp, fprev, slip, impulse};
-  LMPDEM::write_restart_values(lmp, fp, list, servo ? 5 : (mu > 0.0 ? 4 : 3));
+  LMPDEM::write_restart_values(lmp, fp, list, 5);
 }
 
 void FixLmpdemPlaten::restart(char *buf)
@@ -340,7 +340,7 @@ void FixLmpdemPlaten::restart(char *buf)
   work = list[0];
   disp = list[1];
   fprev = list[2];
-  if (mu > 0.0 || servo) slip = list[3];
-  if (servo) impulse = list[4];
+  slip = list[3];
+  impulse = list[4];
   refset = true;
 }

@@ -12,9 +12,11 @@ from helpers import ROOT, small_spec, thermo
 from lmpdem import (Numerics, ParameterError, Plates, RunOutput, UniaxialLoading, UniaxialTest,
                     build_specimen, read_results)
 from lmpdem.engine.runtime import lmp_executable
+from lmpdem.engine.triggers import Periodic
 from lmpdem.io import compose, scenefile
 from lmpdem.io.export import DECK_NAME, export_deck
 from lmpdem.io.yade_script import write_yade
+from lmpdem.run.reporters import Reporter
 from lmpdem.specimen.geometry import Outline
 
 SIGMA_3 = 1e6   # about a tenth of the small prism's unconfined strength (10-11 MPa)
@@ -95,6 +97,39 @@ def test_the_confined_states_bulk_modulus_is_the_elastic_closed_form(confined, u
     assert 0.0 < nu < 0.5 and E > 1e9
     closed = E / (2.0 * (1.0 - nu))
     assert confined[0]["bulk_modulus_confined"] == pytest.approx(closed, rel=0.15)
+
+
+class Interrupt(Reporter):
+    """Ctrl-C at the first output at or past ``step``."""
+
+    def __init__(self, every, step):
+        self.trigger, self.step = Periodic(every), step
+
+    def report(self, run, row):
+        if row["step"] >= self.step:
+            raise KeyboardInterrupt
+
+
+@pytest.mark.parametrize("stop", [4500, 12000], ids=["in the confining stage", "in the drive"])
+def test_an_interrupted_run_resumes_bit_for_bit(tmp_path, stop):
+    """Checkpoints every 3 000 steps (the confining stage ends near step 6 000): a run resumed
+    from one in either stage is the uninterrupted run (the platens' modes said again, their
+    impulses and the observable's last ones restored)."""
+    out = RunOutput(progress=False, every=300, checkpoint_every=3000)
+    sp = build_specimen(small_spec(plates=Plates("confined", 2e-3, 0.0, SIGMA_3)))
+    fast = UniaxialLoading("compression", 1.0, 0.004, 0.0)
+    full = run(UniaxialTest(sp, fast, Numerics(damping=0.08), out), tmp_path / "full.h5")[1]
+    part = UniaxialTest(sp, fast, Numerics(damping=0.08), out)
+    part.add_reporter(Interrupt(out.every, stop))
+    with pytest.raises(KeyboardInterrupt):
+        part.run(tmp_path / "part.h5")
+    UniaxialTest(sp, fast, Numerics(damping=0.08), out).run(tmp_path / "part.h5", resume=True)
+    resumed = read_results(tmp_path / "part.h5")
+    assert resumed.attrs["resumed_from_step"] == 3000 * (stop // 3000)
+    assert 0 < np.argmax(full["drive"] > 0.5) and full["step"][np.argmax(full["drive"] > 0.5)] > 4500
+    for key in ("step", "stress", "strain", "sigma_1", "sigma_3", "volumetric_strain_walls", "drive", "W",
+                "E_wall", "balance_error"):
+        assert np.array_equal(full[key], resumed.series[key], equal_nan=True), key
 
 
 def test_the_exported_deck_run_by_lmp_is_the_api_run(tmp_path):
