@@ -48,3 +48,43 @@ def thermo(log):
             break
         rows.append([float(v) for v in ln.split()])
     return names, np.array(rows)
+
+
+def interrupt(every, step):
+    """A reporter that raises Ctrl-C at the first output at or past ``step`` (outputs every
+    ``every`` steps): a run cut off there, to be resumed."""
+    from lmpdem.engine.triggers import Periodic
+    from lmpdem.run.reporters import Reporter
+
+    class Interrupt(Reporter):
+        def __init__(self):
+            self.trigger = Periodic(every)
+
+        def report(self, run, row):
+            if row["step"] >= step:
+                raise KeyboardInterrupt
+
+    return Interrupt()
+
+
+def lmp_reproduces(test, scene, folder, series) -> dict:
+    """Export ``test``'s deck (scene file ``scene``) into ``folder``, run it with lmp and assert
+    that its thermo columns of stress and strain are ``series`` (the API run's) at the same
+    steps; returns the thermo table (columns by name) with ``log``, the log's path."""
+    import subprocess
+
+    import numpy as np
+
+    from lmpdem.engine.runtime import lmp_executable
+    from lmpdem.io.export import DECK_NAME, export_deck
+
+    path, _ = export_deck(test.deck(), folder, [scene])
+    subprocess.run([str(lmp_executable()), "-in", DECK_NAME, "-log", "log.lammps", "-screen", "none"],
+                   cwd=path.parent, check=True)
+    names, rows = thermo(path.parent / "log.lammps")
+    table = dict(zip(names, rows.T))
+    at, keep = np.isin(table["Step"], series["step"]), np.isin(series["step"], table["Step"])
+    assert at.sum() > 10 and at.sum() == keep.sum()
+    np.testing.assert_allclose(table["v_lmpdem_stress_now"][at], series["stress"][keep], rtol=1e-12, atol=1e-6)
+    np.testing.assert_allclose(table["v_lmpdem_strain_now"][at], series["strain"][keep], rtol=1e-12, atol=1e-18)
+    return {**table, "log": path.parent / "log.lammps"}

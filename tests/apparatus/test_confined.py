@@ -3,20 +3,15 @@ sigma_3 through the run, the confined state's bulk modulus is the elastic closed
 packing's uniaxial E and nu, the energy balance closes, the exported deck run by lmp is the API
 run, and what cannot be done is refused naming the key."""
 import re
-import subprocess
 
 import numpy as np
 import pytest
 
-from helpers import ROOT, small_spec, thermo
+from helpers import ROOT, interrupt, lmp_reproduces, small_spec
 from lmpdem import (Numerics, ParameterError, Plates, RunOutput, UniaxialLoading, UniaxialTest,
                     build_specimen, read_results)
-from lmpdem.engine.runtime import lmp_executable
-from lmpdem.engine.triggers import Periodic
 from lmpdem.io import compose, scenefile
-from lmpdem.io.export import DECK_NAME, export_deck
 from lmpdem.io.yade_script import write_yade
-from lmpdem.run.reporters import Reporter
 from lmpdem.specimen.geometry import Outline
 
 SIGMA_3 = 1e6   # about a tenth of the small prism's unconfined strength (10-11 MPa)
@@ -99,17 +94,6 @@ def test_the_confined_states_bulk_modulus_is_the_elastic_closed_form(confined, u
     assert confined[0]["bulk_modulus_confined"] == pytest.approx(closed, rel=0.15)
 
 
-class Interrupt(Reporter):
-    """Ctrl-C at the first output at or past ``step``."""
-
-    def __init__(self, every, step):
-        self.trigger, self.step = Periodic(every), step
-
-    def report(self, run, row):
-        if row["step"] >= self.step:
-            raise KeyboardInterrupt
-
-
 @pytest.mark.parametrize("stop", [4500, 12000], ids=["in the confining stage", "in the drive"])
 def test_an_interrupted_run_resumes_bit_for_bit(tmp_path, stop):
     """Checkpoints every 3 000 steps (the confining stage ends near step 6 000): a run resumed
@@ -120,7 +104,7 @@ def test_an_interrupted_run_resumes_bit_for_bit(tmp_path, stop):
     fast = UniaxialLoading("compression", 1.0, 0.004, 0.0)
     full = run(UniaxialTest(sp, fast, Numerics(damping=0.08), out), tmp_path / "full.h5")[1]
     part = UniaxialTest(sp, fast, Numerics(damping=0.08), out)
-    part.add_reporter(Interrupt(out.every, stop))
+    part.add_reporter(interrupt(out.every, stop))
     with pytest.raises(KeyboardInterrupt):
         part.run(tmp_path / "part.h5")
     UniaxialTest(sp, fast, Numerics(damping=0.08), out).run(tmp_path / "part.h5", resume=True)
@@ -142,19 +126,11 @@ def test_the_exported_deck_run_by_lmp_is_the_api_run(tmp_path):
     assert [st.name for st in test.stages] == ["confinement", "compression"]
     api = run(test, tmp_path / "api.h5")[1]
     assert 0 < np.argmax(api["drive"] > 0.5)
-    path, _ = export_deck(test.deck(), tmp_path / "lmp", [scene])
-    subprocess.run([str(lmp_executable()), "-in", DECK_NAME, "-log", "log.lammps", "-screen", "none"],
-                   cwd=path.parent, check=True)
-    names, rows = thermo(path.parent / "log.lammps")
-    table = dict(zip(names, rows.T))
-    at, keep = np.isin(table["Step"], api["step"]), np.isin(api["step"], table["Step"])
-    assert at.sum() > 10 and at.sum() == keep.sum()
+    table = lmp_reproduces(test, scene, tmp_path / "lmp", api)
     # lmp's first run (the confining stage) ended where the API's did (its last row): at its
     # rule, before its bound
-    first = int(re.search(r"Loop time of \S+ on \d+ procs for (\d+) steps", (path.parent / "log.lammps").read_text())[1])
+    first = int(re.search(r"Loop time of \S+ on \d+ procs for (\d+) steps", table["log"].read_text())[1])
     assert first == api["step"][api["drive"] < 0.5][-1] and first < test.stages[0].steps
-    np.testing.assert_allclose(table["v_lmpdem_stress_now"][at], api["stress"][keep], rtol=1e-12, atol=1e-6)
-    np.testing.assert_allclose(table["v_lmpdem_strain_now"][at], api["strain"][keep], rtol=1e-12, atol=1e-18)
 
 
 def test_bad_keys_and_what_it_cannot_load_are_refused(tmp_path):

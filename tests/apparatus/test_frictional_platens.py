@@ -3,20 +3,15 @@ bit for bit; with friction the energy balance still closes through failure, a ch
 resumes bit for bit, the exported deck run by lmp gives the API run's curve, the YADE script
 carries the friction angle, and what cannot be done is refused naming the key."""
 import math
-import subprocess
 
 import numpy as np
 import pytest
 
-from helpers import ROOT, small_spec, thermo
+from helpers import ROOT, interrupt, lmp_reproduces, small_spec
 from lmpdem import (Numerics, ParameterError, Plates, RunOutput, UniaxialLoading, UniaxialTest,
                     build_specimen, read_results)
-from lmpdem.engine.runtime import lmp_executable
-from lmpdem.engine.triggers import Periodic
 from lmpdem.io import compose, scenefile
-from lmpdem.io.export import DECK_NAME, export_deck
 from lmpdem.io.yade_script import write_yade
-from lmpdem.run.reporters import Reporter
 
 LOADING = UniaxialLoading("compression", 1.0, 0.012, 0.5)
 SMOOTH_KEYS = ("step", "strain", "stress", "W", "E_wall", "E_elastic", "D_friction", "D_damping",
@@ -71,22 +66,11 @@ def test_friction_closes_the_energy_balance_and_confines_the_ends(smooth, rough)
     assert summary["peak_stress"] > 1.2 * smooth_summary["peak_stress"]
 
 
-class Interrupt(Reporter):
-    """Ctrl-C at the first output at or past ``step``."""
-
-    def __init__(self, every, step):
-        self.trigger, self.step = Periodic(every), step
-
-    def report(self, run, row):
-        if row["step"] >= self.step:
-            raise KeyboardInterrupt
-
-
 def test_an_interrupted_run_resumes_bit_for_bit(tmp_path, rough):
     """The tangential forces (per-atom history) and the dissipation (the fix's restart record)
     come back from the checkpoint: the resumed run is the uninterrupted one."""
     part = wall_test(0.3, CHECKPOINTS)
-    part.add_reporter(Interrupt(CHECKPOINTS.every, 7500))
+    part.add_reporter(interrupt(CHECKPOINTS.every, 7500))
     with pytest.raises(KeyboardInterrupt):
         part.run(tmp_path / "part.h5")
     wall_test(0.3, CHECKPOINTS).run(tmp_path / "part.h5", resume=True)
@@ -104,15 +88,7 @@ def test_the_exported_deck_run_by_lmp_is_the_api_run(tmp_path):
     test = compose.uniaxial_test(scenefile.load(scene, sets))
     assert sum("lmpdem/platen" in c and " friction 0.3 0.2 " in c for c in test.deck().commands) == 2
     api = series(test, tmp_path / "api.h5")[1].series
-    path, _ = export_deck(test.deck(), tmp_path / "lmp", [scene])
-    subprocess.run([str(lmp_executable()), "-in", DECK_NAME, "-log", "log.lammps", "-screen", "none"],
-                   cwd=path.parent, check=True)
-    names, rows = thermo(path.parent / "log.lammps")
-    table = dict(zip(names, rows.T))
-    at, keep = np.isin(table["Step"], api["step"]), np.isin(api["step"], table["Step"])
-    assert at.sum() > 10 and at.sum() == keep.sum()
-    np.testing.assert_allclose(table["v_lmpdem_stress_now"][at], api["stress"][keep], rtol=1e-12, atol=1e-6)
-    np.testing.assert_allclose(table["v_lmpdem_strain_now"][at], api["strain"][keep], rtol=1e-12, atol=1e-18)
+    lmp_reproduces(test, scene, tmp_path / "lmp", api)
 
 
 def test_yade_boxes_carry_the_friction_angle(tmp_path):

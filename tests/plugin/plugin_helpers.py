@@ -90,6 +90,28 @@ def per_atom(L, name):
     return arr[np.argsort(tags[:nlocal])]
 
 
+#: fix lmpdem/platen's global vector in the platen tests' names (engine.ids.PLATEN_VECTOR)
+PLATEN_NAMES = ["W", "F", "v", "u", "E_n", "touching", "E_s", "D_friction", "Fx", "Fy", "Fz", "target",
+                "impulse"]
+
+
+def sphere_under_platen(r, dt, platen_args=""):
+    """The commands of one sphere (radius ``r``) at the origin just touching an upper platen
+    (fix ``top``) at y = r, with the platen's keywords ``platen_args``; time step ``dt``."""
+    return header(dim=3) + [
+        "create_atoms 1 single 0 0 0", f"set atom 1 diameter {2 * r}",
+        f"set atom 1 mass {sphere_mass(r)}", f"timestep {dt}",
+        "pair_style zero 0.003", "pair_coeff * *",
+        f"fix top all lmpdem/platen y upper {r} 0.0 {EC} {EC} {platen_args}".rstrip()]
+
+
+def platen_vector(L, fix="top"):
+    """The global vector of platen ``fix``, by PLATEN_NAMES."""
+    from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR
+
+    return {name: L.extract_fix(fix, LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR, k) for k, name in enumerate(PLATEN_NAMES)}
+
+
 def tallies(L, cid="cb"):
     from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR
     vec = np.array(L.numpy.extract_compute(cid, LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR))

@@ -6,9 +6,7 @@ sorting and restart files and vanishes when the sphere leaves.  Kinematic drive 
 spin): forces follow from the prescribed motion, tolerance 1e-9 relative (round-off)."""
 import numpy as np
 import pytest
-from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR
-
-from plugin_helpers import EC, NUC, header, new_lammps, per_atom, run_lmp, sphere_mass
+from plugin_helpers import EC, NUC, new_lammps, per_atom, platen_vector, run_lmp, sphere_under_platen
 
 R, MU, DT = 1.0e-3, 0.3, 1e-8
 KN = 2 * EC * R
@@ -16,21 +14,12 @@ KS = NUC * KN
 PRESS = 2.5e-6           # overlap: vy = 0.025 m/s for 10 000 steps
 F_N = KN * PRESS         # 75 N
 VX = 0.01                # sideways: 1e-10 m per step, K_s du = 6e-4 N
-NAMES = ["W", "F", "v", "u", "E_n", "touching", "E_s", "D_friction", "Fx", "Fy", "Fz"]
 RTOL = 1e-9
 
 
 def setup(friction=f"friction {MU} {NUC} {NUC}"):
     """The commands of a sphere just touching an upper platen at y = R (no reference overlap)."""
-    return header(dim=3) + [
-        "create_atoms 1 single 0 0 0", f"set atom 1 diameter {2 * R}",
-        f"set atom 1 mass {sphere_mass(R)}", f"timestep {DT}",
-        "pair_style zero 0.003", "pair_coeff * *",
-        f"fix top all lmpdem/platen y upper {R} 0.0 {EC} {EC} {friction}"]
-
-
-def vector(L):
-    return {name: L.extract_fix("top", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR, k) for k, name in enumerate(NAMES)}
+    return sphere_under_platen(R, DT, friction)
 
 
 @pytest.fixture
@@ -57,17 +46,17 @@ def test_sticks_below_the_coulomb_limit_and_slides_at_it(L):
     for steps in (stick // 2, stick - 100):
         L.command(f"run {steps - L.extract_global('ntimestep') + 10000}")
         u = per_atom(L, "x")[0, 0]
-        f, t, v = per_atom(L, "f")[0], per_atom(L, "torque")[0], vector(L)
+        f, t, v = per_atom(L, "f")[0], per_atom(L, "torque")[0], platen_vector(L)
         assert f[0] == pytest.approx(-KS * u, rel=RTOL) and f[1] == pytest.approx(-fn, rel=1e-12)
         assert t[2] == pytest.approx((R - 0.5 * PRESS) * KS * u, rel=RTOL) and t[0] == t[1] == 0.0
         assert v["Fx"] == pytest.approx(KS * u, rel=RTOL) and v["Fy"] == 0.0
         assert v["E_s"] == pytest.approx(0.5 * KS * u**2, rel=1e-8) and v["D_friction"] == 0.0
         assert v["E_n"] == pytest.approx(0.5 * fn**2 / KN, rel=1e-6) and v["touching"] == 1
     L.command("run 2000")
-    d0 = vector(L)["D_friction"]
+    d0 = platen_vector(L)["D_friction"]
     assert per_atom(L, "f")[0, 0] == pytest.approx(-cap, rel=1e-12)
     L.command("run 1000")
-    v = vector(L)
+    v = platen_vector(L)
     assert per_atom(L, "f")[0, 0] == pytest.approx(-cap, rel=1e-12) and v["Fx"] == pytest.approx(cap, rel=1e-12)
     assert v["D_friction"] - d0 == pytest.approx(cap * VX * DT * 1000, rel=1e-8)
     assert v["E_s"] == pytest.approx(0.5 * cap**2 / KS, rel=1e-12)
@@ -77,10 +66,10 @@ def test_sticks_below_the_coulomb_limit_and_slides_at_it(L):
 def test_leaving_the_platen_releases_the_tangential_force(L):
     press(L)
     L.commands_list([f"fix m all move linear {VX} 0 0 units box", "run 1000", "unfix m"])
-    stored = vector(L)["E_s"]
+    stored = platen_vector(L)["E_s"]
     assert stored > 0
     L.commands_list(["fix m all move linear 0 -0.025 0 units box", "run 10001"])
-    v = vector(L)
+    v = platen_vector(L)
     assert np.abs(per_atom(L, "f")).max() == 0.0 and v["touching"] == 0
     assert v["E_s"] == 0.0 and v["Fx"] == 0.0
     # no tangential motion while it leaves: the cap falling with F_n and the release dissipate

@@ -7,27 +7,17 @@ error halves every step; a grain moving at a constant speed keeps its push (the 
 with it).  The platen's work (trapezoid) is the spring's energy: W = P^2 / (2 K_n).  Tolerance
 1e-12 relative (round-off; a speed 1e-6: a round-off error over K_n dt)."""
 import pytest
-from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR
-
-from plugin_helpers import EC, header, new_lammps, per_atom, sphere_mass
+from plugin_helpers import EC, new_lammps, per_atom, platen_vector, sphere_under_platen
 
 R, DT = 1.0e-3, 1e-8
 KN = 2 * EC * R
 SIGMA, AREA = 4e6, 1e-5          # target sigma A = 40 N
 TARGET = SIGMA * AREA
-NAMES = ["W", "F", "v", "u", "E_n", "touching", "E_s", "D_friction", "Fx", "Fy", "Fz", "target"]
 
 
 def setup(gain, vmax, area="v_area"):
-    return header(dim=3) + [
-        "create_atoms 1 single 0 0 0", f"set atom 1 diameter {2 * R}",
-        f"set atom 1 mass {sphere_mass(R)}", f"timestep {DT}",
-        "pair_style zero 0.003", "pair_coeff * *", f"variable area equal {AREA}",
-        f"fix top all lmpdem/platen y upper {R} 0.0 {EC} {EC} servo {SIGMA} {area} {gain} {vmax}"]
-
-
-def vector(L):
-    return {name: L.extract_fix("top", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR, k) for k, name in enumerate(NAMES)}
+    *sphere, platen = sphere_under_platen(R, DT, f"servo {SIGMA} {area} {gain} {vmax}")
+    return sphere + [f"variable area equal {AREA}", platen]
 
 
 @pytest.fixture
@@ -47,7 +37,7 @@ def test_gain_one_approaches_at_vmax_and_lands_on_the_target(L):
     L.commands_list(setup(1.0, vmax))
     for n in range(1, 10):
         L.command("run 1")
-        v = vector(L)
+        v = platen_vector(L)
         assert push(L) == pytest.approx(min(n * KN * vmax * DT, TARGET), rel=1e-12), n
         assert v["F"] == pytest.approx(push(L), rel=1e-12) and v["target"] == pytest.approx(TARGET, rel=1e-15)
         assert v["W"] == pytest.approx(0.5 * push(L) ** 2 / KN, rel=1e-12) == v["E_n"]
@@ -75,7 +65,7 @@ def test_a_grain_moving_at_constant_speed_keeps_its_push(L):
     assert push(L) == pytest.approx(TARGET + KN * 0.01 * DT, rel=1e-12)
     for speed in (0.02, 0.01, 0.01):
         L.command("run 1")
-        assert push(L) == pytest.approx(TARGET, rel=1e-12) and vector(L)["v"] == pytest.approx(speed, rel=1e-6)
+        assert push(L) == pytest.approx(TARGET, rel=1e-12) and platen_vector(L)["v"] == pytest.approx(speed, rel=1e-6)
 
 
 def test_the_target_follows_the_area_variable_and_fix_modify_switches_modes(L):
@@ -90,12 +80,12 @@ def test_the_target_follows_the_area_variable_and_fix_modify_switches_modes(L):
         L.command("run 1")
         step = L.extract_global("ntimestep")
         assert push(L) == pytest.approx(SIGMA * AREA * (1 + 1e-3 * step), rel=1e-12)
-        assert vector(L)["target"] == pytest.approx(SIGMA * AREA * (1 + 1e-3 * step), rel=1e-15)
+        assert platen_vector(L)["target"] == pytest.approx(SIGMA * AREA * (1 + 1e-3 * step), rel=1e-15)
     before, away = push(L), 1e-3
     L.command(f"fix_modify top velocity {away}")
     L.command("run 10")
-    assert push(L) == pytest.approx(before - 10 * KN * away * DT, rel=1e-9) and vector(L)["v"] == away
-    assert vector(L)["target"] == 0.0
+    assert push(L) == pytest.approx(before - 10 * KN * away * DT, rel=1e-9) and platen_vector(L)["v"] == away
+    assert platen_vector(L)["target"] == 0.0
     L.command(f"fix_modify top servo {SIGMA} v_area 1.0 {vmax}")
     L.command("run 1")
     assert push(L) == pytest.approx(TARGET, rel=1e-12)
