@@ -219,7 +219,8 @@ def _add_study_parser(sub) -> None:
     st = sub.add_parser("study", help="run one of the paper's parametric studies (or a sweep of "
                         "one key of a scene) in parallel processes, resumable; table and figure")
     st.add_argument("name", help="density, contact-modulus, strain-rate, damping, min-size, "
-                    "size-effect, dimension, phases, energies; or a scene file with --vary")
+                    "size-effect, dimension, phases, energies, platen-friction, confinement; or a scene file "
+                    "with --vary")
     st.add_argument("-o", "--output", required=True, help="output folder (results in "
                     "OUTPUT/points/, report OUTPUT/NAME.md/.json/.png)")
     st.add_argument("--quick", action="store_true", help="the scaled-down version (minutes)")
