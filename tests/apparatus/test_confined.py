@@ -117,12 +117,12 @@ def test_an_interrupted_run_resumes_bit_for_bit(tmp_path, stop):
 
 
 def test_the_exported_deck_run_by_lmp_is_the_api_run(tmp_path):
-    """With a confining stage: lmp ends it at the step the API run does (fix halt on the same
-    rule) and gives the API's stress and strain at every output."""
-    scene = ROOT / "lmpdem" / "presets" / "demo_compression_2d.toml"
-    sets = ["output.progress=false", "loading.final_strain=0.001", "loading.stop_fraction=0",
-            "plates.model=confined", f"plates.confinement={SIGMA_3}"]
-    test = compose.uniaxial_test(scenefile.load(scene, sets))
+    """The quick scene (inputs/confined_quick.toml) with its confining stage: lmp ends the stage
+    at the step the API run does (fix halt on the same rule) and gives the API's stress and
+    strain at every output."""
+    scene = ROOT / "inputs" / "confined_quick.toml"
+    test = compose.uniaxial_test(scenefile.load(scene, ["loading.final_strain=0.001", "loading.stop_fraction=0"]))
+    assert test.apparatus.confinement == SIGMA_3
     assert [st.name for st in test.stages] == ["confinement", "compression"]
     api = run(test, tmp_path / "api.h5")[1]
     assert 0 < np.argmax(api["drive"] > 0.5)
