@@ -8,7 +8,11 @@ current area (the other platens' spans: 2D the gauge height x depth_2d).  The pr
 (``pressure``), until every servo platen has settled (``settled``), then drives the top platen at
 the loading speed (``operations``) while the lateral ones hold sigma_3.  Every platen's work and
 stored energy join the balance (``work``, ``energies``); ``stresses`` reads sigma_1, sigma_3 and
-the specimen's size from the platens' positions.  Compression only.  SI units.
+the specimen's size from the platens' positions.  At plates.confinement = 0 the lateral platens
+only give way to grains that push them (none pushes back): their positions then follow the
+specimen's widest extent (a grain thrown out at a break moves them for good), not its mean
+width, so the unconfined volumetric strain is the grains' (``LateralStrain``).  Compression
+only.  SI units.
 """
 from __future__ import annotations
 
