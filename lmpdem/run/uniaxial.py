@@ -39,7 +39,7 @@ from .confinement import Confinement
 from .loading import Gauge, UniaxialLoading
 from .output import LONG_RUN, STRESS_AREAS, RunOutput
 from .provenance import provenance
-from .observables import (Energies, Interactions, LateralStrain, PlateGauge, QuasiStatic, Snapshot,
+from .observables import (CrackMouth, Energies, Interactions, LateralStrain, PlateGauge, QuasiStatic, Snapshot,
                           StressPeaks)
 from .protocol import protocol
 from .reporters import Checkpoint, DumpWriter, ProgressBar, SeriesWriter, SnapshotWriter, ThermoLog
@@ -50,7 +50,9 @@ from .summary import summary
 ROWS_TO_BREAK = 20       # default outputs at least up to the strain that breaks the weakest bond
 # default outputs over a run: a dog-bone fails within about a thousand steps (half of the 278
 # breaks of the paper-count tension case fell within 1 000 steps, 68 % within its former
-# interval of 1 692: the run judged itself untrustworthy), a prism over many
+# interval of 1 692: the run judged itself untrustworthy), a prism over many; a splitting disc
+# or a bending beam fails by one crack, as a dog-bone (``shapes.Prism.one_crack``; at 0.03 /s the
+# 2D disc's run at compression's rows judged itself untrustworthy: 53 % of 49 breaks in one interval)
 DEFAULT_ROWS = {"compression": 400, "tension": 4000}
 
 
@@ -140,7 +142,8 @@ class UniaxialTest(Facts):
         # adaptive loading: DEFAULT_ROWS outputs at the fast rate, more where it slows down
         fast = loading.strain_rate / (loading.adaptive_rate or loading.strain_rate)
         planned = self.protocol.steps(self.timestep.dt)
-        self.every = output.every or min(max(1, int(planned * fast) // DEFAULT_ROWS[loading.mode]),
+        rows = DEFAULT_ROWS["tension" if o.kind.one_crack else loading.mode]   # a splitting disc cracks as a pull
+        self.every = output.every or min(max(1, int(planned * fast) // rows),
                                          self._every_to_break(spec.phases.materials[:-1]),
                                          self.protocol.longest_every(self.timestep.dt))
         # the stages of a cyclic program end on outputs
@@ -152,6 +155,8 @@ class UniaxialTest(Facts):
                             LateralStrain(scene, o, spec.grading.d_max),
                             Interactions(), Energies(scene, self.apparatus, self.laws),
                             QuasiStatic(scene, loading.strain_rate, spec.grading.d50)]
+        if o.mouth() is not None:
+            self.observables.append(CrackMouth(scene, o, spec.grading.d_max))
         if self.apparatus.confining:
             self.observables.append(Confinement(self.apparatus))
         self.snapshot = Snapshot()
@@ -230,7 +235,7 @@ class UniaxialTest(Facts):
         return self._deck[1]
 
     def _attrs(self, sim, workdir) -> dict:
-        m, lo = self.model, self.loading
+        m, lo, o = self.model, self.loading, self.specimen.spec.outline
         return {
             "lmpdem_version": __version__, "lammps_version": str(sim.engine.lammps_version),
             "bond_law": m.bond_law, "contact_law": m.contact_law,
@@ -244,6 +249,7 @@ class UniaxialTest(Facts):
             "stress_area": self.output.stress_area, "strain_length": self.output.strain_length,
             **{f"area_{a}": Gauge.section(self.specimen.spec.outline, self.depth_2d, a)
                for a in STRESS_AREAS},
+            "shape": o.shape, **o.kind.attrs(o, o.depth if o.dimension == 3 else self.depth_2d),
             "dimension": self.scene.dimension, "n_particles": self.scene.n_particles,
             "n_bonds": self.scene.n_bonds, "output_every": self.every,
             "specimen_stats": self.specimen.stats, "workdir": str(workdir), **self.protocol.attrs(),
