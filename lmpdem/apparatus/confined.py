@@ -185,7 +185,7 @@ class ConfinedPlatens(Platens):
         push = pushes or {fid: abs(float(v[_V.index("force")])) for fid, v in at.items()}
         top, bottom = ids.PLATE_FIXES["top"], ids.PLATE_FIXES["bottom"]
         spans = {None: o.height + u[top] - u[bottom]}
-        for a, (lo, hi) in enumerate(zip(self.faces()[::2], self.faces()[1::2])):
+        for a, (lo, hi) in enumerate(zip(self.faces()[::2], self.faces()[1::2])):   # (left, right), (front, back)
             spans[a] = {0: o.width, 1: o.depth}[a] + u[hi.fix] - u[lo.fix]
         depth = spans.get(1, self.depth_2d)
         faces = {0: spans[None] * depth, 1: spans[None] * spans[0]}
