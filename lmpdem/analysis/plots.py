@@ -78,8 +78,10 @@ def plot_all(path, outdir, crack_strains=None) -> list[Path]:
 
         files += bending_files(path, out)
 
-    loops = loop_figure(path, out, sign, word)
-    return files + ([loops] if loops else [])
+    from .triaxial import confined_figure
+
+    extra = [loop_figure(path, out, sign, word), confined_figure(path, out)]
+    return files + [f for f in extra if f]
 
 
 def crack_maps(r, out: Path, strains=None) -> list[Path]:

@@ -176,7 +176,7 @@ def plan(spec) -> dict:
     lo = spec.loading()
     peak = expected_peak_strain(lo.mode, sp.phases.materials[:-1])
     # the program knows how far its plate goes; a stop rule is expected to end it past the peak
-    strain, basis = protocol(lo, gauge).travel(STOP_OVER_PEAK[lo.mode] * peak)
+    strain, basis = protocol(lo, gauge, sp.plates.apparatus).travel(STOP_OVER_PEAK[lo.mode] * peak)
     steps = strain / (lo.strain_rate * dt) if dt > 0 else math.inf
     steps = int(round(steps)) if math.isfinite(steps) else math.inf
     wall_s = one_core_seconds(dim, n, steps)

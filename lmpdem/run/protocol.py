@@ -34,10 +34,17 @@ from .reporters import AdaptiveRate, StageEnd, StopAtStrain, StopBelowPeak, halt
 MAX_RUN_STEPS = 2**31 - 1   # LAMMPS keeps output intervals in an int
 ADAPTIVE_EVERY = 100        # steps between two decisions of the adaptive loading
 ROWS_TO_TARGET = 100        # default outputs of a cyclic run up to its smallest strain target
+# the confining stage's bound: the steps of this strain at the loading rate (a pressure strain
+# sigma_3 / E of 1e-4 at the servo's cap of 10x the rate takes a hundredth of it; settling at 1 /s
+# took 6 000 steps of the 10 000 this gives, on the small 2D prism)
+PRESSURE_TRAVEL = 1e-3
 
 
-def protocol(loading: UniaxialLoading, gauge: Gauge) -> "Monotonic | Cyclic":
-    """The protocol ``loading`` asks for: ``Cyclic`` where it has cycle targets."""
+def protocol(loading: UniaxialLoading, gauge: Gauge, apparatus=None) -> "Monotonic | Cyclic | Confined":
+    """The protocol ``loading`` asks for: ``Cyclic`` where it has cycle targets, ``Confined`` on
+    an apparatus that holds a confining pressure (``Apparatus.confining``)."""
+    if apparatus is not None and apparatus.confining and not loading.cyclic:
+        return Confined(loading, gauge, apparatus)
     return (Cyclic if loading.cyclic else Monotonic)(loading, gauge)
 
 
@@ -284,3 +291,47 @@ class Cyclic(_Protocol):
         lo = self.loading
         keys = ("cycle_strains", "cycle_stresses", "cycle_repeats", "unload_strain", "unload_stress")
         return {**super().attrs(), "cycles": json.dumps({k: getattr(lo, k) for k in keys})}
+
+
+class Confined(Monotonic):
+    """Confined compression (``apparatus.confined``): the confining pressure sigma_3 first, on
+    every face (the apparatus' ``pressure`` operations), in a stage that ends at the first output
+    where every servo platen has settled (``EndAt`` on the apparatus' ``settled`` rule; at most
+    the steps of PRESSURE_TRAVEL at the loading rate), then ``Monotonic``'s drive with the lateral platens
+    holding sigma_3.  Without confinement (0) only the drive."""
+
+    name = "confined"
+    in_yade = False
+
+    def __init__(self, loading: UniaxialLoading, gauge: Gauge, apparatus):
+        super().__init__(loading, gauge)
+        self.confinement = apparatus.confinement
+
+    def describe(self) -> str:
+        return f"confined at {self.confinement / 1e6:.4g} MPa, then {super().describe()}"
+
+    def stages(self, apparatus, dimension: int, dt: float, damping: float = 0.0, every: int = 1) -> list[Stage]:
+        drive = super().stages(apparatus, dimension, dt, damping, every)
+        if not self.confinement:
+            return drive
+        v = self.velocity
+        bound = max(run_steps(PRESSURE_TRAVEL, self.loading.strain_rate, dt), 2 * every)
+        pressure = Stage(bound, {**apparatus.pressure(v), ids.CYCLE_HALT: EndAt(ROLES[0], apparatus.settled(v), every)},
+                         name="confinement")
+        drive[0].add[ids.CYCLE_HALT] = EndAt(ROLES[0], "0", every)   # the drive ends as Monotonic's
+        return [pressure, *drive]
+
+    def travel(self, expected_end: float) -> tuple[float, str]:
+        """The strain the top plate is expected to travel (``lmpdem plan``): the confining stage's
+        bound and the final strain, a bound (a confined specimen peaks later than the stop rule's
+        uniaxial ``expected_end``, or not at all)."""
+        pressure = PRESSURE_TRAVEL if self.confinement else 0.0
+        return (pressure + self.loading.strain_limit,
+                "the confining stage's bound and the final strain" if pressure else "the final strain")
+
+    def steering(self, every: int) -> list:
+        """The reporter that ends the confining stage (and what ``Monotonic`` steers)."""
+        return super().steering(every) + ([StageEnd(every)] if self.confinement else [])
+
+    def attrs(self) -> dict:
+        return {**super().attrs(), "confinement": self.confinement}

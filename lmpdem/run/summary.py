@@ -20,6 +20,7 @@ import math
 import numpy as np
 
 from . import strengths
+from .confinement import confined_summary
 from .cycles import branches, loops
 from .results import MODE_CODE
 from .reader import read
@@ -163,6 +164,7 @@ def summary(path) -> dict:
         "final_strain": float(strain[-1]),
     })
     out.update(strengths.numbers(r.attrs, s))
+    out.update(confined_summary(s, r.attrs))
     if len(rows) > 1:
         out.update(loops(s, rows, E))
     steps = out["steps"]
