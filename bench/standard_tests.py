@@ -27,7 +27,7 @@ CASES = {
     "splitting_2d_b25": ("splitting_2d.toml", ["specimen.strip_width=0.025"], "strips of D/6 (ASTM C496's 25 mm)"),
     "splitting_2d_rate003": ("splitting_2d.toml", ["loading.strain_rate=0.03"], "at 0.03 /s"),
     "splitting_3d": ("splitting_3d.toml", [], "the 3D splitting cylinder, D = 50 mm, t = 25 mm"),
-    "bending_2d": ("bending_2d.toml", [], "the notched beam 320 x 80 mm, notch 8 x 3 mm"),
+    "bending_2d": ("bending_2d.toml", [], "the notched beam 320 x 80 mm, span 240 mm, notch 8 x 3 mm"),
     "bending_2d_seed2": ("bending_2d.toml", ["packing.seed=2"], "another packing"),
     "bending_2d_notch16": ("bending_2d.toml", ["specimen.notch_depth=0.016"], "a notch 16 mm deep (a/H = 0.2)"),
     # f_sp against f_c / f_t: the cohesion C doubled raises f_c, not f_t (the disc centre: tension and compression)
@@ -42,6 +42,12 @@ CASES = {
                             "compression, mu = 45 deg"),
     "tension_2d_mu45": ("tension_2d.toml", ["loading.strain_rate=0.01", "material.friction_deg=45"],
                         "tension, mu = 45 deg"),
+    # the packing: f_sp of one disc is one packing's
+    "splitting_2d_seed2": ("splitting_2d.toml", ["packing.seed=2"], "another packing (seed 2)"),
+    "splitting_2d_seed3": ("splitting_2d.toml", ["packing.seed=3"], "another packing (seed 3)"),
+    # the size: the dog-bone's neck, where f_t is measured, is 60 mm wide
+    "splitting_2d_D100": ("splitting_2d.toml", ["specimen.width=0.1", "specimen.height=0.1"], "D = 100 mm"),
+    "splitting_2d_D60": ("splitting_2d.toml", ["specimen.width=0.06", "specimen.height=0.06"], "D = 60 mm"),
     "cyclic_quick": ("cyclic_compression_quick.toml", [], "cyclic compression of a 60 mm prism to strain targets"),
     # beside YADE (``yade_side_by_side``): a small disc the exported script runs in a minute
     "splitting_small": ("splitting_2d.toml", ["specimen.width=0.04", "specimen.height=0.04", "grading.d50=0.0015",
@@ -60,6 +66,8 @@ PUBLISHED = {
     "G_F_N_per_m": {"range": [100, 150], "source": "fracture energy of normal concrete (RILEM work of fracture)"},
     "fpz_width_mm": {"range": [2.5, 3.5], "source": "width of the localized zone in notched beams by DIC, "
                      "Skarzynski and Tejchman (the paper's ref. [52])"},
+    "paper_dem_zone_width_mm": {"compression": [1.5, 3.0], "tension": [1.5, 2.5],
+                                "source": "the paper's DEM, from the displacement jump (its Fig. 22)"},
 }
 KEYS = ("status_line", "n_particles", "n_bonds", "steps", "wall_time_s", "peak_stress", "strain_at_peak",
         "splitting_strength", "force_max", "fracture_energy", "fracture_energy_with_tail", "separated",
@@ -71,6 +79,8 @@ SHOWN = {"splitting_2d": {"cracks_1.png": "splitting_2d_cracks.png", "stress_str
          "splitting_3d": {"cracks_1.png": "splitting_3d_cracks.png"},
          "bending_2d": {"cracks_1.png": "bending_2d_cracks.png", "load_deflection.png": "bending_2d_load_deflection.png",
                         "load_cmod.png": "bending_2d_load_cmod.png", "strain_map.png": "bending_2d_strain_map.png"},
+         "bending_2d_seed2": {"cracks_1.png": "bending_2d_seed2_cracks.png",
+                              "load_cmod.png": "bending_2d_seed2_load_cmod.png"},
          "cyclic_quick": {"loops.png": "cyclic_quick_loops.png"}}
 
 
@@ -94,7 +104,8 @@ def collect() -> dict:
         runs[name] = {"what": what, "command": tasks.command(t), "file": str(t.path.relative_to(ROOT)),
                       "made_by": recorded_beside(t.path), **{k: s[k] for k in KEYS if k in s}}
         if "fracture_energy" in s:   # a bending run: the localized zone across its ligament
-            runs[name]["zones"] = ligament_zones(load(t.path))
+            runs[name]["zones"] = zones = ligament_zones(load(t.path))
+            runs[name]["crack"] = _crack(t.path, [z for z in zones if z["localized"]])
         if name in SHOWN:
             made = OUT / f"{name}_figures"
             plot_all(t.path, made)
@@ -105,12 +116,28 @@ def collect() -> dict:
     return json_safe({"runs": runs, "published": PUBLISHED, **_ratios(runs)})
 
 
+def _crack(path, localized: list) -> dict:
+    """Where the last localized zone crosses the ligament: x [m], its distance from the notch
+    and the bending moment there over the mid-span's (a simply supported beam, a central load)."""
+    from lmpdem.run.reader import read
+
+    if not localized:
+        return {}
+    a = read(path).attrs
+    length, span = float(a["scene"]["specimen"]["width"]), float(a["span"])
+    x = localized[-1]["x"]
+    moment = max(0.0, 1.0 - abs(x - 0.5 * length) / (0.5 * span))
+    return {"x": x, "from_notch": abs(x - 0.5 * length), "moment_over_peak": moment}
+
+
 def _ratios(runs: dict) -> dict:
     """f_sp over the direct tensile strength f_t of the same material and conventions
-    (``TENSION``, and the C = 280 MPa runs), and beside it what a straight Mohr-Coulomb line
-    through f_t and f_c gives at the disc's centre, where sigma_y = -3 sigma_x:
-    f_sp = 1 / (1 / f_t + 3 / f_c)."""
+    (``TENSION``; the runs of another C or friction angle against their own), over three
+    packing seeds, and beside it what a straight Mohr-Coulomb line through f_t and f_c gives at
+    the disc's centre, where sigma_y = -3 sigma_x: f_sp = 1 / (1 / f_t + 3 / f_c)."""
     import json
+
+    import numpy as np
 
     spreads = json.loads((ROOT / TENSION[0]).read_text())["spreads"]
     base = {"f_t": spreads[TENSION[1]]["peak_stress"]["values"][0],
@@ -130,9 +157,15 @@ def _ratios(runs: dict) -> dict:
                      "f_sp_mohr_coulomb": line, "f_sp_mohr_coulomb_over_f_t": line / v["f_t"]}
     per_run = {name: r["splitting_strength"] / base["f_t"] for name, r in runs.items()
                if "splitting_strength" in r and name.startswith("splitting_2d")}
+    seeds = [runs[n]["splitting_strength"] for n in ("splitting_2d", "splitting_2d_seed2", "splitting_2d_seed3")
+             if n in runs]
+    f_t_mean = spreads[TENSION[1]]["peak_stress"]["mean"]
+    over_seeds = {"f_sp": seeds, "mean": float(np.mean(seeds)), "sd": float(np.std(seeds, ddof=1)) if len(seeds) > 1 else None,
+                  "f_t_mean": f_t_mean, "mean_over_f_t_mean": float(np.mean(seeds)) / f_t_mean,
+                  "over_f_t_mean": [v / f_t_mean for v in seeds]} if seeds else {}
     concrete = CONCRETE_F_C_OVER_F_T
     return {"tension": {"run": TENSION[1], "file": TENSION[0], "compression_run": "compression_2d_grains_r1e-1"},
-            "strength_ratios": out, "f_sp_over_f_t": per_run,
+            "strength_ratios": out, "f_sp_over_f_t": per_run, "splitting_seeds": over_seeds,
             "mohr_coulomb_line_for_concrete": {"f_c_over_f_t": concrete, "f_sp_over_f_t": 1.0 / (1.0 + 3.0 / concrete)}}
 
 

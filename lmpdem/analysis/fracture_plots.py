@@ -125,8 +125,8 @@ def ligament_zones(rec) -> list[dict]:
     """The width of the localized zone across the ligament at each snapshot after the least
     strained one of a bending run's record (``readers.load``): ``strain_field.zone_width`` of
     the grains' horizontal displacement along the horizontal line at the ligament's mid-height
-    over the middle 30 % of the length, in cells of 2 d50 moved by d50 / 2 (d50: the median
-    grain diameter); per frame its strain, the pin's deflection [m] and, where the profile is a
+    over the middle 30 % of the length, in cells of 2 d50 moved by d50 / 2 (the grading's d50,
+    else the median grain diameter); per frame its strain, the pin's deflection [m] and, where the profile is a
     jump (``localization_width``'s ``localized``), the ``width`` [m] and the crack's ``x`` [m]
     (None before a crack crosses the line)."""
     from .strain_field import zone_width
@@ -134,9 +134,10 @@ def ligament_zones(rec) -> list[dict]:
     if len(rec.frames) < 2:
         return []
     ref = rec.reference
-    d50 = 2 * float(np.median(ref.radius[ref.specimen]))
+    scene = rec.attrs.get("scene") if isinstance(rec.attrs.get("scene"), dict) else {}
+    sp = scene.get("specimen", {})
+    d50 = float(scene.get("grading", {}).get("d50", 2 * np.median(ref.radius[ref.specimen])))
     length = float(ref.x[:, 0].max())
-    sp = rec.attrs.get("scene", {}).get("specimen", {}) if isinstance(rec.attrs.get("scene"), dict) else {}
     a, H = float(sp.get("notch_depth", 0.0)), float(sp.get("height", ref.x[:, 1].max()))
     h = a + 0.5 * (H - a)
     out = []

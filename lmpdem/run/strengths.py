@@ -28,7 +28,10 @@ def work_of_fracture(deflection, force, ligament_area: float, end_fraction: floa
     """G_F [J/m^2] of a load-deflection curve (deflection [m], force [N], either sign: each is
     taken in its loading direction, the deflection from its first row) over ``ligament_area``
     [m^2], (H - a) t.  The area (trapezoids) runs from the first row to where the load, after
-    its peak, first falls to ``end_fraction`` of the peak (interpolated), or to the last row.
+    its peak, falls to ``end_fraction`` of the peak for good (interpolated), or to the last row.
+    For good: a DEM beam's load swings as its crack runs, through zero for a step and back to
+    over half its peak (bench/results/standard_tests.json's bending_2d_seed2), so the curve
+    ends where it stays below.
 
     RILEM TC-50 integrates the whole curve, to the beam's separation.  A run that stopped
     before (``complete`` False, ``tail_fraction`` = the last load over the peak above
@@ -49,14 +52,14 @@ def work_of_fracture(deflection, force, ligament_area: float, end_fraction: floa
     f = _in_loading_direction(f)
     ip = int(np.argmax(f))
     peak = float(f[ip])
-    low = np.flatnonzero(f[ip:] <= end_fraction * peak)
-    if len(low):   # cut at the crossing, interpolated between the rows around it
-        j = ip + int(low[0])
+    above = np.flatnonzero(f > end_fraction * peak)
+    j = int(above[-1]) + 1   # the first row of the end, where the load stays below
+    complete = j < len(f)
+    if complete:   # cut at the crossing, interpolated between the rows around it
         t = (f[j - 1] - end_fraction * peak) / (f[j - 1] - f[j])
         d = np.append(d[:j], d[j - 1] + t * (d[j] - d[j - 1]))
         f = np.append(f[:j], end_fraction * peak)
     work = float(np.trapezoid(f, d))
-    complete = bool(len(low))
     tail = 0.0 if complete else max(float(f[-1] * d[-1]), 0.0)
     return {"G_F": work / ligament_area, "work": work, "tail_fraction": float(f[-1] / peak),
             "complete": complete, "peak_force": peak, "deflection_at_peak": float(d[ip]),
@@ -71,7 +74,8 @@ def splitting(attrs: dict, series: dict) -> dict:
 
 def bending(attrs: dict, series: dict) -> dict:
     force = np.abs(series["stress"]) * attrs["area"]
-    wf = work_of_fracture(series["displacement"], force, attrs["ligament_area"])
+    # signed: a swing of the load through zero is no load in the direction of the push
+    wf = work_of_fracture(series["displacement"], np.asarray(series["stress"]) * attrs["area"], attrs["ligament_area"])
     ip = int(np.argmax(force))
     out = {"fracture_energy": wf["G_F"], "fracture_energy_with_tail": wf["G_F_with_tail"],
            "work_of_fracture": wf["work"], "separated": wf["complete"], "tail_force_fraction": wf["tail_fraction"],

@@ -48,3 +48,16 @@ def test_bad_curves_are_refused():
                        ((d, f, 1.0, 1.5), "end_fraction")):
         with pytest.raises(ParameterError, match=word):
             work_of_fracture(*args)
+
+
+def test_a_load_that_swings_below_the_end_and_back_is_integrated_on():
+    """A DEM beam's load swings through zero as its crack runs: the curve ends where the load
+    stays below the end fraction, not at its first dip."""
+    d = np.linspace(0, D2, 1001)
+    f = np.where(d <= D1, P * d / D1, P * (D2 - d) / (D2 - D1))
+    dip = (d > 0.4e-3) & (d < 0.41e-3)
+    swung = np.where(dip, -0.05 * P, f)
+    out, smooth = work_of_fracture(d, swung, 1.0), work_of_fracture(d, f, 1.0)
+    assert out["complete"] and out["end_deflection"] == pytest.approx(smooth["end_deflection"])
+    lost = np.trapezoid(np.where(dip, f - swung, 0.0), d)   # the dip's own area, no more
+    assert out["work"] == pytest.approx(smooth["work"] - lost, rel=1e-3)
