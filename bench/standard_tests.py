@@ -29,6 +29,7 @@ CASES = {
     "splitting_3d": ("splitting_3d.toml", [], "the 3D splitting cylinder, D = 50 mm, t = 25 mm"),
     "bending_2d": ("bending_2d.toml", [], "the notched beam 320 x 80 mm, span 240 mm, notch 8 x 3 mm"),
     "bending_2d_seed2": ("bending_2d.toml", ["packing.seed=2"], "another packing"),
+    "bending_3d": ("bending_3d.toml", [], "the 3D notched beam 120 x 30 x 20 mm, span 90 mm, notch 6 x 2 mm"),
     "bending_2d_notch16": ("bending_2d.toml", ["specimen.notch_depth=0.016"], "a notch 16 mm deep (a/H = 0.2)"),
     # f_sp against f_c / f_t: the cohesion C doubled raises f_c, not f_t (the disc centre: tension and compression)
     "splitting_2d_C280": ("splitting_2d.toml", ["material.cohesion=280e6"], "C = 280 MPa"),
@@ -79,6 +80,7 @@ SHOWN = {"splitting_2d": {"cracks_1.png": "splitting_2d_cracks.png", "stress_str
          "splitting_3d": {"cracks_1.png": "splitting_3d_cracks.png"},
          "bending_2d": {"cracks_1.png": "bending_2d_cracks.png", "load_deflection.png": "bending_2d_load_deflection.png",
                         "load_cmod.png": "bending_2d_load_cmod.png", "strain_map.png": "bending_2d_strain_map.png"},
+         "bending_3d": {"cracks_1.png": "bending_3d_cracks.png", "load_deflection.png": "bending_3d_load_deflection.png"},
          "bending_2d_seed2": {"cracks_1.png": "bending_2d_seed2_cracks.png",
                               "load_cmod.png": "bending_2d_seed2_load_cmod.png"},
          "cyclic_quick": {"loops.png": "cyclic_quick_loops.png"}}
