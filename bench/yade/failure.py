@@ -37,6 +37,7 @@ OUT = problem.OUT
 PARAMS = OUT / "failure_params.json"
 
 RECORD = 500
+END_CONTACT_SLOTS = 96   # tension_break "end": the cascade packs grains together (run_lmpdem)
 LABELS = {"yade": "YADE 2023.02a CohFrictMat", "end": 'lmpdem, tension_break="end" (YADE rule)',
           "contact": 'lmpdem default, tension_break="contact"'}
 
@@ -52,7 +53,11 @@ def run_lmpdem(tension_break: str, out: Path) -> None:
         return False
 
     with tempfile.TemporaryDirectory(prefix="lmpdem-failure-") as wd:
-        sim = problem.simulation(test, P["steps"], wd, dataclasses.replace(test.model, tension_break=tension_break))
+        # YADE's rule throws the broken overlapping pairs apart: a grain meets more unbonded
+        # neighbours than the packing's default history slots (24) hold
+        slots = END_CONTACT_SLOTS if tension_break == "end" else test.model.contact_slots
+        sim = problem.simulation(test, P["steps"], wd, dataclasses.replace(test.model, tension_break=tension_break,
+                                                                            contact_slots=slots))
         sim.observe(record, every=P["record_every"])
         t0 = time.perf_counter()
         sim.run()
@@ -68,12 +73,13 @@ def run_lmpdem(tension_break: str, out: Path) -> None:
 
 def run_case(case: str, test, script: Path, P: dict, reuse: bool) -> dict:
     """One case's result (``reuse``: a previous run's of the same setting, in bench/yade/out)."""
+    stem = "failure_shrunk" if P["shrink"] != 1.0 else "failure"   # --reuse must not take the other's
     if case == "yade":
-        out = OUT / "failure_yade.csv"
+        out = OUT / f"{stem}_yade.csv"
         if reuse and out.exists():
             return problem.yade_result(test, out)
         return problem.run_yade(test, script, out, P["steps"], P["record_every"])
-    out = OUT / f"failure_{case}.json"
+    out = OUT / f"{stem}_{case}.json"
     if not (reuse and out.exists()):
         problem.one_core([sys.executable, "-m", __spec__.name, "--one", case, "--out", str(out)], out)
     return json.loads(out.read_text())
