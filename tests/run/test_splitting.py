@@ -71,7 +71,7 @@ def test_the_centre_stress_before_the_first_break_is_hondros(splitting):
     sx, sy = frocht_mean(REGION)
     ratio_x = s["centre_sx"][rows] / area / (force[rows] * sx)
     ratio_y = s["centre_sy"][rows] / area / (force[rows] * sy)
-    # measured over 29 outputs: sigma_x 1.00-1.13, sigma_y 0.92-0.96 of the elastic field
+    # measured over 293 outputs: sigma_x 0.99-1.14, sigma_y 0.92-0.96 of the elastic field
     assert np.all(np.abs(ratio_x - 1) < 0.15), ratio_x
     assert np.all(np.abs(ratio_y - 1) < 0.15), ratio_y
     assert np.all(s["centre_sy"][rows] < 0) and np.all(s["centre_sx"][rows] > 0), "compressed along the load, pulled across it"
