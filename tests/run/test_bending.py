@@ -38,8 +38,9 @@ def test_an_unnotched_beam_is_as_stiff_as_timoshenko_says(tmp_path):
     assert window.sum() >= 5
     k = np.polyfit(deflection[window], force[window], 1)[0]
     expected = timoshenko_stiffness(uniaxial["young_modulus"], uniaxial["poisson_ratio"], a["depth_2d"])
-    # measured 0.96 (E 6.53 GPa, nu 0.29; 0.91 at 1 /s); a 20 mm high beam gave 1.25 against the E of its squat
-    # 120 x 20 mm prism (5.47 GPa; taller prisms of the grading 6.4-7.2 GPa)
+    # measured 0.96 (E 6.53 GPa, nu 0.29); at a compression run's output interval a 20 mm high beam
+    # gave 1.25 against the E of its squat 120 x 20 mm prism (5.47 GPa; taller prisms of the
+    # grading 6.4-7.2 GPa), and this one 0.91 at 1 /s
     assert k / expected == pytest.approx(1.0, abs=0.15)
 
 
