@@ -73,10 +73,10 @@ def splitting(attrs: dict, series: dict) -> dict:
 
 
 def bending(attrs: dict, series: dict) -> dict:
-    force = np.abs(series["stress"]) * attrs["area"]
     # signed: a swing of the load through zero is no load in the direction of the push
-    wf = work_of_fracture(series["displacement"], np.asarray(series["stress"]) * attrs["area"], attrs["ligament_area"])
-    ip = int(np.argmax(force))
+    force = np.asarray(series["stress"], float) * attrs["area"]
+    wf = work_of_fracture(series["displacement"], force, attrs["ligament_area"])
+    ip = int(np.argmax(np.abs(force)))
     out = {"fracture_energy": wf["G_F"], "fracture_energy_with_tail": wf["G_F_with_tail"],
            "work_of_fracture": wf["work"], "separated": wf["complete"], "tail_force_fraction": wf["tail_fraction"],
            "force_max": wf["peak_force"], "deflection_at_peak": wf["deflection_at_peak"],

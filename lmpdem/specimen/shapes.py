@@ -50,7 +50,7 @@ class Prism:
 
     def section(self, o, depth: float, stress_area: str) -> float:
         """The area [m^2] the mean plate force is divided by (the gauge's stress)."""
-        width = float(o.width_at(0.5 * o.height)) if stress_area == "neck" else o.width
+        width = o.min_width if stress_area == "neck" else o.width
         return width * depth
 
     def windows(self, o) -> dict:
