@@ -1,5 +1,5 @@
 """Command line: ``lmpdem run | summary | plot | analyze | plan | verify | export | demo | schema
-| export-packing | export-vtk | export-yade | study``
+| export-packing | export-vtk | export-yade | study | calibrate``
 (a thin layer over the Python API)."""
 from __future__ import annotations
 
@@ -15,6 +15,7 @@ from pathlib import Path
 from ._version import __version__
 from .engine.runtime import finalize_mpi, launch_rank, launch_size
 from .errors import Interrupted, LmpdemError, ParameterError
+from .cli_calibrate import add_calibrate_parser
 from .cli_export import add_export_parsers
 from .run.signals import handle_sigterm
 from .logs import hide, show
@@ -347,6 +348,7 @@ def main(argv=None) -> int:
     _add_results_parsers(sub)
     add_export_parsers(sub)
     _add_study_parser(sub)
+    add_calibrate_parser(sub)
     # -q / -v before or after the command (a command's own default must not reset the main one's)
     for parser, default in ((p, 0), *((s, argparse.SUPPRESS) for s in sub.choices.values())):
         parser.add_argument("-q", "--quiet", action="count", default=default, help="only warnings and errors")

@@ -302,7 +302,7 @@ def custom(scene: str, vary: str, sets=()) -> Study:
     key, values = parse_vary(vary)
     pts = []
     for v in values:
-        text = f"{key}={_toml(v)}"
+        text = f"{key}={toml_value(v)}"
         spec = scenefile.load(scene, [*sets, text])   # unknown keys and bad values fail here
         mode = spec.loading().mode if spec.is_specimen else ""
         numeric = isinstance(v, (int, float)) and not isinstance(v, bool)
@@ -314,7 +314,8 @@ def custom(scene: str, vary: str, sets=()) -> Study:
         isinstance(v, (int, float)) and not isinstance(v, bool) for v in values))
 
 
-def _toml(v) -> str:
+def toml_value(v) -> str:
+    """``v`` as a TOML value (an override's right-hand side)."""
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, str):
