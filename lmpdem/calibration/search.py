@@ -210,14 +210,16 @@ class Search:
         return J / self.tolerance
 
     def _measured(self, e: Evaluation, columns: list[int], stage: str) -> list[np.ndarray]:
-        """Measured columns d log target / d log parameter at ``e``: forward steps of ``STEP``,
-        but down for C, further down (x 1/2, 1/4) while nothing changes: above some C/T no bond
-        breaks in shear, and a step up from there could never show where C starts to matter."""
+        """Measured columns d log target / d log parameter at ``e``: steps of ``STEP``, up, but
+        for C the way f_c/f_t must go (``_c_direction``), and down further (x 1/2, 1/4) while
+        nothing changes: above some C/T no bond breaks in shear, and only a step far enough down
+        shows where C starts to matter."""
         x, y = self._x(e), np.log([e.mean[k] for k in self.names])
-        steps = {j: -STEP if self.free[j] == "C" else STEP for j in columns}
+        steps = {j: STEP * (self._c_direction(e) if self.free[j] == "C" else 1) for j in columns}
         out = {}
         j = self.free.index("C") if "C" in self.free else -1
-        if j in steps and self._flat_below is not None and self._ratio(e.params) / 1.3 >= self._flat_below:
+        if j in steps and steps[j] < 0 and self._flat_below is not None and \
+                self._ratio(e.params) / 1.3 >= self._flat_below:
             out[j] = np.zeros(len(self.names))   # within C/T already shown to change nothing
             del steps[j]
         while steps:
@@ -226,7 +228,7 @@ class Search:
             for (j, h), ej in zip(steps.items(), points):
                 col = (np.log([ej.mean[k] for k in self.names]) - y) / h
                 flat = np.all(np.abs(col * h) < FLAT)
-                if flat and self.free[j] == "C":
+                if flat and self.free[j] == "C" and h < 0:
                     ratio = self._ratio(ej.params)
                     self._flat_below = ratio if self._flat_below is None else min(self._flat_below, ratio)
                     if h > -math.log(4) + 1e-9:
@@ -234,6 +236,15 @@ class Search:
                 out[j] = col
             steps = again
         return [out[j] for j in columns]
+
+    def _c_direction(self, e: Evaluation) -> int:
+        """+1 where f_c/f_t must rise (more C can only keep bonds from breaking in shear: it
+        raises f_c or, once none does, changes nothing), else -1 (less C lets bonds break in
+        shear, from some C/T on)."""
+        if "f_c" in self.targets and "f_t" in self.targets:
+            want = math.log(self.targets["f_c"] / self.targets["f_t"])
+            return 1 if want > math.log(e.mean["f_c"] / e.mean["f_t"]) else -1
+        return -1
 
     @staticmethod
     def _ratio(params: dict) -> float:

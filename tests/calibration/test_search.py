@@ -65,9 +65,10 @@ def test_out_of_reach_is_refused(targets, tmp_path):
     assert not out.met
     assert out.unreachable.startswith("f_c/f_t = "), out.unreachable
     assert "out of reach with free E_c, T, C" in out.unreachable
-    # the runs that show it: C lowered to a quarter and raised by the search, f_c/f_t never near
-    cs = [e.params["C"] for e in out.history]
-    assert min(cs) <= TRUE["C"] / 2
+    # the runs that show it: more C (at the same T) changed nothing, f_c/f_t never came near
+    ratio = wanted["f_c"] / wanted["f_t"]
+    assert any(e.params["C"] / e.params["T"] > 1.2 * TRUE["C"] / TRUE["T"] for e in out.history)
+    assert all(e.mean["f_c"] / e.mean["f_t"] < 0.6 * ratio for e in out.history)
 
 
 def test_a_rerun_reuses_every_run_and_goes_on(targets, tmp_path):
