@@ -33,7 +33,7 @@ CASES = {
     "paper_2d": ("inputs/compression_2d.toml", PAPER_TARGETS, ["--seeds", "2", *(a for s in PAPER for a in ("--set", s))],
                  "the paper's 2D specimens to its E = 30 GPa, f_c = 43 MPa, f_t = 4.5 MPa"),
     "paper_2d_ft27": ("inputs/compression_2d.toml", ("E=30e9", "f_c=43e6", "f_t=2.7e6"),
-                      ["--seeds", "2", *(a for s in PAPER for a in ("--set", s))],
+                      ["--seeds", "1", "--budget", "6", *(a for s in PAPER for a in ("--set", s))],
                       "the same with the experiment's f_t = 2.7 MPa (f_c/f_t = 15.9)"),
     "cube_3d": ("inputs/cube_3d_30mm.toml", PAPER_TARGETS, ["--seeds", "1"],
                 "a 3D 30 mm cube (and its 3D dog-bone) to the paper's targets"),

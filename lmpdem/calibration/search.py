@@ -83,7 +83,6 @@ class Search:
         self.names = list(targets)
         self.stages: list[str] = []
         self._flat_below = None   # the lowest C/T down to which C was shown to change nothing
-        self._last = None         # (parameters, d log target / d log parameter) measured last
 
     # --- evaluations -------------------------------------------------------------------------
     def _evaluate(self, xs, stage: str) -> list[Evaluation]:
@@ -136,10 +135,7 @@ class Search:
         met = self._met(best)
         out = Outcome(self.targets, self.free, self.tolerance, best, met, reason,
                       list(self.trials.history), stages=list(self.stages))
-        try:
-            out.jacobian = self.sensitivity(best)
-        except _Stop:   # no budget left to measure it at the result
-            out.jacobian = self._last[1] if self._last and self._last[0] == best.params else None
+        out.jacobian = self.sensitivity(best)
         out.stages = list(self.stages)
         if not met and not reason.startswith("budget"):
             out.unreachable = self._unreachable(best)
@@ -206,7 +202,6 @@ class Search:
         for j in range(len(self.free)):
             if self._derived(j):
                 J[:, j] = [TARGETS[k].strength for k in self.names] - J[:, self.free.index("C")]
-        self._last = (e.params, J)
         return J / self.tolerance
 
     def _measured(self, e: Evaluation, columns: list[int], stage: str) -> list[np.ndarray]:
@@ -255,19 +250,39 @@ class Search:
         return self.free[j] == "T" and "C" in self.free
 
     def sensitivity(self, best: Evaluation) -> np.ndarray | None:
-        """The sensitivities at the result from the runs made: a least-squares fit of log value
-        on log parameters over the evaluations within one ``STEP`` box of it (each measured on
-        the same seeds), where they span every free direction; else the measured Jacobian
-        (with its own runs) at the result."""
-        x0 = self._x(best)
-        near = [e for e in self.trials.history if np.all(np.abs(self._x(e) - x0) <= STEP * 1.01)]
+        """d log target / d log parameter at the result, from the runs made (none is made for
+        it): the structure's columns (E_c's; T's from C's), the others a least-squares fit of
+        the changes of log value over the evaluations within a factor ``SPAN`` of the result;
+        None where those do not span a free direction the structure leaves open."""
+        J = np.full((len(self.names), len(self.free)), np.nan)
+        for j, n in enumerate(self.free):
+            if FREE[n].role == "modulus":
+                J[:, j] = [TARGETS[k].modulus for k in self.names]
+        x0, y0 = self._x(best), np.log([best.mean[k] for k in self.names])
+        near = [e for e in self.trials.history if e is not best
+                and np.all(np.abs(self._x(e) - x0) <= math.log(SPAN))]
+        if not near:
+            return None
         dx = np.array([self._x(e) - x0 for e in near])
-        if len(near) > len(self.free) and np.linalg.matrix_rank(dx, tol=0.05 * STEP) == len(self.free):
-            dy = np.array([[math.log(e.mean[k] / best.mean[k]) for k in self.names] for e in near])
-            A = np.hstack([dx, np.ones((len(near), 1))])
-            coef, *_ = np.linalg.lstsq(A, dy, rcond=None)
-            return coef[:-1].T
-        return self.jacobian_at(best, "sensitivity") * self.tolerance
+        dy = np.array([np.log([e.mean[k] for k in self.names]) - y0 for e in near])
+        degree = np.array([TARGETS[k].strength for k in self.names])
+        open_ = [j for j in range(len(self.free)) if np.isnan(J[0, j]) and not self._derived(j)]
+        rhs = dy - dx[:, [j for j in range(len(self.free)) if not np.isnan(J[0, j])]] @ \
+            J[:, [j for j in range(len(self.free)) if not np.isnan(J[0, j])]].T
+        cols = dx[:, open_].copy()
+        if "T" in self.free and "C" in self.free:   # T's column is degree - C's
+            t, c = self.free.index("T"), open_.index(self.free.index("C"))
+            rhs -= np.outer(dx[:, t], degree)
+            cols[:, c] -= dx[:, t]
+        if np.linalg.matrix_rank(cols, tol=0.05 * STEP) < len(open_):
+            return None
+        fit, *_ = np.linalg.lstsq(cols, rhs, rcond=None)
+        for row, j in zip(fit, open_):
+            J[:, j] = row
+        for j in range(len(self.free)):
+            if self._derived(j):
+                J[:, j] = degree - J[:, self.free.index("C")]
+        return J
 
     def _unreachable(self, best: Evaluation) -> str:
         """One line naming what the free parameters cannot reach: a target (or the ratio of two

@@ -47,13 +47,16 @@ def test_recovers_known_parameters(targets, tmp_path):
     assert len(out.history) <= BUDGET
     for k, v in targets.items():
         assert abs(out.best.mean[k] / v - 1) <= TOLERANCE
-    # each parameter within the tolerance over its largest sensitivity (C moves no target
-    # while no bond breaks in shear: any C above that is as good)
+    # E_c and T within twice the tolerance over their largest sensitivity (about 1: both
+    # measured from the runs); C hardly moves a target while no bond breaks in shear (above
+    # C/T = 2 on this specimen, the cohesion sweep of docs/calibration.md): any C from about
+    # TRUE's up is as good, none far below it
     J = out.jacobian
-    for j, name in enumerate(out.free):
+    assert J is not None and J.shape == (3, 3)
+    for j, name in enumerate(out.free[:2]):
         s = max(abs(J[:, j]))
-        if s > 0.1:
-            assert abs(math.log(out.best.params[name] / TRUE[name])) <= 2 * TOLERANCE / s, (name, s)
+        assert s > 0.5 and abs(math.log(out.best.params[name] / TRUE[name])) <= 2 * TOLERANCE / s, (name, s)
+    assert out.best.params["C"] >= 0.5 * TRUE["C"]
     assert all(f.is_file() for f in files)
     assert "[material]" in files[0].read_text()
 
