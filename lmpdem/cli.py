@@ -187,6 +187,7 @@ def _plan(args) -> int:
 def _study(args) -> int:
     """``lmpdem study NAME`` (a study of the paper) or ``lmpdem study SCENE --vary KEY=V1,V2``."""
     from .studies import STUDIES, run_study
+    from .studies.executors import executor_from_args
 
     values = []
     if args.vary and (args.quick or args.values):
@@ -203,7 +204,8 @@ def _study(args) -> int:
                              f"(named studies: {', '.join(STUDIES)})")
     try:
         states, files = run_study(args.name, args.output, quick=args.quick, seeds=args.seeds,
-                                  jobs=args.jobs, sets=args.set or (), values=values, vary=args.vary)
+                                  jobs=args.jobs, sets=args.set or (), values=values, vary=args.vary,
+                                  executor=executor_from_args(args))
     except (KeyboardInterrupt, Interrupted) as exc:
         raise Interrupted(str(exc) or "SIGINT", Path(args.output) / "points") from None
     for f in files:
@@ -216,6 +218,8 @@ def _study(args) -> int:
 
 
 def _add_study_parser(sub) -> None:
+    from .studies.executors import add_executor_arguments
+
     st = sub.add_parser("study", help="run one of the paper's parametric studies (or a sweep of "
                         "one key of a scene) in parallel processes, resumable; table and figure")
     st.add_argument("name", help="density, contact-modulus, strain-rate, damping, min-size, "
@@ -230,6 +234,7 @@ def _add_study_parser(sub) -> None:
     st.add_argument("--values", help="run only these values of the study's points (e.g. 75,150)")
     st.add_argument("--set", action="append", metavar="SECTION.KEY=VALUE",
                     help="override a field of every point (after the study's own settings)")
+    add_executor_arguments(st)
     st.set_defaults(fn=_study)
 
 

@@ -1,5 +1,6 @@
 """The paper's parametric studies (``lmpdem study``): named sweeps of scene files (``definitions``),
-run point by point in parallel processes with resume (``sweep``), compared in a table and a
+run point by point in parallel processes with resume (``sweep``), on this machine or a Dask
+cluster's workers (``executors``), compared in a table and a
 figure (``report``, ``figures``, ``metrics``).  This layer sits above ``io``: it composes scene
 files and runs them through ``lmpdem run``.
 """
@@ -12,16 +13,16 @@ from .sweep import Task, tasks
 
 
 def run_study(name: str, outdir, quick: bool = False, seeds: int = 1, jobs: int | None = None,
-              sets=(), values=(), vary: str | None = None) -> tuple[dict, list[Path]]:
-    """Run a named study (or, with ``vary``, a sweep of scene file ``name``), then write its
-    report into ``outdir``; returns each run's state and the report's files (how the runs go:
-    logger "lmpdem.studies", INFO)."""
+              sets=(), values=(), vary: str | None = None, executor=None) -> tuple[dict, list[Path]]:
+    """Run a named study (or, with ``vary``, a sweep of scene file ``name``) with ``executor``
+    (default ``executors.Local(jobs)``), then write its report into ``outdir``; returns each
+    run's state and the report's files (how the runs go: logger "lmpdem.studies", INFO)."""
     from . import report, sweep
 
     s = custom(name, vary, sets) if vary else study(name, quick).only(values)
     extra = () if vary else tuple(sets)
     todo = tasks(s, outdir, seeds, extra)
-    states = sweep.run(todo, jobs)
+    states = sweep.run(todo, jobs, executor)
     label = s.name + ("-quick" if quick else "")
     return states, report.write(s, todo[: len(s.points)], outdir, label)
 

@@ -1,6 +1,7 @@
 """Running a study: one ``lmpdem run`` process per point and packing seed (one LAMMPS instance
-per process), ``jobs`` at a time; a point whose results file is complete is not run again, so an
-interrupted sweep resumes where it stopped.
+per process), run by an executor (``executors``: processes on this machine, or the workers of a
+Dask cluster); a point whose results file is complete is not run again, so an interrupted sweep
+resumes where it stopped, under either executor.
 
 Results files live in ``OUT/points/``, named by the scene file, a hash of every scene value the
 point runs with (given or default, the seed excepted) and the seed: two studies that share a
@@ -13,23 +14,18 @@ from __future__ import annotations
 import hashlib
 import json
 import logging
-import os
-import signal
-import subprocess
 import sys
-import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from .. import progress
 from ..errors import LmpdemError
 from ..run.signals import handle_sigterm, restore_sigterm
 from .definitions import Point, Study
+from .executors import Local, Progress
 
 log = logging.getLogger(__name__)
 #: settings every point runs with (no progress bar in a log file)
 FIXED = ("output.progress=false",)
-EXIT_USER = 2   # `lmpdem run`: the run was refused (e.g. a checkpoint of another deck)
 
 
 @dataclass(frozen=True)
@@ -119,61 +115,28 @@ def done_seeds(task: Task) -> list[Task]:
     return sorted(found, key=lambda t: t.seed)
 
 
-def run(todo: list[Task], jobs: int | None = None) -> dict[Task, str]:
-    """Run the tasks that are not complete, in order, on ``jobs`` cores (default: every core; a
-    task takes a core per rank, and one of more ranks than ``jobs`` runs alone); returns each
+def run(todo: list[Task], jobs: int | None = None, executor=None) -> dict[Task, str]:
+    """Run the tasks that are not complete, in order, with ``executor`` (default
+    ``executors.Local(jobs)``: ``jobs`` cores of this machine, default every core); returns each
     task's state afterwards.  Ctrl-C or SIGTERM stops every running point (each marks its file
     interrupted) and is raised again."""
-    jobs = max(1, jobs or os.cpu_count() or 1)
+    executor = executor or Local(jobs)
     pending = [t for t in todo if t.state() != "complete"]
-    log.info(f"{len(todo) - len(pending)} of {len(todo)} runs complete already; {len(pending)} to run, "
-        f"{jobs} at a time")
-    for t in pending:
-        t.path.parent.mkdir(parents=True, exist_ok=True)
-    running: dict[Task, tuple[subprocess.Popen, float, bool]] = {}
-    n, started = len(pending), 0
-    # the whole sweep's time left, from the runs done so far (a terminal or a notebook only)
-    bar = progress.bar(n, unit="run", bar_format="study: {n}/{total} runs, {elapsed}<{remaining}")
-    old = handle_sigterm()   # SIGTERM raises Interrupted here: the points are stopped below
+    head = f"{len(todo) - len(pending)} of {len(todo)} runs complete already; {len(pending)} to run"
+    if not pending:
+        log.info(head)
+        return {t: t.state() for t in todo}
+    old = handle_sigterm()   # SIGTERM raises Interrupted here: the executor stops the points
     try:
-        while pending or running:
-            while pending and (not running or sum(r.ranks for r in running) + pending[0].ranks <= jobs):
-                t = pending.pop(0)
-                started += 1
-                resume = t.state() == "resumable"
-                log.info(f"[{started}/{n}] {t.point.mode}, {t.point.label}, seed {t.seed}"
-                    + (" (resumed)" if resume else "") + f" -> {t.path.name}")
-                running[t] = (_start(t, resume), time.perf_counter(), resume)
-            time.sleep(0.2)
-            for t, (proc, t0, resumed) in list(running.items()):
-                if proc.poll() is None:
-                    continue
-                del running[t]
-                if resumed and proc.returncode == EXIT_USER:   # refused: run it afresh
-                    running[t] = (_start(t, False), time.perf_counter(), False)
-                    continue
-                bar.update()
-                why = f": {t.error()}" if proc.returncode else ""
-                log.info(f"    {t.point.mode}, {t.point.label}, seed {t.seed}: {t.state()} "
-                    f"(exit {proc.returncode}) after {time.perf_counter() - t0:.0f} s{why}")
-    except BaseException:
-        for proc, _, _ in running.values():
-            proc.send_signal(signal.SIGTERM)
-        for proc, _, _ in running.values():
-            proc.wait()
-        raise
+        with executor:       # a scheduler that is not there: said before anything is written
+            for t in pending:
+                t.path.parent.mkdir(parents=True, exist_ok=True)
+            log.info(f"{head}, {executor.describe()}")
+            progress = Progress(pending, executor.cores())
+            try:
+                executor.run(pending, progress)
+            finally:
+                progress.close()
     finally:
-        bar.close()
         restore_sigterm(old)
     return {t: t.state() for t in todo}
-
-
-def _start(task: Task, resume: bool) -> subprocess.Popen:
-    """One ``lmpdem run`` process (a core per rank: no OpenMP threads), its output in PATH.log."""
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    with open(task.path.with_suffix(".log"), "a") as log:
-        log.write(f"$ {task.command()}{' (resumed)' if resume else ''}\n")
-        log.flush()
-        return subprocess.Popen(task.argv(resume), stdout=log, stderr=subprocess.STDOUT, env=env,
-                                start_new_session=True)
-
