@@ -43,14 +43,15 @@ POLL_S = 2.0     # how often a Dask task looks whether the study was stopped
 INSTALL = 'pip install "lmpdem[dask]"'
 
 #: run in the child before its program (Linux): the kernel sends it SIGTERM when the process
-#: that started it dies (a Dask worker killed by its nanny or the batch system, a study killed
-#: with -9), so that no run goes on as an orphan beside the retry of its task; exec'd rather
+#: that started it dies (strictly, the thread, which waits for it: a Dask worker killed by its
+#: nanny or the batch system, a study killed with -9), so that no run goes on as an orphan
+#: beside the retry of its task; exec'd rather
 #: than set in a preexec_fn, which the subprocess docs call unsafe in a threaded process (a
 #: Dask worker).  It gives up if that process died before the prctl.
 _GUARD = ("import ctypes, os, signal, sys\n"
           "ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG\n"
           "os.getppid() == int(sys.argv[1]) or sys.exit(128 + signal.SIGTERM)\n"
-          "os.execv(sys.argv[2], sys.argv[2:])")
+          "os.execvp(sys.argv[2], sys.argv[2:])")
 
 
 class Outcome(NamedTuple):
