@@ -40,6 +40,7 @@ if TYPE_CHECKING:
 log = logging.getLogger("lmpdem.studies.sweep")
 EXIT_USER = 2    # `lmpdem run`: the run was refused (e.g. a checkpoint of another deck)
 POLL_S = 2.0     # how often a Dask task looks whether the study was stopped
+THREADS = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 INSTALL = 'pip install "lmpdem[dask]"'
 
 #: run in the child before its program (Linux): the kernel sends it SIGTERM when the process
@@ -63,10 +64,12 @@ class Outcome(NamedTuple):
 
 
 def start(task: "Task", resume: bool) -> subprocess.Popen:
-    """One ``lmpdem run`` process (a core per rank: no OpenMP threads), its output appended to
-    PATH.log, in a session of its own (a Ctrl-C in the terminal reaches the study, which stops
-    its runs), ended by the kernel if the process that started it dies."""
-    env = dict(os.environ, OMP_NUM_THREADS="1")
+    """One ``lmpdem run`` process (a core per rank: no OpenMP or BLAS threads, as a Dask worker
+    sets them for its own children too, so a run gets the same environment under either
+    executor), its output appended to PATH.log, in a session of its own (a Ctrl-C in the
+    terminal reaches the study, which stops its runs), ended by the kernel if the process that
+    started it dies."""
+    env = dict(os.environ, **THREADS)
     argv = task.argv(resume)
     if sys.platform.startswith("linux"):
         argv = [sys.executable, "-c", _GUARD, str(os.getpid()), *argv]
