@@ -11,9 +11,8 @@
   --resources cores=C``); where none does, it takes one worker thread whatever its ranks
   (docs/cluster.md).  ``distributed`` is imported only here, for this executor.
 
-Either way a point is done when its file is complete, so a sweep begun under one executor is
-continued under the other.  ``add_executor_arguments`` and ``executor_from_args`` give a command
-(``lmpdem study``, ``lmpdem calibrate``) its ``--executor`` and ``--scheduler`` flags.
+A point is done when its file is complete, so a sweep begun under one executor goes on under the
+other.  ``add_executor_arguments``, ``executor_from_args``: the flags of ``lmpdem study``, ``calibrate``.
 """
 from __future__ import annotations
 
@@ -43,12 +42,10 @@ POLL_S = 2.0     # how often a Dask task looks whether the study was stopped
 THREADS = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 INSTALL = 'pip install "lmpdem[dask]"'
 
-#: run in the child before its program (Linux): the kernel sends it SIGTERM when the process
-#: that started it dies (strictly, the thread, which waits for it: a Dask worker killed by its
-#: nanny or the batch system, a study killed with -9), so that no run goes on as an orphan
-#: beside the retry of its task; exec'd rather
-#: than set in a preexec_fn, which the subprocess docs call unsafe in a threaded process (a
-#: Dask worker).  It gives up if that process died before the prctl.
+#: run in the child before its program (Linux): the kernel sends it SIGTERM when the thread that
+#: started it dies (a Dask worker killed by its nanny or the batch system, a study killed with
+#: -9), so no run goes on as an orphan beside its task's retry; exec'd, as a preexec_fn is unsafe
+#: in a threaded process (a worker).  It gives up if that process died before the prctl.
 _GUARD = ("import ctypes, os, signal, sys\n"
           "ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG\n"
           "os.getppid() == int(sys.argv[1]) or sys.exit(128 + signal.SIGTERM)\n"
@@ -63,13 +60,13 @@ class Outcome(NamedTuple):
     resumed: bool
 
 
-def start(task: "Task", resume: bool) -> subprocess.Popen:
+def start(task: "Task", resume: bool, drop=()) -> subprocess.Popen:
     """One ``lmpdem run`` process (a core per rank: no OpenMP or BLAS threads, as a Dask worker
     sets them for its own children too, so a run gets the same environment under either
     executor), its output appended to PATH.log, in a session of its own (a Ctrl-C in the
     terminal reaches the study, which stops its runs), ended by the kernel if the process that
-    started it dies."""
-    env = dict(os.environ, **THREADS)
+    started it dies; without the environment variables ``drop``."""
+    env = {k: v for k, v in os.environ.items() if k not in drop} | THREADS
     argv = task.argv(resume)
     if sys.platform.startswith("linux"):
         argv = [sys.executable, "-c", _GUARD, str(os.getpid()), *argv]
@@ -203,10 +200,22 @@ def run_task(task: "Task", stop_event: str | None = None) -> Outcome:
         return Outcome(0, 0.0, False)
     resume = state == "resumable"
     log.info(f"{_name(task)}" + (" (resumed)" if resume else "") + f" -> {task.path}")
-    code = _wait(start(task, resume), stopped)
+    drop = _nanny_environ()
+    code = _wait(start(task, resume, drop), stopped)
     if resume and code == EXIT_USER:
-        resume, code = False, _wait(start(task, False), stopped)
+        resume, code = False, _wait(start(task, False, drop), stopped)
     return Outcome(code, time.perf_counter() - t0, resume)
+
+
+def _nanny_environ() -> tuple[str, ...]:
+    """What a Dask nanny set in its worker's environment for the worker's own sake
+    (``distributed.nanny.pre-spawn-environ``: a malloc trim threshold) beyond THREADS: a run
+    goes without it, in the environment it would have under the local executor."""
+    import dask
+
+    _distributed()   # its defaults are in dask.config once it is imported
+    env = dask.config.get("distributed.nanny.pre-spawn-environ", None) or {}
+    return tuple(k for k, v in env.items() if k not in THREADS and os.environ.get(k) == str(v))
 
 
 def _event(name: str | None):
@@ -267,9 +276,8 @@ class Dask:
 
     def __enter__(self):
         distributed = _distributed()
-        where = self.where
         try:
-            self.client = distributed.Client(**where, timeout=self.timeout, set_as_default=False)
+            self.client = distributed.Client(**self.where, timeout=self.timeout, set_as_default=False)
         except (OSError, ValueError, TypeError) as exc:
             raise ParameterError(f"--scheduler {self.scheduler}: no Dask scheduler answers there "
                                  f"({type(exc).__name__}: {exc})") from None
