@@ -20,7 +20,8 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 
-DOCS = ("docs/validation.md", "docs/analysis.md", "docs/paper_reproduction.md", "docs/tests.md", "bench/report.md")
+DOCS = ("docs/validation.md", "docs/analysis.md", "docs/paper_reproduction.md", "docs/tests.md", "docs/cluster.md",
+        "bench/report.md")
 BLOCK = re.compile(r"(<!-- table: ([\w.-]+) -->\n)(.*?)(<!-- /table -->)", re.S)
 
 
