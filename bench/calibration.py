@@ -1,7 +1,7 @@
 """The worked examples of docs/calibration.md (issue 28): each case is one ``lmpdem calibrate``
 command, run as a user runs it, into out/calibration/NAME/; its calibration.json goes to
 bench/results/calibration/NAME.json with the command, the whole command's wall time and the
-provenance.  With --fresh the case starts from an empty folder and an empty packing cache
+provenance, its figure to docs/figures/calibration_NAME.png.  With --fresh the case starts from an empty folder and an empty packing cache
 (every packing made again): the wall time of the goal ``calibration_paper_2d`` is that.  Run:
     .venv/bin/python -m bench.calibration [--fresh] [--only NAME ...] [--goal]
 """
@@ -23,6 +23,7 @@ from .provenance import write_result
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "out" / "calibration"
 RESULTS = ROOT / "bench" / "results" / "calibration"
+FIGURES = ROOT / "docs" / "figures"
 #: the paper's conventions (docs/paper_reproduction.md): V_I and stresses over the 3.2 mm layer,
 #: the tension stress over the end width (the paper's "vertical normal stress along the top edge")
 PAPER = ("specimen.measure_2d=layer", "specimen.layer_depth=0.0032", "output.depth_2d=0.0032",
@@ -35,8 +36,9 @@ CASES = {
     "paper_2d_ft27": ("inputs/compression_2d.toml", ("E=30e9", "f_c=43e6", "f_t=2.7e6"),
                       ["--seeds", "1", "--budget", "6", *(a for s in PAPER for a in ("--set", s))],
                       "the same with the experiment's f_t = 2.7 MPa (f_c/f_t = 15.9)"),
-    "cube_3d": ("inputs/cube_3d_30mm.toml", PAPER_TARGETS, ["--seeds", "1"],
-                "a 3D 30 mm cube (and its 3D dog-bone) to the paper's targets"),
+    "cube_3d": ("inputs/cube_3d_30mm.toml", PAPER_TARGETS, ["--seeds", "1", "--set", PAPER[-1]],
+                "a 3D 30 mm cube (and its 3D dog-bone) to the paper's targets, the tension stress "
+                "over the end as in 2D"),
 }
 GOAL_MINUTES = 30.0
 
@@ -62,6 +64,7 @@ def run(name: str, fresh: bool) -> dict:
     if cache:
         shutil.rmtree(cache, ignore_errors=True)
     doc = json.loads((out / "calibration.json").read_text())
+    shutil.copyfile(out / "calibration.png", FIGURES / f"calibration_{name}.png")
     doc["scene"] = str(Path(doc["scene"]).relative_to(ROOT))
     load = os.getloadavg()
     write_result(name, {"case": CASES[name][3], "command": " ".join(argv), "exit": proc.returncode,

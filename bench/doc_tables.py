@@ -325,3 +325,16 @@ def verdicts() -> str:
 
 
 TABLES["verdicts"] = verdicts
+
+
+def _calibration(name: str):
+    def table() -> str:
+        """A worked calibration (bench/calibration.py): its targets reached, then its path."""
+        from lmpdem.calibration import report
+
+        doc = _load(f"bench/results/calibration/{name}.json")
+        return report.achieved_table(doc) + "\n\n" + report.path_table(doc)
+    return table
+
+
+TABLES.update({f"calibration.{n}": _calibration(n) for n in ("paper_2d", "paper_2d_ft27", "cube_3d")})

@@ -12,6 +12,10 @@ from lmpdem import cli
     (["--target", "E=30e9", "--seeds", "0"], "--seeds = 0 is outside the allowed range [1, inf)"),
     (["--target", "E=30e9", "--budget", "1"], "--budget = 1 is outside the allowed range [2, inf)"),
     (["--target", "E=30e9", "--set", "material.E_c=-1"], "material.E_c = -1.0 Pa is outside the allowed range"),
+    (["--target", "E=30e9", "--jobs", "0"], "--jobs must be at least 1, got 0"),
+    (["--target", "E=30e9", "--executor", "dask"], "--executor dask needs --scheduler"),
+    (["--target", "E=30e9", "--executor", "dask", "--scheduler", "tcp://127.0.0.1:1", "--jobs", "2"],
+     "--jobs belongs to --executor local"),
 ])
 def test_bad_flags_are_one_line(args, words, tmp_path, capsys):
     assert cli.main(["calibrate", "inputs/compression_2d.toml", *args, "-o", str(tmp_path / "c")]) == 2

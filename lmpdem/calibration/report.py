@@ -72,36 +72,51 @@ def _plain(v):
 
 
 def markdown(doc: dict) -> str:
-    t = doc["targets"]
     lines = [f"# Calibration of {Path(doc['scene']).name}", "",
              f"Free: {', '.join(doc['free'])}; tests: {', '.join(doc['tests'])}; {doc['seeds']} "
              f"packing seed(s) per evaluation; tolerance {doc['tolerance']:.1%} (or the packing spread).",
              "", f"**{'Every target met' if doc['met'] else 'Not every target met'}**: {doc['reason']}."]
     if doc["unreachable"]:
         lines += ["", f"**Refused**: {doc['unreachable']}."]
-    lines += ["", "| target | wanted | achieved (mean ± spread over seeds) | error | allowed |",
-              "|---|---|---|---|---|"]
+    lines += ["", achieved_table(doc), "", "Calibrated: " + ", ".join(f"{n} = {v:.5g}" for n, v in doc["calibrated"].items())
+              + " (SI units; `calibrated.toml`)."]
+    if doc["sensitivity"]:
+        lines += ["", "Sensitivity at the result, d log(target) / d log(parameter), from the runs:", "",
+                  sensitivity_table(doc)]
+    lines += ["", f"{doc['n_evaluations']} evaluations, {doc['n_runs']} runs, {doc['runs_wall_s']:.0f} s "
+              f"of run wall time (summed), {doc['wall_s']:.0f} s for this command.", "", path_table(doc)]
+    return "\n".join(lines) + "\n"
+
+
+def achieved_table(doc: dict) -> str:
+    """Each target: wanted, achieved (mean ± spread over seeds), error, allowed."""
+    lines = ["| target | wanted | achieved (mean ± spread over seeds) | error | allowed |",
+             "|---|---|---|---|---|"]
     for k, a in doc["achieved"].items():
         tg = TARGETS[k]
-        lines.append(f"| {k} | {tg.shown(t[k])} | {tg.shown(a['mean'])} ± {a['spread']:.1%} | "
+        lines.append(f"| {k} | {tg.shown(doc['targets'][k])} | {tg.shown(a['mean'])} ± {a['spread']:.1%} | "
                      f"{a['error']:+.1%} | {a['allowed']:.1%} |")
-    lines += ["", "Calibrated: " + ", ".join(f"{n} = {v:.5g}" for n, v in doc["calibrated"].items())
-              + " (SI units; `calibrated.toml`)."]
+    return "\n".join(lines)
+
+
+def sensitivity_table(doc: dict) -> str:
     sens = doc["sensitivity"]
-    if sens:
-        lines += ["", "Sensitivity at the result, d log(target) / d log(parameter), from the runs:", "",
-                  "| | " + " | ".join(sens["columns"]) + " |", "|---|" + "---|" * len(sens["columns"])]
-        for name, row in zip(sens["rows"], sens["d_log_target_d_log_parameter"]):
-            lines.append(f"| {name} | " + " | ".join(f"{v:+.3f}" for v in row) + " |")
-    lines += ["", f"{doc['n_evaluations']} evaluations, {doc['n_runs']} runs, {doc['runs_wall_s']:.0f} s "
-              f"of run wall time (summed), {doc['wall_s']:.0f} s for this command.", "",
-              "| # | stage | " + " | ".join(doc["free"]) + " | " + " | ".join(t) + " | misfit |",
-              "|---|---|" + "---|" * (len(doc["free"]) + len(t) + 1)]
+    lines = ["| | " + " | ".join(sens["columns"]) + " |", "|---|" + "---|" * len(sens["columns"])]
+    for name, row in zip(sens["rows"], sens["d_log_target_d_log_parameter"]):
+        lines.append(f"| {name} | " + " | ".join(f"{v:+.3f}" for v in row) + " |")
+    return "\n".join(lines)
+
+
+def path_table(doc: dict) -> str:
+    """The path of the search: each evaluation's stage, parameters, values and misfit."""
+    t = doc["targets"]
+    lines = ["| # | stage | " + " | ".join(doc["free"]) + " | " + " | ".join(t) + " | misfit |",
+             "|---|---|" + "---|" * (len(doc["free"]) + len(t) + 1)]
     for i, e in enumerate(doc["evaluations"]):
         lines.append(f"| {i} | {e['stage']} | " + " | ".join(f"{e['params'][n]:.4g}" for n in doc["free"])
                      + " | " + " | ".join(TARGETS[k].shown(e["mean"][k]) for k in t)
                      + f" | {e['misfit']:.2f} |")
-    return "\n".join(lines) + "\n"
+    return "\n".join(lines)
 
 
 def figure(doc: dict, path: Path) -> None:

@@ -21,6 +21,7 @@
 """
 from __future__ import annotations
 
+import logging
 import math
 from dataclasses import dataclass, field
 
@@ -29,6 +30,8 @@ import numpy as np
 from ..errors import ParameterError
 from .targets import FREE, TARGETS
 from .trials import Evaluation, Trials
+
+log = logging.getLogger(__name__)
 
 #: forward step of a measured Jacobian column, in the logarithm of the parameter (30 %)
 STEP = math.log(1.3)
@@ -97,6 +100,10 @@ class Search:
             if bad:
                 why = "; ".join(e.failed) or f"{bad[0]} not measured"
                 raise ParameterError(f"calibrate: the runs at {_shown(e.params)} gave no {bad[0]} ({why})")
+        for i, e in enumerate(self.trials.history[before:], before + 1):
+            got = ", ".join(f"{k} {TARGETS[k].shown(e.mean[k])} ({v:+.1%})" for k, v in e.error(self.targets).items())
+            log.info(f"evaluation {i} of at most {self.budget} ({stage}): {_shown(e.params)} -> {got}; "
+                     f"misfit {max(misfit(e, self.targets, self.tolerance).values()):.2f} (1 or less: met)")
         return out
 
     def _x(self, e: Evaluation) -> np.ndarray:

@@ -136,7 +136,7 @@ class Trials:
         tasks = {k: sweep.tasks(s, self.outdir, self.seeds) for k, s in studies.items()}
         every = [t for ts in tasks.values() for t in ts]
         if every:
-            sweep.run(every, executor=self.executor) if self.executor else sweep.run(every)
+            sweep.run(every, executor=self.executor)
         for p in todo:
             e = self._read(p, tasks[_key(p)])
             self.history.append(e)

@@ -136,6 +136,27 @@ def test_dask_writes_the_local_results_bit_for_bit_and_each_keeps_the_others(clu
 
 
 @pytest.mark.slow
+def test_a_calibration_on_the_cluster_resumes_here(cluster, tmp_path):
+    """``lmpdem calibrate --executor dask``: the same search; its runs are the local
+    executor's, so the same command under local reads every one back and runs none."""
+    from lmpdem.calibration import calibrate
+    from lmpdem.studies.definitions import INPUTS
+    from lmpdem.studies.definitions import QUICK as QUICK_SETS
+
+    scene, sets, targets = INPUTS / "compression_2d.toml", (*QUICK_SETS, "loading.strain_rate=1"), {"E": 9e9}
+    first, _ = calibrate(scene, targets, tmp_path, tolerance=0.1, budget=3, sets=sets,
+                         executor=executors.Dask(cluster.scheduler_address))
+    assert first.met, first.reason
+    before = stamps(tmp_path)
+    assert len(before) == len(first.history) >= 2     # one compression run per evaluation
+    again, _ = calibrate(scene, targets, tmp_path, tolerance=0.1, budget=3, sets=sets,
+                         executor=executors.Local(2))
+    assert stamps(tmp_path) == before
+    assert [e.params for e in again.history] == [e.params for e in first.history]
+    assert again.best.mean == first.best.mean
+
+
+@pytest.mark.slow
 def test_a_killed_worker_leaves_no_orphan_and_the_rerun_finishes_the_rest(cluster, tmp_path, caplog):
     caplog.set_level(logging.INFO, logger="lmpdem")
     sets = [x for s in SHORT for x in ("--set", s)]
