@@ -1,8 +1,9 @@
 """The worked examples of docs/calibration.md (issue 28): each case is one ``lmpdem calibrate``
 command, run as a user runs it, into out/calibration/NAME/; its calibration.json goes to
 bench/results/calibration/NAME.json with the command, the whole command's wall time and the
-provenance, its figure to docs/figures/calibration_NAME.png.  With --fresh the case starts from an empty folder and an empty packing cache
-(every packing made again): the wall time of the goal ``calibration_paper_2d`` is that.  Run:
+provenance, its figure (drawn from that file) to docs/figures/calibration_NAME.png.  With --fresh
+the case starts from an empty folder and an empty packing cache (every packing made again): the
+wall time of the goal ``calibration_paper_2d`` is that.  Run:
     .venv/bin/python -m bench.calibration [--fresh] [--only NAME ...] [--goal]
 """
 from __future__ import annotations
@@ -16,6 +17,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from lmpdem.calibration import report
 
 from . import goals
 from .provenance import write_result
@@ -64,7 +67,7 @@ def run(name: str, fresh: bool) -> dict:
     if cache:
         shutil.rmtree(cache, ignore_errors=True)
     doc = json.loads((out / "calibration.json").read_text())
-    shutil.copyfile(out / "calibration.png", FIGURES / f"calibration_{name}.png")
+    report.figure(doc, FIGURES / f"calibration_{name}.png")
     doc["scene"] = str(Path(doc["scene"]).relative_to(ROOT))
     load = os.getloadavg()
     write_result(name, {"case": CASES[name][3], "command": " ".join(argv), "exit": proc.returncode,

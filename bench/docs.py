@@ -21,7 +21,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 
 DOCS = ("docs/validation.md", "docs/analysis.md", "docs/paper_reproduction.md", "docs/tests.md", "docs/cluster.md",
-        "bench/report.md")
+        "docs/calibration.md", "bench/report.md")
 BLOCK = re.compile(r"(<!-- table: ([\w.-]+) -->\n)(.*?)(<!-- /table -->)", re.S)
 
 

@@ -125,6 +125,7 @@ def figure(doc: dict, path: Path) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
 
     ev = doc["evaluations"]
     n = np.arange(len(ev))
@@ -139,8 +140,11 @@ def figure(doc: dict, path: Path) -> None:
         b.plot(n, [e["params"][name] / final for e in ev], "o-", label=name)
     b.set(xlabel="evaluation", ylabel="parameter / calibrated value", yscale="log")
     b.legend()
+    for ax in (a, b):
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     fig.suptitle(f"calibration of {Path(doc['scene']).name}: "
-                 + ("met" if doc["met"] else "not met") + f" after {len(ev)} evaluations")
+                 + ("met" if doc["met"] else "refused" if doc["unreachable"] else "not met")
+                 + f" after {len(ev)} evaluations")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
