@@ -34,13 +34,37 @@ def overhead_section(o: dict) -> list[str]:
     out = ["## Overhead of lmpdem over plain `lmp` on the same deck", "",
            f"Case: `{o['case']['scene']}` with {', '.join(o['case']['overrides'])}; paired runs, "
            f"interleaved; load average at the end {', '.join(f'{x:.1f}' for x in o['load_average'])}.", "",
-           "| variant | what it switches on | lmp [s] | lmpdem [s] | overhead, process | overhead, run alone | range (process) |",
-           "|---|---|---|---|---|---|---|"]
+           "| variant | what it switches on | lmp [s] | lmpdem [s] | overhead, process | overhead, run alone | "
+           "range (process) | pairs | measured at |",
+           "|---|---|---|---|---|---|---|---|---|"]
     for v, r in o["variants"].items():
         lo, hi = r["overhead_process_s_range"]
+        at = r.get("provenance", o.get("provenance", {}))
         out.append(f"| {v} | {r['feature']} | {r['lmp_process_s']:.1f} | {r['lmpdem_process_s']:.1f} | "
                    f"{r['overhead_process_s'] * 100:+.1f} % | {r['overhead_run_s'] * 100:+.1f} % | "
-                   f"{lo * 100:+.1f} … {hi * 100:+.1f} % |")
+                   f"{lo * 100:+.1f} … {hi * 100:+.1f} % | {r['repeats']} | `{_short(at.get('commit', '?'))}` "
+                   f"{at.get('date', '')[:10]} |")
+    return out + [""]
+
+
+def _short(commit: str) -> str:
+    """A commit as the tables print it: 7 digits, and +changes where the code had uncommitted ones."""
+    return commit[:7] + ("+changes" if commit.endswith("+changes") else "")
+
+
+def run_phases_section(p: dict) -> list[str]:
+    from .run_phases import PHASES
+
+    out = ["## Where the time of one `lmpdem run` goes", "",
+           "The default variant above, timed in phases (`python -m bench.run_phases --label NAME`, median of "
+           "its repeats; `lammps_runs` is the LAMMPS loop that `lmp` runs too).", "",
+           "| measurement | " + " | ".join(f"{k} [s]" for k in PHASES) + " | total [s] | scipy imported | commit |",
+           "|---" * (len(PHASES) + 4) + "|"]
+    for label, r in p.items():
+        if label == "provenance":
+            continue
+        out.append(f"| {label} | " + " | ".join(f"{r[k]:.3f}" for k in PHASES) + f" | {r['total']:.2f} | "
+                   f"{'yes' if r['scipy_imported'] else 'no'} | `{_short(r['provenance']['commit'])}` |")
     return out + [""]
 
 
@@ -267,7 +291,7 @@ def main() -> None:
             fig = pareto_figure(se, figs)
             parts += ["![speed against error](" + str(fig.relative_to(report.parent)) + ")", ""]
     parts += knobs_section(json.loads((HERE / "validation.json").read_text()))
-    for name, fn in (("overhead", overhead_section), ("yade", yade_section)):
+    for name, fn in (("overhead", overhead_section), ("run_phases", run_phases_section), ("yade", yade_section)):
         d = load(results, name)
         if d:
             parts += fn(d)

@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import memo
 from .contact import Interaction
 from ..errors import ParameterError, check_choice, check_int, check_positive
 from ..portable import cube
@@ -173,18 +174,27 @@ def touching_pairs(positions, radii, tolerance: float = 0.0) -> np.ndarray:
     """Pairs (i < j) whose gap r - (R_i + R_j) is at most ``tolerance`` times the smaller radius.
 
     Used to bond a settled packing: every touching (or overlapping) pair gets a bond."""
-    from scipy.spatial import cKDTree
-
     x = np.asarray(positions, dtype=float)
     r = np.asarray(radii, dtype=float)
     check_positive("radii", r.min())
-    tree = cKDTree(x)
-    cand = tree.query_pairs(2.0 * r.max() * (1.0 + tolerance), output_type="ndarray")
+    return memo.array("touching", (x, r, float(tolerance)), lambda: _pairs(x, r, 1.0 + tolerance, tolerance),
+                      (__file__,))
+
+
+def _pairs(x, r, reach: float, tolerance: float | None) -> np.ndarray:
+    """Pairs (i < j) within ``reach`` x (R_i + R_j) (``tolerance`` None) or with a gap of at most
+    ``tolerance`` x the smaller radius, sorted."""
+    from scipy.spatial import cKDTree
+
+    cand = cKDTree(x).query_pairs(2.0 * r.max() * reach, output_type="ndarray")
     if cand.size == 0:
         return np.zeros((0, 2), dtype=np.int64)
     i, j = cand[:, 0], cand[:, 1]
     d = np.linalg.norm(x[i] - x[j], axis=1)
-    keep = d - (r[i] + r[j]) <= tolerance * np.minimum(r[i], r[j])
+    if tolerance is None:
+        keep = d <= reach * (r[i] + r[j])
+    else:
+        keep = d - (r[i] + r[j]) <= tolerance * np.minimum(r[i], r[j])
     pairs = np.sort(cand[keep], axis=1)
     return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))].astype(np.int64)
 
@@ -193,15 +203,7 @@ def pairs_in_range(positions, radii, factor: float = 1.0) -> np.ndarray:
     """Pairs (i < j) whose centre distance is at most ``factor`` x (R_i + R_j): the pairs a
     packing bonds (factor 1: touching or overlapping; above 1: YADE's interaction-detection
     factor, neighbours across small gaps too)."""
-    from scipy.spatial import cKDTree
-
     x = np.asarray(positions, dtype=float)
     r = np.asarray(radii, dtype=float)
     check_positive("radii", r.min())
-    cand = cKDTree(x).query_pairs(2.0 * r.max() * factor, output_type="ndarray")
-    if cand.size == 0:
-        return np.zeros((0, 2), dtype=np.int64)
-    i, j = cand[:, 0], cand[:, 1]
-    keep = np.linalg.norm(x[i] - x[j], axis=1) <= factor * (r[i] + r[j])
-    pairs = np.sort(cand[keep], axis=1)
-    return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))].astype(np.int64)
+    return memo.array("in_range", (x, r, float(factor)), lambda: _pairs(x, r, factor, None), (__file__,))

@@ -23,8 +23,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 
+from . import memo
 from ..errors import StabilityError, check_range
 
 EXACT_LIMIT = 200_000  # degrees of freedom solved with Lanczos; larger systems use the bound
@@ -76,6 +76,8 @@ def stiffness_matrix(positions, radii, pairs, kn, ks, dimension=3, ground=None):
     energy K_s |P(u_b-u_a) + R_a [n]x th_a + R_b [n]x th_b|^2 / 2 (contact point at the radii).
     ground: (particle indices, stiffnesses, axis) of springs to fixed walls, each along its axis
     (one for all, or one per spring)."""
+    import scipy.sparse as sp
+
     x = np.asarray(positions, dtype=float)
     r = np.asarray(radii, dtype=float)
     pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
@@ -118,6 +120,8 @@ def stability_limit(positions, radii, masses, pairs, kn, ks, inertia_factor=0.4,
     if n > exact_limit:   # never assembled: per-particle sums (module docstring)
         return StabilityLimit(np.sqrt(gershgorin_bound(positions, radii, masses, pairs, kn, ks,
                                                        inertia_factor, dimension, ground)), False)
+    import scipy.sparse as sp
+
     K = stiffness_matrix(positions, radii, pairs, kn, ks, dimension, ground)
     s = 1.0 / np.sqrt(mass_vector(masses, radii, inertia_factor, dimension))
     A = sp.diags(s) @ K @ sp.diags(s)
@@ -212,24 +216,36 @@ def choose_timestep(limit: StabilityLimit, timestep: float | None = None,
 
 def network_limit(scene, ground=None) -> StabilityLimit:
     """Stability limit of a scene's initial network: bonds plus touching unbonded pairs, and
-    ``ground`` springs (particle indices, stiffnesses [N/m], axis) to walls."""
-    from .scene import inertia_factor, touching_pairs
+    ``ground`` springs (particle indices, stiffnesses [N/m], axis) to walls.  Kept on disk under
+    its inputs (``memo``): a run of a cached packing needs no eigensolver."""
+    from .scene import inertia_factor
 
-    pairs = touching_pairs(scene.positions, scene.radii)
-    if scene.n_bonds:
-        pairs = np.unique(np.concatenate([pairs, np.sort(scene.bonds, axis=1)]), axis=0)
-    if len(pairs) == 0 and ground is None:
-        return StabilityLimit(0.0, True)
-    ra, rb = scene.radii[pairs[:, 0]], scene.radii[pairs[:, 1]]
     # per phase pair, not per particle pair: a Python call per pair is slow for millions of pairs
     n_ph = len(scene.phases)
     table = [[scene.interactions(i, j) for j in range(n_ph)] for i in range(n_ph)]
     e_c = np.array([[it.E_c for it in row] for row in table], dtype=float)
     nu_c = np.array([[it.nu_c for it in row] for row in table], dtype=float)
+    inertia = inertia_factor(scene.dimension, scene.mass_2d)
+    springs = (None,) if ground is None else (np.asarray(ground[0]), np.asarray(ground[1], float), int(ground[2]))
+    parts = (scene.positions, scene.radii, scene.masses(), scene.bonds, scene.phase, e_c, nu_c, inertia,
+             scene.dimension, *springs)
+    omega, exact = memo.array("stability", parts, lambda: _network_limit(scene, e_c, nu_c, inertia, ground),
+                              (__file__,))
+    return StabilityLimit(float(omega), bool(exact))
+
+
+def _network_limit(scene, e_c, nu_c, inertia, ground) -> np.ndarray:
+    from .scene import touching_pairs
+
+    pairs = touching_pairs(scene.positions, scene.radii)
+    if scene.n_bonds:
+        pairs = np.unique(np.concatenate([pairs, np.sort(scene.bonds, axis=1)]), axis=0)
+    if len(pairs) == 0 and ground is None:
+        return np.array([0.0, 1.0])
+    ra, rb = scene.radii[pairs[:, 0]], scene.radii[pairs[:, 1]]
     pa, pb = scene.phase[pairs[:, 0]], scene.phase[pairs[:, 1]]
     kn = e_c[pa, pb] * 2 * ra * rb / (ra + rb)
     ks = nu_c[pa, pb] * kn
-    return stability_limit(scene.positions, scene.radii, scene.masses(), pairs, kn, ks,
-                           inertia_factor(scene.dimension, scene.mass_2d), scene.dimension,
-                           ground=ground)
-
+    limit = stability_limit(scene.positions, scene.radii, scene.masses(), pairs, kn, ks, inertia,
+                            scene.dimension, ground=ground)
+    return np.array([limit.omega_max, float(limit.exact)])

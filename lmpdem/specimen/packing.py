@@ -34,6 +34,7 @@ from ..errors import LmpdemWarning
 from ..params import check, param
 from .geometry import Outline
 from ..engine.operations import Grow, Stage
+from ..model import memo
 from ..model.material import Material
 from ..model.scene import Scene
 
@@ -82,7 +83,7 @@ class Packing:
 
 
 def cache_dir() -> Path:
-    d = Path(os.environ.get("LMPDEM_CACHE", Path.home() / ".cache" / "lmpdem")) / "packings"
+    d = memo.cache_root() / "packings"
     d.mkdir(parents=True, exist_ok=True)
     return d
 

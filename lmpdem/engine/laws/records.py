@@ -2,6 +2,7 @@
 ``engine.ids``'.  SI units."""
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -61,14 +62,18 @@ class BreakLog:
 
     def read(self) -> list[BreakEvent]:
         new = []
-        for f in [self.path] + sorted(self.path.parent.glob(self.path.name + ".*")):
-            if not f.is_file():
+        for f in self._files():
+            start = self.offsets.get(f, 0)
+            try:
+                if os.stat(f).st_size <= start:   # nothing added: read every output row, so cheap
+                    continue
+                with open(f, "rb") as fh:
+                    fh.seek(start)
+                    data = fh.read()
+            except FileNotFoundError:
                 continue
-            with open(f, "rb") as fh:
-                fh.seek(self.offsets.get(f, 0))
-                data = fh.read()
             end = data.rfind(b"\n") + 1
-            self.offsets[f] = self.offsets.get(f, 0) + end
+            self.offsets[f] = start + end
             for line in data[:end].decode().splitlines():
                 p = line.split()
                 if len(p) < 11 or line.startswith("#"):
@@ -78,6 +83,13 @@ class BreakLog:
         new.sort(key=lambda r: (r.step, r.id_a, r.id_b))
         self.events.extend(new)
         return self.events
+
+    def _files(self) -> list[str]:
+        """The log and its per-rank files, in that order (one directory scan)."""
+        rank = self.path.name + "."
+        with os.scandir(self.path.parent) as it:
+            ranks = sorted(e.path for e in it if e.name.startswith(rank) and e.is_file())
+        return [str(self.path), *ranks]
 
 
 def read_break_log(path: Path) -> list[BreakEvent]:
