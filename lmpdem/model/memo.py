@@ -41,7 +41,10 @@ def array(kind: str, parts: tuple, compute: Callable[[], np.ndarray], sources: t
     """``compute()``, or the array kept for the same ``kind``, ``parts`` (arrays and scalars)
     and source files ``sources`` (the modules whose code makes it)."""
     folder = cache_root() / "derived"
-    path = folder / f"{kind}-{_digest(kind, parts, sources)}.npy"
+    try:
+        path = folder / f"{kind}-{_digest(kind, parts, sources)}.npy"
+    except OSError:   # the code's source is not there to read (a frozen install): never kept
+        return np.asarray(compute())
     try:
         return np.load(path, allow_pickle=False)
     except (OSError, ValueError):

@@ -112,3 +112,10 @@ def test_a_run_of_a_kept_scene_imports_no_scipy(cache):
                                  check=True).stdout.splitlines() for _ in range(2))
     assert cold[1] != "[]"        # the first computes (scipy)
     assert warm == [cold[0], "[]"]  # the second reads the same omega_max back, with no scipy
+
+
+def test_code_without_its_source_computes_every_time(cache, tmp_path):
+    compute, calls = counted(np.ones(3))
+    for _ in range(2):
+        memo.array("t", (1.0,), compute, (tmp_path / "no-such-module.py",))
+    assert len(calls) == 2 and not (cache / "derived").exists()
