@@ -226,7 +226,7 @@ def network_limit(scene, ground=None) -> StabilityLimit:
     e_c = np.array([[it.E_c for it in row] for row in table], dtype=float)
     nu_c = np.array([[it.nu_c for it in row] for row in table], dtype=float)
     inertia = inertia_factor(scene.dimension, scene.mass_2d)
-    springs = (None,) if ground is None else (np.asarray(ground[0]), np.asarray(ground[1], float), int(ground[2]))
+    springs = (None,) if ground is None else tuple(np.asarray(g) for g in ground)   # axis: one, or one each
     parts = (scene.positions, scene.radii, scene.masses(), scene.bonds, scene.phase, e_c, nu_c, inertia,
              scene.dimension, *springs)
     omega, exact = memo.array("stability", parts, lambda: _network_limit(scene, e_c, nu_c, inertia, ground),
