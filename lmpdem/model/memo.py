@@ -5,13 +5,14 @@ stability limit (an eigensolver) again, and imported scipy for them: most of a s
 start-up beside `lmp` running the same deck.  They are pure functions of their inputs, so the
 value kept under the hash is the value that would be computed, bit for bit (``np.save`` keeps
 dtype and bytes).  The entries live beside the packing cache ($LMPDEM_CACHE, default
-~/.cache/lmpdem, folder ``derived``); a missing, unreadable or foreign entry is computed again.
+~/.cache/lmpdem, folder ``derived``), written as its entries are (``write_whole``); a missing,
+unreadable or foreign entry is computed again.
 """
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
-import tempfile
 from pathlib import Path
 from typing import Callable
 
@@ -50,14 +51,22 @@ def array(kind: str, parts: tuple, compute: Callable[[], np.ndarray], sources: t
     except (OSError, ValueError):
         pass
     value = np.asarray(compute())
-    tmp = None
     try:
         folder.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=folder)
-        with open(fd, "wb") as f:
-            np.save(f, value, allow_pickle=False)
-        Path(tmp).replace(path)   # whole or not at all: a reader never sees half an entry
+        write_whole(path, lambda tmp: np.save(tmp, value, allow_pickle=False))
     except OSError:   # a read-only or full cache: the value is still right, only not kept
-        if tmp is not None:
-            Path(tmp).unlink(missing_ok=True)
+        pass
     return value
+
+
+def write_whole(path: Path, write: Callable[[Path], None]) -> None:
+    """``write(tmp)`` to a temporary file beside ``path`` (this process' own), then renamed over
+    it: a kill, or another process writing the same entry, never leaves half an entry there."""
+    tmp = path.with_name(f"{path.stem}.{os.getpid()}.tmp{path.suffix}")
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise

@@ -227,14 +227,15 @@ def network_limit(scene, ground=None) -> StabilityLimit:
     nu_c = np.array([[it.nu_c for it in row] for row in table], dtype=float)
     inertia = inertia_factor(scene.dimension, scene.mass_2d)
     springs = (None,) if ground is None else tuple(np.asarray(g) for g in ground)   # axis: one, or one each
-    parts = (scene.positions, scene.radii, scene.masses(), scene.bonds, scene.phase, e_c, nu_c, inertia,
-             scene.dimension, *springs)
-    omega, exact = memo.array("stability", parts, lambda: _network_limit(scene, e_c, nu_c, inertia, ground),
+    masses = scene.masses()
+    parts = (scene.positions, scene.radii, masses, scene.bonds, scene.phase, e_c, nu_c, inertia, scene.dimension,
+             *springs)
+    omega, exact = memo.array("stability", parts, lambda: _network_limit(scene, masses, e_c, nu_c, inertia, ground),
                               (__file__,))
     return StabilityLimit(float(omega), bool(exact))
 
 
-def _network_limit(scene, e_c, nu_c, inertia, ground) -> np.ndarray:
+def _network_limit(scene, masses, e_c, nu_c, inertia, ground) -> np.ndarray:
     from .scene import touching_pairs
 
     pairs = touching_pairs(scene.positions, scene.radii)
@@ -246,6 +247,6 @@ def _network_limit(scene, e_c, nu_c, inertia, ground) -> np.ndarray:
     pa, pb = scene.phase[pairs[:, 0]], scene.phase[pairs[:, 1]]
     kn = e_c[pa, pb] * 2 * ra * rb / (ra + rb)
     ks = nu_c[pa, pb] * kn
-    limit = stability_limit(scene.positions, scene.radii, scene.masses(), pairs, kn, ks, inertia,
+    limit = stability_limit(scene.positions, scene.radii, masses, pairs, kn, ks, inertia,
                             scene.dimension, ground=ground)
     return np.array([limit.omega_max, float(limit.exact)])

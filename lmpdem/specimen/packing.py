@@ -19,7 +19,6 @@ import hashlib
 import json
 import logging
 import math
-import os
 import time
 import warnings
 from dataclasses import asdict, dataclass
@@ -293,7 +292,5 @@ def read_cache(path: Path, diameters: np.ndarray, outline: Outline) -> Packing |
 
 def _write_cache(path: Path, p: Packing) -> None:
     """Written to a temporary file and renamed: a kill never leaves a half-written entry."""
-    tmp = path.with_name(f"{path.stem}.{os.getpid()}.tmp.npz")
-    np.savez(tmp, positions=p.positions, radii=p.radii, unbalanced=p.unbalanced, steps=p.steps,
-             digest=np.array(_digest(p.positions, p.radii)))
-    os.replace(tmp, path)
+    memo.write_whole(path, lambda tmp: np.savez(tmp, positions=p.positions, radii=p.radii, unbalanced=p.unbalanced,
+                                                steps=p.steps, digest=np.array(_digest(p.positions, p.radii))))
